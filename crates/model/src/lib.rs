@@ -1,0 +1,32 @@
+//! What an interlocking voxel puzzle is.
+//!
+//! A [`Puzzle`] is a `W × H × D` grid ([`Dims`]) whose cells are empty or carry one of K piece
+//! labels; it is built only through [`Puzzle::new`], which checks the labels, so the solver and
+//! the designer can trust it. [`Direction`] and [`Axis`] name the six sliding directions in the
+//! order the authors' solver tries them. [`read_puzzle`] / [`puzzle_to_string`] read and write
+//! the authors' `.vol`/`.puz` files byte for byte (official-implementation.md §1.1).
+//!
+//! ```
+//! use interlock_model::{parse_puzzle, puzzle_to_string};
+//! let text = "3 1 1\n0.500000 0.500000 0.500000\n1 1 2 ";
+//! let puzzle = parse_puzzle(text.as_bytes()).unwrap();
+//! assert_eq!(puzzle.num_pieces(), 2);
+//! assert_eq!(puzzle.piece_sizes(), vec![2, 1]);
+//! assert_eq!(puzzle_to_string(&puzzle), text);
+//! ```
+//!
+//! This crate depends on no other Interlock crate.
+
+mod direction;
+mod error;
+mod grid;
+mod puzzle;
+mod symmetry;
+mod vol;
+
+pub use direction::{Axis, Direction, DirectionSet};
+pub use error::{FileError, FileErrorKind, ParseError};
+pub use grid::{Cell, Dims};
+pub use puzzle::{MAX_PIECES, Puzzle};
+pub use symmetry::Symmetry;
+pub use vol::{MAX_CELLS, MAX_DIM, parse_puzzle, puzzle_to_string, read_puzzle};
