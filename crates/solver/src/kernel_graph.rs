@@ -1,0 +1,55 @@
+//! The kernel disassembly graph and the level of difficulty (official-implementation.md §2.6).
+//!
+//! The kernel graph holds every configuration reachable from the assembled state with all K
+//! pieces present. A configuration from which some group can be removed is a *target* and is
+//! not expanded; the neighbours a target generated before its removable group turned up stay in
+//! the graph, unexpanded and not counted as targets. The level is the BFS distance from the
+//! assembled state to the nearest target, plus one for the removal itself.
+
+use crate::search::{NodeId, SearchGraph};
+
+/// G_N / G_E / G_T of the paper's Table 1, counted the way the paper and the shipped `.dot`
+/// files count them: one pseudo node and one pseudo edge per target included.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct KernelStats {
+    /// Configurations plus one pseudo node per target.
+    pub nodes: usize,
+    /// Links plus one pseudo edge per target.
+    pub edges: usize,
+    /// Expanded removal-capable configurations.
+    pub targets: usize,
+}
+
+/// The kernel graph of a puzzle: the full-phase search from the assembled state.
+#[derive(Clone, Debug)]
+pub struct KernelGraph {
+    graph: SearchGraph,
+}
+
+impl KernelGraph {
+    pub(crate) fn new(graph: SearchGraph) -> KernelGraph {
+        KernelGraph { graph }
+    }
+
+    /// The underlying search graph.
+    pub fn graph(&self) -> &SearchGraph {
+        &self.graph
+    }
+
+    /// Node and edge counts in the paper's convention.
+    pub fn stats(&self) -> KernelStats {
+        let targets = self.graph.targets().count();
+        KernelStats { nodes: self.graph.len() + targets, edges: self.graph.num_edges() + targets, targets }
+    }
+
+    /// The chosen target: the first target in BFS order, which is the nearest.
+    pub fn nearest_target(&self) -> Option<NodeId> {
+        self.graph.first_removal()
+    }
+
+    /// The level of difficulty: fewest moves to take out the first subassembly, the removal
+    /// included; `None` when no group can ever be removed.
+    pub fn level(&self) -> Option<usize> {
+        self.nearest_target().map(|t| self.graph.depth(t) as usize + 1)
+    }
+}

@@ -1,0 +1,191 @@
+//! The disassembly solver of *Computational Design of High-level Interlocking Puzzles*
+//! (Chen, Wang, Song, Bickel, SIGGRAPH 2022), computed exactly.
+//!
+//! A configuration places every piece of a (sub)assembly at an integer offset from its
+//! assembled position; the highest-numbered piece is pinned. A move slides one face-connected
+//! group of the other pieces `k ≥ 1` cells along ±x/±y/±z, and each `k` is its own move. From
+//! the assembled state, a breadth-first search builds the [`KernelGraph`]: every configuration
+//! with all pieces present, where configurations from which some group can leave to infinity are
+//! *targets* and are not expanded. The **level** is the distance to the nearest target plus one
+//! for the removal. After that first removal both parts are taken apart the same way
+//! ([`Disassembly`], official-implementation.md §2.7), which gives the complete graph and a
+//! [`Plan`] down to single pieces. [`LockState`] is the authors' interlocking test (§2.10).
+//!
+//! ```
+//! use interlock_model::parse_puzzle;
+//! use interlock_solver::{Solver, SolverOptions};
+//! // Two bars side by side along y; the pinned second one blocks nothing along ±z.
+//! let puzzle = parse_puzzle(b"2 2 1 1 1 1  1 1 2 2").unwrap();
+//! let analysis = Solver::new(&puzzle, SolverOptions::default()).unwrap().analyze().unwrap();
+//! assert_eq!(analysis.level, Some(1));
+//! ```
+//!
+//! # Design
+//! * Slide limits between two pieces depend only on their relative offset; they are computed
+//!   from 64-bit line masks and memoised ([`movement_cache`](self), BurrTools' movement cache).
+//! * Configurations are flat `i16` offsets in one arena, deduplicated by an Fx-hashed table.
+//! * Removal is exact ("the group never meets a non-member along the ray"), not the authors'
+//!   sweep through a finite box, which declares false removals at box scaler 1 (§2.4). The
+//!   results equal theirs at scaler 2 on every published puzzle.
+//! * The authors' 2000-configuration cap is a [`SolverOptions::max_configs`] budget whose breach
+//!   is a [`SolveError::GraphTooLarge`], never an out-of-memory crash.
+//!
+//! # Limits
+//! At most [`MAX_SOLVER_PIECES`] pieces (groups are enumerated as bit masks: `2^(K−1)` per
+//! configuration) and [`MAX_SOLVER_DIM`] cells per axis.
+
+mod disassembly;
+mod error;
+mod expand;
+mod interlocking;
+mod kernel_graph;
+mod movement_cache;
+mod plan;
+mod search;
+mod shapes;
+
+use interlock_model::Puzzle;
+
+pub use disassembly::{Completion, Disassembly, GraphRef, GraphStats, SeparatedPart, Separation};
+pub use error::SolveError;
+pub use expand::Removal;
+pub use interlocking::LockState;
+pub use kernel_graph::{KernelGraph, KernelStats};
+pub use plan::{Plan, PlanStep};
+pub use search::{NodeId, SearchGraph};
+pub use shapes::MAX_SOLVER_DIM;
+
+use expand::Workspace;
+use movement_cache::MovementCache;
+use search::{SearchMode, search};
+use shapes::PieceShapes;
+
+/// Largest number of pieces the solver accepts.
+pub const MAX_SOLVER_PIECES: usize = 20;
+
+/// Limits of one analysis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SolverOptions {
+    /// Most configurations all searches of one puzzle may create together.
+    pub max_configs: usize,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions { max_configs: 10_000_000 }
+    }
+}
+
+/// A configuration budget shared by the searches of one analysis.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Budget {
+    used: usize,
+    limit: usize,
+}
+
+impl Budget {
+    fn new(limit: usize) -> Budget {
+        Budget { used: 0, limit }
+    }
+
+    pub(crate) fn spend(&mut self, n: usize) -> Result<(), SolveError> {
+        if self.used + n > self.limit {
+            return Err(SolveError::GraphTooLarge { explored: self.used, budget: self.limit });
+        }
+        self.used += n;
+        Ok(())
+    }
+}
+
+/// Everything the solver says about one puzzle.
+#[derive(Clone, Debug)]
+pub struct Analysis {
+    /// The interlocking test of the assembled state.
+    pub lock_state: LockState,
+    /// The kernel graph.
+    pub kernel: KernelGraph,
+    /// Fewest moves to take out the first subassembly (removal included), if possible at all.
+    pub level: Option<usize>,
+    /// The complete disassembly, when there is a first removal.
+    pub disassembly: Option<Disassembly>,
+}
+
+impl Analysis {
+    /// Complete-graph counts, when the disassembly finished.
+    pub fn complete_stats(&self) -> Option<GraphStats> {
+        let d = self.disassembly.as_ref()?;
+        (d.completion == Completion::Complete).then(|| d.stats(self.kernel.graph()))
+    }
+}
+
+/// The solver for one puzzle; keeps its movement cache between calls.
+pub struct Solver {
+    num_pieces: usize,
+    cache: MovementCache,
+    ws: Workspace,
+    options: SolverOptions,
+}
+
+impl Solver {
+    /// A solver for `puzzle`.
+    ///
+    /// # Errors
+    /// [`SolveError::TooManyPieces`] or [`SolveError::GridTooLarge`] beyond the solver's limits.
+    pub fn new(puzzle: &Puzzle, options: SolverOptions) -> Result<Solver, SolveError> {
+        let dims = puzzle.dims().as_array();
+        if dims.iter().any(|&d| d > MAX_SOLVER_DIM) {
+            return Err(SolveError::GridTooLarge { dims, max: MAX_SOLVER_DIM });
+        }
+        if puzzle.num_pieces() > MAX_SOLVER_PIECES {
+            return Err(SolveError::TooManyPieces { count: puzzle.num_pieces(), max: MAX_SOLVER_PIECES });
+        }
+        Ok(Solver {
+            num_pieces: puzzle.num_pieces(),
+            cache: MovementCache::new(PieceShapes::new(puzzle)),
+            ws: Workspace::default(),
+            options,
+        })
+    }
+
+    fn assembled(&self) -> (Vec<u8>, Vec<[i16; 3]>) {
+        ((0..self.num_pieces as u8).collect(), vec![[0; 3]; self.num_pieces])
+    }
+
+    /// The interlocking test of the assembled state (§2.10).
+    pub fn lock_state(&mut self) -> LockState {
+        let (pieces, offsets) = self.assembled();
+        self.ws.prepare(&mut self.cache, &pieces, &offsets);
+        interlocking::lock_state(&self.ws, self.num_pieces)
+    }
+
+    /// The kernel graph, spending at most the budget.
+    ///
+    /// # Errors
+    /// [`SolveError::GraphTooLarge`].
+    pub fn kernel_graph(&mut self) -> Result<KernelGraph, SolveError> {
+        let mut budget = Budget::new(self.options.max_configs);
+        self.kernel_with(&mut budget)
+    }
+
+    fn kernel_with(&mut self, budget: &mut Budget) -> Result<KernelGraph, SolveError> {
+        let (pieces, offsets) = self.assembled();
+        let g = search(&mut self.cache, &mut self.ws, pieces, offsets, SearchMode::Exhaustive, budget)?;
+        Ok(KernelGraph::new(g))
+    }
+
+    /// Lock state, kernel graph, level, complete disassembly and plan.
+    ///
+    /// # Errors
+    /// [`SolveError::GraphTooLarge`] when the kernel graph alone exceeds the budget; a complete
+    /// disassembly that does is reported as [`Completion::TooLarge`] with the level kept.
+    pub fn analyze(&mut self) -> Result<Analysis, SolveError> {
+        let lock_state = self.lock_state();
+        let mut budget = Budget::new(self.options.max_configs);
+        let kernel = self.kernel_with(&mut budget)?;
+        let level = kernel.level();
+        let disassembly = kernel
+            .nearest_target()
+            .map(|t| disassembly::disassemble(&mut self.cache, &mut self.ws, &mut budget, kernel.graph(), t));
+        Ok(Analysis { lock_state, kernel, level, disassembly })
+    }
+}

@@ -1,0 +1,230 @@
+//! Breadth-first search over the configurations of one (sub)assembly: the building block of
+//! the kernel graph (§2.6) and of every step of the complete disassembly (§2.7).
+//!
+//! Configurations are stored as flat `i16` offset triples in one arena and deduplicated with a
+//! hash table of arena indices, so a node costs `6·n` bytes plus its bookkeeping; the authors'
+//! code keeps heap objects and finds duplicates by a linear scan. The queue holds every node once
+//! (the authors queue duplicates and re-expand them, which changes nothing but time).
+
+use std::collections::VecDeque;
+use std::hash::Hasher;
+
+use hashbrown::HashTable;
+use rustc_hash::{FxHashSet, FxHasher};
+
+use crate::expand::{Removal, Workspace, expand};
+use crate::movement_cache::MovementCache;
+use crate::{Budget, SolveError};
+
+/// Where a search stops.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum SearchMode {
+    /// Expand everything reachable; removal-capable nodes are leaves (the kernel graph).
+    Exhaustive,
+    /// Stop at the first removal-capable node popped (each sub-search of §2.7).
+    StopAtFirstRemoval,
+}
+
+/// Index of a node in its [`SearchGraph`], in creation order.
+pub type NodeId = u32;
+
+const NO_PARENT: NodeId = NodeId::MAX;
+
+/// The configurations one search created and the links between them.
+#[derive(Clone, Debug)]
+pub struct SearchGraph {
+    pieces: Vec<u8>,
+    offsets: Vec<[i16; 3]>,
+    edges: Vec<[NodeId; 2]>,
+    parent: Vec<NodeId>,
+    depth: Vec<u32>,
+    removal: Vec<Option<Removal>>,
+    expanded: Vec<bool>,
+    first_removal: Option<NodeId>,
+}
+
+impl SearchGraph {
+    /// Global indices (0-based) of the pieces of this (sub)assembly, ascending; the last one is
+    /// pinned.
+    pub fn pieces(&self) -> &[u8] {
+        &self.pieces
+    }
+
+    /// Number of configurations.
+    pub fn len(&self) -> usize {
+        self.parent.len()
+    }
+
+    /// Whether the graph is empty (never: the root is always there).
+    pub fn is_empty(&self) -> bool {
+        self.parent.is_empty()
+    }
+
+    /// Number of distinct undirected links.
+    pub fn num_edges(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// The links in creation order.
+    pub fn edges(&self) -> &[[NodeId; 2]] {
+        &self.edges
+    }
+
+    /// Offsets of every listed piece in `node`, relative to the assembled state.
+    pub fn offsets(&self, node: NodeId) -> &[[i16; 3]] {
+        let n = self.pieces.len();
+        &self.offsets[node as usize * n..(node as usize + 1) * n]
+    }
+
+    /// The node that created `node`, on a shortest path from the root.
+    pub fn parent(&self, node: NodeId) -> Option<NodeId> {
+        Some(self.parent[node as usize]).filter(|&p| p != NO_PARENT)
+    }
+
+    /// BFS depth of `node` when it was created.
+    pub fn depth(&self, node: NodeId) -> u32 {
+        self.depth[node as usize]
+    }
+
+    /// The removable group found at `node` when it was expanded, if any.
+    pub fn removal(&self, node: NodeId) -> Option<Removal> {
+        self.removal[node as usize]
+    }
+
+    /// Whether `node` was expanded (nodes that only a target generated are not).
+    pub fn is_expanded(&self, node: NodeId) -> bool {
+        self.expanded[node as usize]
+    }
+
+    /// The first removal-capable node in BFS order: the chosen target.
+    pub fn first_removal(&self) -> Option<NodeId> {
+        self.first_removal
+    }
+
+    /// Expanded removal-capable nodes: the targets.
+    pub fn targets(&self) -> impl Iterator<Item = NodeId> + '_ {
+        (0..self.len() as NodeId).filter(|&v| self.removal[v as usize].is_some())
+    }
+
+    /// The nodes from the root to `node` along creation links.
+    pub fn path_to(&self, node: NodeId) -> Vec<NodeId> {
+        let mut path = vec![node];
+        let mut v = node;
+        while let Some(p) = self.parent(v) {
+            path.push(p);
+            v = p;
+        }
+        path.reverse();
+        path
+    }
+}
+
+fn hash_offsets(offsets: &[[i16; 3]]) -> u64 {
+    let mut h = FxHasher::default();
+    for o in offsets {
+        h.write_u64((o[0] as u16 as u64) | (o[1] as u16 as u64) << 16 | (o[2] as u16 as u64) << 32);
+    }
+    h.finish()
+}
+
+/// Runs the search of §2.6 (or §2.7) from `root` for the listed `pieces`.
+pub(crate) fn search(
+    cache: &mut MovementCache,
+    ws: &mut Workspace,
+    pieces: Vec<u8>,
+    root: Vec<[i16; 3]>,
+    mode: SearchMode,
+    budget: &mut Budget,
+) -> Result<SearchGraph, SolveError> {
+    let n = pieces.len();
+    let mut g = SearchGraph {
+        pieces,
+        offsets: Vec::new(),
+        edges: Vec::new(),
+        parent: Vec::new(),
+        depth: Vec::new(),
+        removal: Vec::new(),
+        expanded: Vec::new(),
+        first_removal: None,
+    };
+    let mut table: HashTable<NodeId> = HashTable::new();
+    let mut edge_set: FxHashSet<u64> = FxHashSet::default();
+    let mut queued: Vec<bool> = Vec::new();
+    let mut queue = VecDeque::new();
+    let mut current = root;
+    let mut neighbour = current.clone();
+
+    budget.spend(1)?;
+    add_node(&mut g, &mut table, &current, NO_PARENT, 0);
+    queued.push(true);
+    queue.push_back(0 as NodeId);
+
+    while let Some(c) = queue.pop_front() {
+        current.copy_from_slice(g.offsets(c));
+        ws.prepare(cache, &g.pieces, &current);
+        let removal = expand(ws, n);
+        g.expanded[c as usize] = true;
+        let mut generated = std::mem::take(&mut ws.moves);
+        let mut reached = Vec::with_capacity(generated.len());
+        for m in &generated {
+            neighbour.copy_from_slice(&current);
+            let unit = m.direction.unit();
+            for (i, o) in neighbour.iter_mut().enumerate() {
+                if m.group & (1 << i) != 0 {
+                    for a in 0..3 {
+                        o[a] += unit[a] as i16 * m.distance as i16;
+                    }
+                }
+            }
+            let hash = hash_offsets(&neighbour);
+            let found = table.find(hash, |&v| g.offsets(v) == neighbour.as_slice()).copied();
+            let id = match found {
+                Some(v) => v,
+                None => {
+                    budget.spend(1)?;
+                    queued.push(false);
+                    let depth = g.depth[c as usize] + 1;
+                    add_node(&mut g, &mut table, &neighbour, c, depth)
+                }
+            };
+            let key = (c.min(id) as u64) << 32 | c.max(id) as u64;
+            if edge_set.insert(key) {
+                g.edges.push([c, id]);
+            }
+            reached.push(id);
+        }
+        generated.clear();
+        ws.moves = generated;
+        if let Some(r) = removal {
+            g.removal[c as usize] = Some(r);
+            if g.first_removal.is_none() {
+                g.first_removal = Some(c);
+            }
+            if mode == SearchMode::StopAtFirstRemoval {
+                break;
+            }
+        } else {
+            for id in reached {
+                if !queued[id as usize] {
+                    queued[id as usize] = true;
+                    queue.push_back(id);
+                }
+            }
+        }
+    }
+    Ok(g)
+}
+
+fn add_node(g: &mut SearchGraph, table: &mut HashTable<NodeId>, offsets: &[[i16; 3]], parent: NodeId, depth: u32) -> NodeId {
+    let id = g.parent.len() as NodeId;
+    g.offsets.extend_from_slice(offsets);
+    g.parent.push(parent);
+    g.depth.push(depth);
+    g.removal.push(None);
+    g.expanded.push(false);
+    let n = g.pieces.len();
+    let all = &g.offsets;
+    table.insert_unique(hash_offsets(offsets), id, |&v| hash_offsets(&all[v as usize * n..(v as usize + 1) * n]));
+    id
+}
+

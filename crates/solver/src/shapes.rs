@@ -1,0 +1,130 @@
+//! Piece shapes as bit masks along grid lines, the input of the movement cache.
+//!
+//! For every piece and axis, the piece's cells on each grid line parallel to that axis form a
+//! 64-bit mask (bit `i` = the cell at coordinate `i` along the axis). Sliding distances between
+//! two pieces then come from a few bit scans per line instead of a voxel-by-voxel sweep: this is
+//! why the solver limits each grid dimension to 64.
+
+use interlock_model::{Axis, Puzzle};
+
+/// Largest grid size per axis the solver accepts.
+pub const MAX_SOLVER_DIM: usize = 64;
+
+/// "Never collides": the slide is unbounded.
+pub(crate) const FREE: u16 = u16::MAX;
+
+/// Line masks of one piece along one axis.
+struct AxisLines {
+    /// Size of the first and second perpendicular axis.
+    nu: i32,
+    nv: i32,
+    /// Mask of the line at perpendicular coordinates (u, v), at `u + v·nu`; 0 where empty.
+    dense: Vec<u64>,
+    /// The non-empty lines as (u, v, mask).
+    lines: Vec<(i32, i32, u64)>,
+}
+
+/// Line masks of every piece of a puzzle along every axis.
+pub(crate) struct PieceShapes {
+    pieces: Vec<[AxisLines; 3]>,
+}
+
+impl PieceShapes {
+    /// The shapes of `puzzle`'s pieces; the caller has checked every dim is at most 64.
+    pub(crate) fn new(puzzle: &Puzzle) -> PieceShapes {
+        let size = puzzle.dims().as_array().map(|s| s as i32);
+        let pieces = (0..puzzle.num_pieces())
+            .map(|p| {
+                let cells = puzzle.piece_cells(p);
+                Axis::ALL.map(|axis| {
+                    let (u, v) = axis.others();
+                    let (nu, nv) = (size[u.index()], size[v.index()]);
+                    let mut dense = vec![0u64; (nu * nv) as usize];
+                    for c in &cells {
+                        dense[(c[u.index()] + c[v.index()] * nu) as usize] |= 1u64 << c[axis.index()];
+                    }
+                    let lines = (0..nu * nv)
+                        .filter(|&i| dense[i as usize] != 0)
+                        .map(|i| (i % nu, i / nu, dense[i as usize]))
+                        .collect();
+                    AxisLines { nu, nv, dense, lines }
+                })
+            })
+            .collect();
+        PieceShapes { pieces }
+    }
+
+    /// How far piece `p` can slide in each direction (indexed as [`interlock_model::Direction`])
+    /// before it meets piece `q`, when `q` sits at offset `rel` relative to `p`.
+    /// [`FREE`] means it never meets `q`.
+    pub(crate) fn slide_limits(&self, p: usize, q: usize, rel: [i32; 3]) -> [u16; 6] {
+        let mut out = [FREE; 6];
+        for axis in Axis::ALL {
+            let a = axis.index();
+            let (u, v) = axis.others();
+            let (ru, rv, ra) = (rel[u.index()], rel[v.index()], rel[a]);
+            let lp = &self.pieces[p][a];
+            let lq = &self.pieces[q][a];
+            let (mut best_neg, mut best_pos) = (i32::MAX, i32::MAX);
+            for &(pu, pv, pmask) in &lp.lines {
+                // q's cell (qu, qv) lies at (qu + ru, qv + rv) in p's frame.
+                let (qu, qv) = (pu - ru, pv - rv);
+                if qu < 0 || qv < 0 || qu >= lq.nu || qv >= lq.nv {
+                    continue;
+                }
+                let qmask = lq.dense[(qu + qv * lq.nu) as usize];
+                if qmask == 0 {
+                    continue;
+                }
+                let mut bits = pmask;
+                while bits != 0 {
+                    let i = bits.trailing_zeros() as i32;
+                    bits &= bits - 1;
+                    // +: the first q cell j with j + ra > i; the gap is j + ra − i − 1 free steps.
+                    let t = i + 1 - ra;
+                    let above = if t <= 0 { qmask } else if t >= 64 { 0 } else { qmask >> t << t };
+                    if above != 0 {
+                        best_pos = best_pos.min(above.trailing_zeros() as i32 + ra - i - 1);
+                    }
+                    // −: the last q cell j with j + ra < i.
+                    let t = i - 1 - ra;
+                    let below = if t < 0 { 0 } else if t >= 63 { qmask } else { qmask & ((2u64 << t) - 1) };
+                    if below != 0 {
+                        best_neg = best_neg.min(i - (63 - below.leading_zeros() as i32) - ra - 1);
+                    }
+                }
+            }
+            if best_neg != i32::MAX {
+                out[a * 2] = best_neg.max(0) as u16;
+            }
+            if best_pos != i32::MAX {
+                out[a * 2 + 1] = best_pos.max(0) as u16;
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use interlock_model::Dims;
+
+    #[test]
+    fn slide_limits_on_a_line() {
+        // P1 at x = 0, P2 at x = 3, along a 4-long line.
+        let p = Puzzle::new(Dims::new(4, 1, 1), [1.0; 3], vec![1, 0, 0, 2]).expect("valid");
+        let s = PieceShapes::new(&p);
+        let l = s.slide_limits(0, 1, [0, 0, 0]);
+        assert_eq!(l[1], 2, "+x: two free steps before touching");
+        assert_eq!(l[0], FREE, "-x: nothing behind");
+        assert_eq!(l[2..], [FREE; 4]);
+        // q moved two to the left: touching.
+        assert_eq!(s.slide_limits(0, 1, [-2, 0, 0])[1], 0);
+        // q beyond p on the left: blocks -x.
+        let l = s.slide_limits(0, 1, [-5, 0, 0]);
+        assert_eq!((l[0], l[1]), (1, FREE));
+        // q shifted off the line: never meets.
+        assert_eq!(s.slide_limits(0, 1, [0, 1, 0]), [FREE; 6]);
+    }
+}

@@ -1,0 +1,27 @@
+//! Test helpers shared by Interlock's crates: the published reference data, its expected
+//! numbers, random small puzzles, and an independent checker for disassembly plans.
+
+mod expected;
+mod random;
+mod replay;
+
+pub use expected::{ExpectedRow, expected_rows};
+pub use random::random_puzzle;
+pub use replay::{ReplayError, ReplayStep, replay_plan};
+
+use std::path::PathBuf;
+
+/// The shared reference folder (`../shared/reference` from the workspace root).
+///
+/// # Panics
+/// With a message saying where it was looked for, when it is missing.
+pub fn reference_dir() -> PathBuf {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let dir = std::env::var_os("INTERLOCK_REFERENCE").map(PathBuf::from).unwrap_or_else(|| root.join("../shared/reference"));
+    assert!(
+        dir.join("expected.tsv").is_file(),
+        "reference data not found at {} (set INTERLOCK_REFERENCE or put shared/ beside the checkout)",
+        dir.display()
+    );
+    dir
+}
