@@ -1,0 +1,141 @@
+//! `interlock analyze`: read puzzles, run the solver on each (in parallel), print a table or
+//! JSON lines in input order, and write the requested graph and motion files.
+
+use std::collections::HashMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use interlock_formats::{FileReport, State, complete_graph_dot, kernel_graph_dot, motion_xml, write_atomic};
+use interlock_model::{FileErrorKind, read_puzzle};
+use interlock_solver::{Solver, SolverOptions};
+use rayon::prelude::*;
+
+use crate::Outcome;
+use crate::args::AnalyzeArgs;
+
+/// The files one input produces.
+struct Outputs {
+    report: FileReport,
+    files: Vec<(PathBuf, String)>,
+}
+
+pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
+    for dir in [&args.dot, &args.motion].into_iter().flatten() {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let names = output_names(&args.files);
+    let options = SolverOptions { max_configs: usize::try_from(args.max_configs).unwrap_or(usize::MAX) };
+    let work = || -> Vec<Outputs> {
+        args.files.par_iter().zip(&names).map(|(file, name)| analyze_file(file, name, &args, options)).collect()
+    };
+    let results = match args.jobs {
+        Some(jobs) => rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().context("starting worker threads")?.install(work),
+        None => work(),
+    };
+
+    let mut outcome = Outcome::Success;
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    if !args.json {
+        writeln!(out, "{:<44} {:>2} {:>8} {:>5}  {:>16}  {:>11}  {}", "file", "K", "dims", "level", "kernel N/E/T", "complete N/E", "state")?;
+    }
+    for r in &results {
+        for (path, text) in &r.files {
+            write_atomic(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
+        }
+        let rep = &r.report;
+        outcome = outcome.max(match rep.state {
+            Some(State::Error) => Outcome::BadInput,
+            Some(State::TooLarge) => Outcome::TaskFailed,
+            _ => Outcome::Success,
+        });
+        for w in &rep.warnings {
+            eprintln!("interlock: {}: warning: {w}", rep.file);
+        }
+        if let Some(e) = &rep.error {
+            eprintln!("interlock: {}", if e.starts_with(&rep.file) { e.clone() } else { format!("{}: {e}", rep.file) });
+        }
+        if args.json {
+            writeln!(out, "{}", rep.to_json_line())?;
+        } else {
+            write_row(&mut out, rep, args.plan)?;
+        }
+    }
+    out.flush()?;
+    Ok(outcome)
+}
+
+fn analyze_file(file: &Path, name: &str, args: &AnalyzeArgs, options: SolverOptions) -> Outputs {
+    let shown = file.display().to_string();
+    let puzzle = match read_puzzle(file) {
+        Ok(p) => p,
+        Err(e) => {
+            let msg = match &e.kind {
+                FileErrorKind::Io(io) => format!("{shown}: cannot read: {io}"),
+                _ => e.to_string(),
+            };
+            return Outputs { report: FileReport::failed(&shown, None, msg, State::Error), files: Vec::new() };
+        }
+    };
+    if puzzle.num_pieces() < 2 {
+        let msg = format!("{shown}: one piece only: nothing to take apart (a volume is input for `interlock design`)");
+        return Outputs { report: FileReport::failed(&shown, Some(&puzzle), msg, State::Error), files: Vec::new() };
+    }
+    let analysis = match Solver::new(&puzzle, options).and_then(|mut s| s.analyze()) {
+        Ok(a) => a,
+        Err(e) => return Outputs { report: FileReport::solver_failed(&shown, &puzzle, &e), files: Vec::new() },
+    };
+    let mut files = Vec::new();
+    if let Some(dir) = &args.dot {
+        files.push((dir.join(format!("{name}_kernel_graph.dot")), kernel_graph_dot(&analysis)));
+        files.push((dir.join(format!("{name}_complete_graph.dot")), complete_graph_dot(&analysis)));
+    }
+    if let (Some(dir), Some(d)) = (&args.motion, &analysis.disassembly) {
+        let file_name = if args.files.len() == 1 { "animation.motion.xml".to_string() } else { format!("{name}.motion.xml") };
+        files.push((dir.join(file_name), motion_xml(&puzzle, &d.plan)));
+    }
+    Outputs { report: FileReport::analysed(&shown, &puzzle, &analysis), files }
+}
+
+/// File stems, made unique by a `_2`, `_3`, … suffix where several inputs share one.
+fn output_names(files: &[PathBuf]) -> Vec<String> {
+    let mut seen: HashMap<String, usize> = HashMap::new();
+    files
+        .iter()
+        .map(|f| {
+            let stem = f.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "puzzle".into());
+            let n = seen.entry(stem.clone()).or_insert(0);
+            *n += 1;
+            if *n == 1 { stem } else { format!("{stem}_{n}") }
+        })
+        .collect()
+}
+
+fn write_row(out: &mut impl Write, r: &FileReport, plan: bool) -> std::io::Result<()> {
+    let name = Path::new(&r.file).file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| r.file.clone());
+    let dims = r.dims.map(|[w, h, d]| format!("{w}x{h}x{d}")).unwrap_or_else(|| "-".into());
+    let level = r.level.map(|l| l.to_string()).unwrap_or_else(|| "-".into());
+    let kernel = r.kernel_graph.map(|k| format!("{}/{}/{}", k.nodes, k.edges, k.targets)).unwrap_or_else(|| "-".into());
+    let complete = r.complete_graph.map(|c| format!("{}/{}", c.nodes, c.edges)).unwrap_or_else(|| "-".into());
+    let state = match r.state {
+        Some(State::Interlocking) => "interlocking",
+        Some(State::NotInterlocking) => "not interlocking",
+        Some(State::NoRemoval) => "no removal",
+        Some(State::TooLarge) => "too large",
+        Some(State::Error) | None => "error",
+    };
+    let k = r.pieces.map(|k| k.to_string()).unwrap_or_else(|| "-".into());
+    writeln!(out, "{name:<44} {k:>2} {dims:>8} {level:>5}  {kernel:>16}  {complete:>11}  {state}")?;
+    if plan && !r.plan.is_empty() {
+        for (i, s) in r.plan.iter().enumerate() {
+            let pieces: Vec<String> = s.pieces.iter().map(|p| format!("P{p}")).collect();
+            let what = match s.distance {
+                Some(d) => format!("move {} {} by {d}", pieces.join("+"), s.direction),
+                None => format!("remove {} along {}", pieces.join("+"), s.direction),
+            };
+            writeln!(out, "    {:>3}. {what}", i + 1)?;
+        }
+    }
+    Ok(())
+}

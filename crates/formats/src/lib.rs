@@ -1,0 +1,18 @@
+//! Result and exchange files of Interlock.
+//!
+//! * [`kernel_graph_dot`] / [`complete_graph_dot`]: disassembly graphs for Graphviz in the
+//!   authors' style (official-implementation.md §1.2), with the same node and edge counts as
+//!   their files.
+//! * [`motion_xml`]: the authors' `animation.motion.xml` (§1.3) from a plan.
+//! * [`FileReport`]: the JSON object `interlock analyze --json` prints per file.
+//! * [`write_atomic`]: every output goes through it (temporary file, then rename).
+
+mod atomic;
+mod dot;
+mod motion;
+mod report;
+
+pub use atomic::write_atomic;
+pub use dot::{complete_graph_dot, kernel_graph_dot};
+pub use motion::{format_g9, motion_xml};
+pub use report::{CompleteSizes, FileReport, KernelSizes, State, StepReport};

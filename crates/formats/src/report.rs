@@ -1,0 +1,200 @@
+//! The JSON object `interlock analyze --json` prints for every file.
+
+use interlock_model::Puzzle;
+use interlock_solver::{Analysis, Completion, LockState, SolveError};
+use serde::Serialize;
+
+/// What one analysed file came to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum State {
+    /// A group can be removed and the assembled puzzle interlocks (§2.10).
+    Interlocking,
+    /// A group can be removed but the assembled puzzle does not interlock.
+    NotInterlocking,
+    /// No group can ever be removed.
+    NoRemoval,
+    /// The configuration budget ran out.
+    TooLarge,
+    /// The file could not be read or analysed.
+    Error,
+}
+
+/// Kernel graph sizes (paper convention).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct KernelSizes {
+    /// Nodes incl. one pseudo node per target.
+    pub nodes: usize,
+    /// Edges incl. one pseudo edge per target.
+    pub edges: usize,
+    /// Targets.
+    pub targets: usize,
+}
+
+/// Complete graph sizes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct CompleteSizes {
+    /// Nodes.
+    pub nodes: usize,
+    /// Edges.
+    pub edges: usize,
+}
+
+/// One plan step, pieces numbered from 1 as in the files.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct StepReport {
+    /// Pieces shown moving.
+    pub pieces: Vec<usize>,
+    /// `+x`, `-y`, …
+    pub direction: String,
+    /// Cells, `null` for a removal.
+    pub distance: Option<u32>,
+    /// Whether the pieces leave for good.
+    pub removed: bool,
+}
+
+/// The report of one file.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct FileReport {
+    /// The path as given.
+    pub file: String,
+    /// `[W, H, D]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dims: Option<[usize; 3]>,
+    /// Voxel edge lengths.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub voxel_size: Option<[f64; 3]>,
+    /// K.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pieces: Option<usize>,
+    /// Voxels per piece.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub piece_sizes: Option<Vec<usize>>,
+    /// Filled cells.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub filled_voxels: Option<usize>,
+    /// Empty cells of the grid.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub empty_voxels: Option<usize>,
+    /// Empty cells not connected to the outside.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub holes: Option<usize>,
+    /// Pieces (numbered from 1) that are not 6-connected.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub disconnected_pieces: Option<Vec<usize>>,
+    /// The outcome.
+    pub state: Option<State>,
+    /// The authors' lock state of the assembled puzzle.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lock_state: Option<&'static str>,
+    /// Level of difficulty, `null` when nothing can be removed or it was not computed.
+    pub level: Option<usize>,
+    /// Kernel graph sizes.
+    pub kernel_graph: Option<KernelSizes>,
+    /// Complete graph sizes, when the disassembly finished.
+    pub complete_graph: Option<CompleteSizes>,
+    /// Whether the puzzle comes apart into single pieces.
+    pub disassemblable: Option<bool>,
+    /// The disassembly plan (as far as it got).
+    pub plan: Vec<StepReport>,
+    /// Warnings about the input.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
+    /// Why the file failed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+fn lock_name(l: LockState) -> &'static str {
+    match l {
+        LockState::DeadLock => "dead_lock",
+        LockState::Interlocking => "interlocking",
+        LockState::PieceMove => "piece_move",
+        LockState::GroupMove => "group_move",
+    }
+}
+
+impl FileReport {
+    /// A report for a file that failed before or during analysis.
+    pub fn failed(file: &str, puzzle: Option<&Puzzle>, error: String, state: State) -> FileReport {
+        let mut r = puzzle.map(|p| FileReport::describe(file, p)).unwrap_or_else(|| FileReport { file: file.to_string(), ..Default::default() });
+        r.state = Some(state);
+        r.error = Some(error);
+        r
+    }
+
+    /// The input facts of `puzzle`, without analysis.
+    pub fn describe(file: &str, puzzle: &Puzzle) -> FileReport {
+        let disconnected: Vec<usize> = puzzle.disconnected_pieces().into_iter().map(|p| p + 1).collect();
+        let warnings = disconnected.iter().map(|p| format!("piece {p} is not 6-connected")).collect();
+        FileReport {
+            file: file.to_string(),
+            dims: Some(puzzle.dims().as_array()),
+            voxel_size: Some(puzzle.voxel_size()),
+            pieces: Some(puzzle.num_pieces()),
+            piece_sizes: Some(puzzle.piece_sizes()),
+            filled_voxels: Some(puzzle.filled_voxels()),
+            empty_voxels: Some(puzzle.empty_voxels()),
+            holes: Some(puzzle.holes()),
+            disconnected_pieces: Some(disconnected),
+            warnings,
+            ..Default::default()
+        }
+    }
+
+    /// The full report of an analysed puzzle.
+    pub fn analysed(file: &str, puzzle: &Puzzle, analysis: &Analysis) -> FileReport {
+        let mut r = FileReport::describe(file, puzzle);
+        let k = analysis.kernel.stats();
+        r.lock_state = Some(lock_name(analysis.lock_state));
+        r.level = analysis.level;
+        r.kernel_graph = Some(KernelSizes { nodes: k.nodes, edges: k.edges, targets: k.targets });
+        r.complete_graph = analysis.complete_stats().map(|c| CompleteSizes { nodes: c.nodes, edges: c.edges });
+        r.state = Some(if analysis.level.is_none() {
+            State::NoRemoval
+        } else if analysis.lock_state.is_interlocking() {
+            State::Interlocking
+        } else {
+            State::NotInterlocking
+        });
+        if let Some(d) = &analysis.disassembly {
+            r.plan = d
+                .plan
+                .steps
+                .iter()
+                .map(|s| StepReport {
+                    pieces: s.pieces.iter().map(|p| p + 1).collect(),
+                    direction: s.direction.to_string(),
+                    distance: s.distance,
+                    removed: s.removed,
+                })
+                .collect();
+            match &d.completion {
+                Completion::Complete => r.disassemblable = Some(true),
+                Completion::Stuck { pieces } => {
+                    r.disassemblable = Some(false);
+                    let list: Vec<String> = pieces.iter().map(|p| (p + 1).to_string()).collect();
+                    r.warnings.push(format!("pieces {} cannot be taken apart after the earlier removals", list.join(",")));
+                }
+                Completion::TooLarge(e) => {
+                    r.state = Some(State::TooLarge);
+                    r.error = Some(format!("complete disassembly: {e}"));
+                }
+            }
+        } else {
+            r.disassemblable = Some(false);
+        }
+        r
+    }
+
+    /// The report for a solver error on a readable puzzle.
+    pub fn solver_failed(file: &str, puzzle: &Puzzle, e: &SolveError) -> FileReport {
+        let state = if matches!(e, SolveError::GraphTooLarge { .. }) { State::TooLarge } else { State::Error };
+        FileReport::failed(file, Some(puzzle), e.to_string(), state)
+    }
+
+    /// One line of JSON.
+    pub fn to_json_line(&self) -> String {
+        serde_json::to_string(self).expect("invariant: reports serialise")
+    }
+}
