@@ -6,7 +6,7 @@ mod random;
 mod replay;
 
 pub use expected::{ExpectedRow, expected_rows};
-pub use random::random_puzzle;
+pub use random::{perturb_puzzle, random_puzzle};
 pub use replay::{ReplayError, ReplayStep, replay_plan};
 
 use std::path::PathBuf;

@@ -64,3 +64,27 @@ pub fn random_puzzle(dims: Dims, pieces: usize, choices: &[u32]) -> Option<Puzzl
     }
     Puzzle::new(dims, [1.0; 3], labels).ok()
 }
+
+/// `puzzle` with a few voxels handed to a neighbouring piece, chosen by `choices`; every piece
+/// stays non-empty and 6-connected. Gives varied puzzles that still interlock now and then.
+pub fn perturb_puzzle(puzzle: &Puzzle, choices: &[u32]) -> Puzzle {
+    let dims = puzzle.dims();
+    let mut current = puzzle.clone();
+    for pair in choices.chunks(2) {
+        let labels = current.labels();
+        let c = pair[0] as usize % labels.len();
+        let d = Direction::from_index(pair.get(1).copied().unwrap_or(0) as usize % 6);
+        let Some(n) = dims.index(Dims::step(dims.cell(c), d)) else { continue };
+        if labels[c] == 0 || labels[n] == 0 || labels[c] == labels[n] {
+            continue;
+        }
+        let mut next = labels.to_vec();
+        next[c] = labels[n];
+        if let Ok(p) = Puzzle::new(dims, current.voxel_size(), next) {
+            if p.num_pieces() == current.num_pieces() && p.disconnected_pieces().is_empty() {
+                current = p;
+            }
+        }
+    }
+    current
+}
