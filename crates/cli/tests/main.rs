@@ -1,0 +1,4 @@
+//! End-to-end tests of the `interlock` binary.
+
+mod analyze;
+mod util;
