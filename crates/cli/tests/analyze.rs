@@ -84,7 +84,11 @@ fn dot_files_have_the_expected_counts_and_open_in_graphviz() {
         assert_eq!(kernel.matches("#1E96FF").count(), row.level, "{name}: the L blue edges of the path");
         if graphviz {
             for f in [format!("{name}_kernel_graph.dot"), format!("{name}_complete_graph.dot")] {
-                let st = std::process::Command::new("dot").args(["-Tsvg", "-o", "/dev/null"]).arg(out.join(&f)).status().expect("dot runs");
+                let st = std::process::Command::new("dot")
+                    .args(["-Tsvg", "-o", "/dev/null"])
+                    .arg(out.join(&f))
+                    .status()
+                    .expect("dot runs");
                 assert!(st.success(), "graphviz rejects {f}");
             }
         }

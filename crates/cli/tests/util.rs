@@ -12,7 +12,8 @@ pub struct Run {
 
 /// Runs `interlock` with `args` in `dir`.
 pub fn interlock(dir: &Path, args: &[&str]) -> Run {
-    let out: Output = Command::new(env!("CARGO_BIN_EXE_interlock")).args(args).current_dir(dir).output().expect("the binary runs");
+    let out: Output =
+        Command::new(env!("CARGO_BIN_EXE_interlock")).args(args).current_dir(dir).output().expect("the binary runs");
     Run {
         code: out.status.code().unwrap_or(-1),
         stdout: String::from_utf8_lossy(&out.stdout).into_owned(),

@@ -149,7 +149,13 @@ pub fn complete_graph_dot(analysis: &Analysis) -> String {
     let mut edges: Vec<(u32, u32)> = Vec::new();
     let mut out = String::from("graph G {\ncolor = \"black\"\n");
     for &v in &order {
-        let fill = if v == 0 { Some(ROOT) } else if kernel.removal(v).is_some() { Some(TARGET) } else { None };
+        let fill = if v == 0 {
+            Some(ROOT)
+        } else if kernel.removal(v).is_some() {
+            Some(TARGET)
+        } else {
+            None
+        };
         node_line(&mut out, &kid[v as usize].to_string(), &label(kernel.pieces(), kernel.offsets(v), None), fill);
     }
     for &[a, b] in kernel.edges() {
@@ -168,7 +174,11 @@ pub fn complete_graph_dot(analysis: &Analysis) -> String {
             blue.extend(path_edges(p, stop).into_iter().map(|(a, b)| (base[i] + a, base[i] + b)));
         }
     }
-    let singles = separations.iter().flat_map(|s| [&s.remaining, &s.removed]).filter(|p| matches!(p, SeparatedPart::Piece { .. })).count();
+    let singles = separations
+        .iter()
+        .flat_map(|s| [&s.remaining, &s.removed])
+        .filter(|p| matches!(p, SeparatedPart::Piece { .. }))
+        .count();
     for s in separations {
         let from = global(s.graph, s.node);
         for part in [&s.remaining, &s.removed] {

@@ -117,7 +117,9 @@ fn lock_name(l: LockState) -> &'static str {
 impl FileReport {
     /// A report for a file that failed before or during analysis.
     pub fn failed(file: &str, puzzle: Option<&Puzzle>, error: String, state: State) -> FileReport {
-        let mut r = puzzle.map(|p| FileReport::describe(file, p)).unwrap_or_else(|| FileReport { file: file.to_string(), ..Default::default() });
+        let mut r = puzzle
+            .map(|p| FileReport::describe(file, p))
+            .unwrap_or_else(|| FileReport { file: file.to_string(), ..Default::default() });
         r.state = Some(state);
         r.error = Some(error);
         r
@@ -174,7 +176,8 @@ impl FileReport {
                 Completion::Stuck { pieces } => {
                     r.disassemblable = Some(false);
                     let list: Vec<String> = pieces.iter().map(|p| (p + 1).to_string()).collect();
-                    r.warnings.push(format!("pieces {} cannot be taken apart after the earlier removals", list.join(",")));
+                    r.warnings
+                        .push(format!("pieces {} cannot be taken apart after the earlier removals", list.join(",")));
                 }
                 Completion::TooLarge(e) => {
                     r.state = Some(State::TooLarge);

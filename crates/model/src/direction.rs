@@ -63,14 +63,8 @@ pub enum Direction {
 
 impl Direction {
     /// All directions in the solver's order.
-    pub const ALL: [Direction; 6] = [
-        Direction::NegX,
-        Direction::PosX,
-        Direction::NegY,
-        Direction::PosY,
-        Direction::NegZ,
-        Direction::PosZ,
-    ];
+    pub const ALL: [Direction; 6] =
+        [Direction::NegX, Direction::PosX, Direction::NegY, Direction::PosY, Direction::NegZ, Direction::PosZ];
 
     /// The direction with index `i` (0..6).
     ///

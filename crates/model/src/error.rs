@@ -44,7 +44,9 @@ pub enum ParseError {
         dims: String,
     },
     /// Numbers follow the last label.
-    #[error("line {line}: {found:?} after the {cells} labels that dims {dims} call for; the label count does not match the dims")]
+    #[error(
+        "line {line}: {found:?} after the {cells} labels that dims {dims} call for; the label count does not match the dims"
+    )]
     ExtraData {
         /// 1-based line of the first extra token.
         line: usize,
@@ -56,7 +58,9 @@ pub enum ParseError {
         dims: String,
     },
     /// A dimension is zero, negative or too large.
-    #[error("dims {w}x{h}x{d} are not usable: each must be between 1 and {max}, and the grid at most {max_cells} cells")]
+    #[error(
+        "dims {w}x{h}x{d} are not usable: each must be between 1 and {max}, and the grid at most {max_cells} cells"
+    )]
     BadDims {
         /// X size as written.
         w: i64,

@@ -29,4 +29,4 @@ pub use error::{FileError, FileErrorKind, ParseError};
 pub use grid::{Cell, Dims};
 pub use puzzle::{MAX_PIECES, Puzzle};
 pub use symmetry::Symmetry;
-pub use vol::{MAX_CELLS, MAX_DIM, parse_puzzle, puzzle_to_string, read_puzzle};
+pub use vol::{LabelLayout, MAX_CELLS, MAX_DIM, parse_puzzle, puzzle_to_string, read_puzzle, read_volume};

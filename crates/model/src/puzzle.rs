@@ -1,7 +1,7 @@
 //! A voxel puzzle: a grid whose cells are empty (label 0) or belong to one of K pieces
 //! (labels 1..K; label `v` is piece `v − 1`, shown to users as `P{v}`).
 
-use crate::{Cell, Dims, Direction, ParseError};
+use crate::{Cell, Dims, Direction, LabelLayout, ParseError};
 
 /// Largest number of pieces a puzzle can have (labels are stored as bytes).
 pub const MAX_PIECES: usize = 255;
@@ -18,6 +18,7 @@ pub struct Puzzle {
     labels: Vec<u8>,
     num_pieces: usize,
     generation_minutes: Option<f64>,
+    layout: LabelLayout,
 }
 
 impl Puzzle {
@@ -59,13 +60,24 @@ impl Puzzle {
         if let Some(label) = (1..num_pieces).find(|&l| !used[l]) {
             return Err(ParseError::EmptyPiece { label, max: num_pieces });
         }
-        Ok(Puzzle { dims, voxel_size, labels, num_pieces, generation_minutes: None })
+        Ok(Puzzle { dims, voxel_size, labels, num_pieces, generation_minutes: None, layout: LabelLayout::Flat })
     }
 
     /// The same puzzle with the "generation time" header of the authors' files (CPU minutes).
     pub fn with_generation_minutes(mut self, minutes: Option<f64>) -> Puzzle {
         self.generation_minutes = minutes;
         self
+    }
+
+    /// The same puzzle, written with labels laid out as `layout`.
+    pub fn with_layout(mut self, layout: LabelLayout) -> Puzzle {
+        self.layout = layout;
+        self
+    }
+
+    /// How the file it came from laid out its labels (kept so files round-trip byte for byte).
+    pub fn layout(&self) -> LabelLayout {
+        self.layout
     }
 
     /// The grid size.
@@ -161,11 +173,12 @@ impl Puzzle {
         while let Some(i) = stack.pop() {
             let c = self.dims.cell(i);
             for d in Direction::ALL {
-                if let Some(j) = self.dims.index(Dims::step(c, d)) {
-                    if !seen[j] && keep(self.labels[j]) {
-                        seen[j] = true;
-                        stack.push(j);
-                    }
+                if let Some(j) = self.dims.index(Dims::step(c, d))
+                    && !seen[j]
+                    && keep(self.labels[j])
+                {
+                    seen[j] = true;
+                    stack.push(j);
                 }
             }
         }

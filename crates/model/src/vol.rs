@@ -31,6 +31,21 @@ pub fn read_puzzle(path: &Path) -> Result<Puzzle, FileError> {
 /// [`ParseError`] for empty or binary input, a non-numeric token, dims out of range, a wrong
 /// label count, or labels that are not 1..K with every piece non-empty.
 pub fn parse_puzzle(bytes: &[u8]) -> Result<Puzzle, ParseError> {
+    parse(bytes, false).map(|(p, _)| p)
+}
+
+/// Reads a `.vol` shape, tolerating numbers after the last label as the authors' `fscanf`
+/// reader does (their `Cube_5x5x5_E1.vol` files carry one extra `0`); returns how many were
+/// ignored so the caller can warn.
+///
+/// # Errors
+/// As [`read_puzzle`], except for trailing numbers.
+pub fn read_volume(path: &Path) -> Result<(Puzzle, usize), FileError> {
+    let bytes = std::fs::read(path).map_err(|e| FileError { path: path.to_owned(), kind: FileErrorKind::Io(e) })?;
+    parse(&bytes, true).map_err(|e| FileError { path: path.to_owned(), kind: FileErrorKind::Parse(e) })
+}
+
+fn parse(bytes: &[u8], allow_trailing: bool) -> Result<(Puzzle, usize), ParseError> {
     if let Some(pos) = bytes.iter().position(|&b| b == 0) {
         return Err(ParseError::Binary { line: line_of(bytes, pos), byte: 0 });
     }
@@ -67,9 +82,19 @@ pub fn parse_puzzle(bytes: &[u8]) -> Result<Puzzle, ParseError> {
     for _ in 0..cells {
         let (line, token) = match tokens.next() {
             Some(t) => t,
-            None => return Err(ParseError::MissingLabels { found: labels.len(), wanted: cells, dims: format!("{w}x{h}x{d}") }),
+            None => {
+                return Err(ParseError::MissingLabels {
+                    found: labels.len(),
+                    wanted: cells,
+                    dims: format!("{w}x{h}x{d}"),
+                });
+            }
         };
-        let value = parse_int(token).ok_or_else(|| ParseError::Syntax { line, expected: "an integer label", found: shorten(token) })?;
+        let value = parse_int(token).ok_or_else(|| ParseError::Syntax {
+            line,
+            expected: "an integer label",
+            found: shorten(token),
+        })?;
         if value < 0 {
             return Err(ParseError::NegativeLabel { line, value });
         }
@@ -78,10 +103,46 @@ pub fn parse_puzzle(bytes: &[u8]) -> Result<Puzzle, ParseError> {
         }
         labels.push(value as u8);
     }
-    if let Some((line, token)) = tokens.next() {
-        return Err(ParseError::ExtraData { line, found: shorten(token), cells, dims: format!("{w}x{h}x{d}") });
+    let mut trailing = 0;
+    while let Some((line, token)) = tokens.next() {
+        if !allow_trailing || parse_int(token).is_none() {
+            return Err(ParseError::ExtraData { line, found: shorten(token), cells, dims: format!("{w}x{h}x{d}") });
+        }
+        trailing += 1;
     }
-    Ok(Puzzle::new(dims, voxel_size, labels)?.with_generation_minutes(generation_minutes))
+    let single_line = dims.h * dims.d == 1;
+    let layout = if trailing == 0 && !single_line && text.ends_with(&rows_layout(&labels, dims)) {
+        LabelLayout::Rows
+    } else {
+        LabelLayout::Flat
+    };
+    let puzzle = Puzzle::new(dims, voxel_size, labels)?.with_generation_minutes(generation_minutes).with_layout(layout);
+    Ok((puzzle, trailing))
+}
+
+/// How the labels are laid out in the text: both occur in the authors' files.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LabelLayout {
+    /// All labels on one line, each followed by a space (`Puzzle::WritePuzzleFile`).
+    #[default]
+    Flat,
+    /// One line per x row, a blank line between z slices, each label followed by a space.
+    Rows,
+}
+
+fn rows_layout(labels: &[u8], dims: Dims) -> String {
+    use std::fmt::Write;
+    let mut s = String::with_capacity(labels.len() * 2 + dims.h * dims.d * 2);
+    for (i, &l) in labels.iter().enumerate() {
+        if i > 0 && i % dims.w == 0 {
+            s.push('\n');
+            if i % (dims.w * dims.h) == 0 {
+                s.push('\n');
+            }
+        }
+        let _ = write!(s, "{l} ");
+    }
+    s
 }
 
 /// The file text of `puzzle` in the authors' layout.
@@ -94,8 +155,13 @@ pub fn puzzle_to_string(puzzle: &Puzzle) -> String {
     let d = puzzle.dims();
     let [sx, sy, sz] = puzzle.voxel_size();
     let _ = write!(s, "{} {} {}\n{sx:.6} {sy:.6} {sz:.6}\n", d.w, d.h, d.d);
-    for &l in puzzle.labels() {
-        let _ = write!(s, "{l} ");
+    match puzzle.layout() {
+        LabelLayout::Flat => {
+            for &l in puzzle.labels() {
+                let _ = write!(s, "{l} ");
+            }
+        }
+        LabelLayout::Rows => s.push_str(&rows_layout(puzzle.labels(), d)),
     }
     s
 }
@@ -143,7 +209,11 @@ impl<'a> Tokens<'a> {
 
     fn float(&mut self, expected: &'static str) -> Result<f64, ParseError> {
         let (line, t) = self.next().ok_or(ParseError::Truncated { expected })?;
-        t.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| ParseError::Syntax { line, expected, found: shorten(t) })
+        t.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| ParseError::Syntax {
+            line,
+            expected,
+            found: shorten(t),
+        })
     }
 }
 
@@ -171,7 +241,11 @@ mod tests {
         let err = |s: &[u8]| parse_puzzle(s).expect_err("must fail").to_string();
         assert!(err(b"").contains("empty"));
         assert!(err(b"  \n ").contains("empty"));
-        assert!(err(b"2 1 1\n0.1 0.1 0.1\n1\n").contains("found 1 labels, but dims 2x1x1 call for 2"), "{}", err(b"2 1 1\n0.1 0.1 0.1\n1\n"));
+        assert!(
+            err(b"2 1 1\n0.1 0.1 0.1\n1\n").contains("found 1 labels, but dims 2x1x1 call for 2"),
+            "{}",
+            err(b"2 1 1\n0.1 0.1 0.1\n1\n")
+        );
         assert!(err(b"2 1 1\n0.1 0.1 0.1\n1 1 1").contains("label count does not match"));
         assert!(err(b"2 1 1\n0.1 0.1 0.1\n1 x").starts_with("line 3: expected an integer label"));
         assert!(err(b"-2 1 1\n0.1 0.1 0.1\n1 1").contains("dims -2x1x1"));

@@ -13,7 +13,13 @@ fn main() {
             }
         };
         match Solver::new(&puzzle, SolverOptions::default()).and_then(|mut s| s.analyze()) {
-            Ok(a) => println!("{path}: level {:?} kernel {:?} complete {:?} lock {:?}", a.level, a.kernel.stats(), a.complete_stats(), a.lock_state),
+            Ok(a) => println!(
+                "{path}: level {:?} kernel {:?} complete {:?} lock {:?}",
+                a.level,
+                a.kernel.stats(),
+                a.complete_stats(),
+                a.lock_state
+            ),
             Err(e) => eprintln!("{path}: {e}"),
         }
     }

@@ -153,7 +153,12 @@ pub(crate) fn disassemble(
         cache,
         ws,
         budget,
-        out: Disassembly { parts: Vec::new(), separations: Vec::new(), plan: Plan::default(), completion: Completion::Complete },
+        out: Disassembly {
+            parts: Vec::new(),
+            separations: Vec::new(),
+            plan: Plan::default(),
+            completion: Completion::Complete,
+        },
     };
     run.out.plan.push_path_and_removal(kernel, target);
     if let Err(c) = run.all(kernel, target) {
@@ -190,7 +195,10 @@ impl Run<'_> {
 
     /// Searches `part` up to its first removal, records it and its plan steps, and splits it
     /// there.
-    fn sub_search_and_split(&mut self, part: PendingPart) -> Result<(Option<PendingPart>, Option<PendingPart>), Completion> {
+    fn sub_search_and_split(
+        &mut self,
+        part: PendingPart,
+    ) -> Result<(Option<PendingPart>, Option<PendingPart>), Completion> {
         let pieces_list: Vec<usize> = part.pieces.iter().map(|&p| p as usize).collect();
         let graph = search(self.cache, self.ws, part.pieces, part.offsets, SearchMode::StopAtFirstRemoval, self.budget)
             .map_err(Completion::TooLarge)?;
@@ -216,27 +224,30 @@ fn split(
     node: NodeId,
     separations: &mut Vec<Separation>,
 ) -> (Option<PendingPart>, Option<PendingPart>) {
-        let removal = graph.removal(node).expect("invariant: splitting at a removal");
-        let offsets = graph.offsets(node);
-        let index = separations.len();
-        let side = |removed_side: bool| {
-            let (pieces, offs): (Vec<u8>, Vec<[i16; 3]>) = graph
-                .pieces()
-                .iter()
-                .zip(offsets)
-                .enumerate()
-                .filter(|(i, _)| (removal.group & (1 << i) != 0) == removed_side)
-                .map(|(_, (&p, &o))| (p, o))
-                .unzip();
-            if pieces.len() == 1 {
-                (SeparatedPart::Piece { piece: pieces[0] as usize, offset: offs[0] }, None)
-            } else {
-                let list = pieces.iter().map(|&p| p as usize).collect();
-                (SeparatedPart::Pending { pieces: list }, Some(PendingPart { pieces, offsets: offs, separation: index, removed_side }))
-            }
-        };
-        let (remaining, r) = side(false);
-        let (removed, x) = side(true);
-        separations.push(Separation { graph: which, node, remaining, removed });
-        (r, x)
+    let removal = graph.removal(node).expect("invariant: splitting at a removal");
+    let offsets = graph.offsets(node);
+    let index = separations.len();
+    let side = |removed_side: bool| {
+        let (pieces, offs): (Vec<u8>, Vec<[i16; 3]>) = graph
+            .pieces()
+            .iter()
+            .zip(offsets)
+            .enumerate()
+            .filter(|(i, _)| (removal.group & (1 << i) != 0) == removed_side)
+            .map(|(_, (&p, &o))| (p, o))
+            .unzip();
+        if pieces.len() == 1 {
+            (SeparatedPart::Piece { piece: pieces[0] as usize, offset: offs[0] }, None)
+        } else {
+            let list = pieces.iter().map(|&p| p as usize).collect();
+            (
+                SeparatedPart::Pending { pieces: list },
+                Some(PendingPart { pieces, offsets: offs, separation: index, removed_side }),
+            )
+        }
+    };
+    let (remaining, r) = side(false);
+    let (removed, x) = side(true);
+    separations.push(Separation { graph: which, node, remaining, removed });
+    (r, x)
 }

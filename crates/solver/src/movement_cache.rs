@@ -31,9 +31,6 @@ impl MovementCache {
             | (rel[1] as u16 as u64) << 16
             | rel[2] as u16 as u64;
         let shapes = &self.shapes;
-        *self
-            .limits
-            .entry(key)
-            .or_insert_with(|| shapes.slide_limits(p as usize, q as usize, rel.map(i32::from)))
+        *self.limits.entry(key).or_insert_with(|| shapes.slide_limits(p as usize, q as usize, rel.map(i32::from)))
     }
 }

@@ -56,9 +56,13 @@ impl Plan {
 
     fn push(&mut self, pieces: &[u8], group: u32, direction: Direction, distance: Option<u32>) {
         let n = pieces.len() as u32;
-        let (shown, direction) =
-            if group.count_ones() * 2 > n { (!group & ((1 << n) - 1), direction.opposite()) } else { (group, direction) };
-        let select = |mask: u32| (0..pieces.len()).filter(|&i| mask & (1 << i) != 0).map(|i| pieces[i] as usize).collect();
+        let (shown, direction) = if group.count_ones() * 2 > n {
+            (!group & ((1 << n) - 1), direction.opposite())
+        } else {
+            (group, direction)
+        };
+        let select =
+            |mask: u32| (0..pieces.len()).filter(|&i| mask & (1 << i) != 0).map(|i| pieces[i] as usize).collect();
         self.steps.push(PlanStep {
             pieces: select(shown),
             direction,

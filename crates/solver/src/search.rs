@@ -215,7 +215,13 @@ pub(crate) fn search(
     Ok(g)
 }
 
-fn add_node(g: &mut SearchGraph, table: &mut HashTable<NodeId>, offsets: &[[i16; 3]], parent: NodeId, depth: u32) -> NodeId {
+fn add_node(
+    g: &mut SearchGraph,
+    table: &mut HashTable<NodeId>,
+    offsets: &[[i16; 3]],
+    parent: NodeId,
+    depth: u32,
+) -> NodeId {
     let id = g.parent.len() as NodeId;
     g.offsets.extend_from_slice(offsets);
     g.parent.push(parent);
@@ -227,4 +233,3 @@ fn add_node(g: &mut SearchGraph, table: &mut HashTable<NodeId>, offsets: &[[i16;
     table.insert_unique(hash_offsets(offsets), id, |&v| hash_offsets(&all[v as usize * n..(v as usize + 1) * n]));
     id
 }
-

@@ -82,13 +82,25 @@ impl PieceShapes {
                     bits &= bits - 1;
                     // +: the first q cell j with j + ra > i; the gap is j + ra − i − 1 free steps.
                     let t = i + 1 - ra;
-                    let above = if t <= 0 { qmask } else if t >= 64 { 0 } else { qmask >> t << t };
+                    let above = if t <= 0 {
+                        qmask
+                    } else if t >= 64 {
+                        0
+                    } else {
+                        qmask >> t << t
+                    };
                     if above != 0 {
                         best_pos = best_pos.min(above.trailing_zeros() as i32 + ra - i - 1);
                     }
                     // −: the last q cell j with j + ra < i.
                     let t = i - 1 - ra;
-                    let below = if t < 0 { 0 } else if t >= 63 { qmask } else { qmask & ((2u64 << t) - 1) };
+                    let below = if t < 0 {
+                        0
+                    } else if t >= 63 {
+                        qmask
+                    } else {
+                        qmask & ((2u64 << t) - 1)
+                    };
                     if below != 0 {
                         best_neg = best_neg.min(i - (63 - below.leading_zeros() as i32) - ra - 1);
                     }

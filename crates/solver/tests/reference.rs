@@ -11,7 +11,8 @@ fn all_published_puzzles_match_expected_tsv() {
     let mut mismatches = Vec::new();
     for row in &rows {
         let puzzle = read_puzzle(&row.path()).expect("reference puzzle reads");
-        let analysis = Solver::new(&puzzle, SolverOptions::default()).expect("solvable").analyze().expect("fits the budget");
+        let analysis =
+            Solver::new(&puzzle, SolverOptions::default()).expect("solvable").analyze().expect("fits the budget");
         let k = analysis.kernel.stats();
         let complete = analysis.complete_stats();
         let got = (

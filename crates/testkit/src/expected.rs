@@ -46,14 +46,30 @@ pub fn expected_rows() -> Vec<ExpectedRow> {
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("expected.tsv has a header").split('\t').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("expected.tsv lacks column {name}"));
-    let cols = ["puzzle", "dims", "pieces", "filled_voxels", "holes", "level", "kernel_nodes", "kernel_edges", "kernel_targets", "complete_nodes", "complete_edges"]
-        .map(col);
+    let col = |name: &str| {
+        header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("expected.tsv lacks column {name}"))
+    };
+    let cols = [
+        "puzzle",
+        "dims",
+        "pieces",
+        "filled_voxels",
+        "holes",
+        "level",
+        "kernel_nodes",
+        "kernel_edges",
+        "kernel_targets",
+        "complete_nodes",
+        "complete_edges",
+    ]
+    .map(col);
     lines
         .filter(|l| !l.trim().is_empty())
         .map(|line| {
             let f: Vec<&str> = line.split('\t').collect();
-            let num = |i: usize| -> usize { f[cols[i]].parse().unwrap_or_else(|_| panic!("expected.tsv: bad number in {line}")) };
+            let num = |i: usize| -> usize {
+                f[cols[i]].parse().unwrap_or_else(|_| panic!("expected.tsv: bad number in {line}"))
+            };
             ExpectedRow {
                 puzzle: f[cols[0]].to_string(),
                 dims: f[cols[1]].to_string(),

@@ -17,7 +17,8 @@ use std::path::PathBuf;
 /// With a message saying where it was looked for, when it is missing.
 pub fn reference_dir() -> PathBuf {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let dir = std::env::var_os("INTERLOCK_REFERENCE").map(PathBuf::from).unwrap_or_else(|| root.join("../shared/reference"));
+    let dir =
+        std::env::var_os("INTERLOCK_REFERENCE").map(PathBuf::from).unwrap_or_else(|| root.join("../shared/reference"));
     assert!(
         dir.join("expected.tsv").is_file(),
         "reference data not found at {} (set INTERLOCK_REFERENCE or put shared/ beside the checkout)",

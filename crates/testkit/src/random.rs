@@ -41,12 +41,12 @@ pub fn random_puzzle(dims: Dims, pieces: usize, choices: &[u32]) -> Option<Puzzl
         let start = next(6);
         for k in 0..6 {
             let d = Direction::from_index((start + k) % 6);
-            if let Some(j) = dims.index(Dims::step(cell, d)) {
-                if labels[j] != 0 {
-                    labels[c] = labels[j];
-                    filled += 1;
-                    break;
-                }
+            if let Some(j) = dims.index(Dims::step(cell, d))
+                && labels[j] != 0
+            {
+                labels[c] = labels[j];
+                filled += 1;
+                break;
             }
         }
     }
@@ -55,7 +55,12 @@ pub fn random_puzzle(dims: Dims, pieces: usize, choices: &[u32]) -> Option<Puzzl
         for c in 0..cells {
             if labels[c] == 0 {
                 let cell = dims.cell(c);
-                if let Some(l) = Direction::ALL.iter().filter_map(|&d| dims.index(Dims::step(cell, d))).map(|j| labels[j]).find(|&l| l != 0) {
+                if let Some(l) = Direction::ALL
+                    .iter()
+                    .filter_map(|&d| dims.index(Dims::step(cell, d)))
+                    .map(|j| labels[j])
+                    .find(|&l| l != 0)
+                {
                     labels[c] = l;
                     filled += 1;
                 }
@@ -80,10 +85,11 @@ pub fn perturb_puzzle(puzzle: &Puzzle, choices: &[u32]) -> Puzzle {
         }
         let mut next = labels.to_vec();
         next[c] = labels[n];
-        if let Ok(p) = Puzzle::new(dims, current.voxel_size(), next) {
-            if p.num_pieces() == current.num_pieces() && p.disconnected_pieces().is_empty() {
-                current = p;
-            }
+        if let Ok(p) = Puzzle::new(dims, current.voxel_size(), next)
+            && p.num_pieces() == current.num_pieces()
+            && p.disconnected_pieces().is_empty()
+        {
+            current = p;
         }
     }
     current

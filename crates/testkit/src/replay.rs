@@ -64,7 +64,9 @@ pub fn replay_plan(puzzle: &Puzzle, steps: &[ReplayStep]) -> Result<(), ReplayEr
         let steps_to_check = s.distance.map_or(reach + 2 * max_offset, |d| d as i32);
         for t in 1..=steps_to_check {
             let hit = s.pieces.iter().any(|&p| {
-                shapes[p].iter().any(|c| occupied.contains(&[0, 1, 2].map(|i| c[i] + offset[p][i] + t * s.direction[i])))
+                shapes[p]
+                    .iter()
+                    .any(|c| occupied.contains(&[0, 1, 2].map(|i| c[i] + offset[p][i] + t * s.direction[i])))
             });
             if hit {
                 return Err(ReplayError::Collision { step });
@@ -73,8 +75,8 @@ pub fn replay_plan(puzzle: &Puzzle, steps: &[ReplayStep]) -> Result<(), ReplayEr
         match s.distance {
             Some(d) => {
                 for &p in &s.pieces {
-                    for i in 0..3 {
-                        offset[p][i] += d as i32 * s.direction[i];
+                    for (o, u) in offset[p].iter_mut().zip(s.direction) {
+                        *o += d as i32 * u;
                     }
                 }
             }

@@ -30,7 +30,11 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
         args.files.par_iter().zip(&names).map(|(file, name)| analyze_file(file, name, &args, options)).collect()
     };
     let results = match args.jobs {
-        Some(jobs) => rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().context("starting worker threads")?.install(work),
+        Some(jobs) => rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs.max(1))
+            .build()
+            .context("starting worker threads")?
+            .install(work),
         None => work(),
     };
 
@@ -38,7 +42,11 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     if !args.json {
-        writeln!(out, "{:<44} {:>2} {:>8} {:>5}  {:>16}  {:>11}  {}", "file", "K", "dims", "level", "kernel N/E/T", "complete N/E", "state")?;
+        writeln!(
+            out,
+            "{:<44} {:>2} {:>8} {:>5}  {:>16}  {:>11}  state",
+            "file", "K", "dims", "level", "kernel N/E/T", "complete N/E"
+        )?;
     }
     for r in &results {
         for (path, text) in &r.files {
@@ -92,7 +100,8 @@ fn analyze_file(file: &Path, name: &str, args: &AnalyzeArgs, options: SolverOpti
         files.push((dir.join(format!("{name}_complete_graph.dot")), complete_graph_dot(&analysis)));
     }
     if let (Some(dir), Some(d)) = (&args.motion, &analysis.disassembly) {
-        let file_name = if args.files.len() == 1 { "animation.motion.xml".to_string() } else { format!("{name}.motion.xml") };
+        let file_name =
+            if args.files.len() == 1 { "animation.motion.xml".to_string() } else { format!("{name}.motion.xml") };
         files.push((dir.join(file_name), motion_xml(&puzzle, &d.plan)));
     }
     Outputs { report: FileReport::analysed(&shown, &puzzle, &analysis), files }
@@ -113,7 +122,8 @@ fn output_names(files: &[PathBuf]) -> Vec<String> {
 }
 
 fn write_row(out: &mut impl Write, r: &FileReport, plan: bool) -> std::io::Result<()> {
-    let name = Path::new(&r.file).file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| r.file.clone());
+    let name =
+        Path::new(&r.file).file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| r.file.clone());
     let dims = r.dims.map(|[w, h, d]| format!("{w}x{h}x{d}")).unwrap_or_else(|| "-".into());
     let level = r.level.map(|l| l.to_string()).unwrap_or_else(|| "-".into());
     let kernel = r.kernel_graph.map(|k| format!("{}/{}/{}", k.nodes, k.edges, k.targets)).unwrap_or_else(|| "-".into());

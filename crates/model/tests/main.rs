@@ -1,0 +1,71 @@
+//! The authors' files read and write back byte for byte; random puzzles round-trip.
+
+use interlock_model::{Dims, LabelLayout, parse_puzzle, puzzle_to_string, read_puzzle, read_volume};
+use interlock_testkit::{expected_rows, random_puzzle, reference_dir};
+use proptest::prelude::*;
+
+#[test]
+fn every_published_puz_file_round_trips_byte_for_byte() {
+    let mut rows = 0;
+    for row in expected_rows() {
+        let bytes = std::fs::read(row.path()).expect("reads");
+        let puzzle = read_puzzle(&row.path()).expect("parses");
+        assert_eq!(puzzle_to_string(&puzzle).as_bytes(), bytes.as_slice(), "{}", row.name());
+        assert_eq!(puzzle.dims().as_array().map(|d| d.to_string()).join("x"), row.dims);
+        rows += usize::from(puzzle.layout() == LabelLayout::Rows);
+    }
+    assert!(rows > 0, "some shipped files lay labels out in rows");
+}
+
+#[test]
+fn every_shipped_volume_reads_and_its_canonical_form_is_stable() {
+    let mut seen = 0;
+    let mut stack = vec![reference_dir().join("volumes")];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).expect("lists") {
+            let path = entry.expect("entry").path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "vol") {
+                let (v, trailing) = read_volume(&path).unwrap_or_else(|e| panic!("{e}"));
+                assert_eq!(v.num_pieces(), 1, "{}", path.display());
+                // The authors' 5x5x5 cube volumes carry one number too many; the strict reader says so.
+                let name = path.file_name().expect("name").to_string_lossy().into_owned();
+                assert_eq!(trailing, usize::from(name == "Cube_5x5x5_E1.vol"), "{}", path.display());
+                if trailing > 0 {
+                    let e = read_puzzle(&path).expect_err("strict").to_string();
+                    assert!(e.contains("label count does not match"), "{e}");
+                }
+                let text = puzzle_to_string(&v);
+                let again = parse_puzzle(text.as_bytes()).expect("canonical form parses");
+                assert_eq!(again, v);
+                assert_eq!(puzzle_to_string(&again), text);
+                seen += 1;
+            }
+        }
+    }
+    assert!(seen >= 20, "found only {seen} volumes");
+}
+
+proptest! {
+    #[test]
+    fn random_puzzles_round_trip(w in 1usize..6, h in 1usize..6, d in 1usize..6, k in 1usize..6,
+                                 choices in proptest::collection::vec(any::<u32>(), 1..32),
+                                 size in 0.01f64..10.0, minutes in proptest::option::of(0.001f64..100.0)) {
+        if let Some(p) = random_puzzle(Dims::new(w, h, d), k, &choices) {
+            let size = (size * 1e6).round() / 1e6;
+            let minutes = minutes.map(|m| (m * 1e3).round() / 1e3).filter(|&m| m != 0.0);
+            let p = interlock_model::Puzzle::new(p.dims(), [size; 3], p.labels().to_vec()).expect("valid")
+                .with_generation_minutes(minutes);
+            let text = puzzle_to_string(&p);
+            let q = parse_puzzle(text.as_bytes()).expect("parses");
+            prop_assert_eq!(&q, &p);
+            prop_assert_eq!(puzzle_to_string(&q), text);
+        }
+    }
+
+    #[test]
+    fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..200)) {
+        let _ = parse_puzzle(&bytes);
+    }
+}
