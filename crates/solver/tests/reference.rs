@@ -41,3 +41,38 @@ fn all_published_puzzles_match_expected_tsv() {
     }
     assert!(mismatches.is_empty(), "{} of {} puzzles differ:\n{}", mismatches.len(), rows.len(), mismatches.join("\n"));
 }
+
+#[test]
+fn the_papers_own_designs_pass_the_interlocking_test() {
+    use interlock_solver::LockState;
+    // The authors' designer accepts only INTER_LOCK puzzles (§3.6); the GA baselines of Table 2
+    // come from another method, and the "Our" 4x4x4 K3 L8 is the GA puzzle again (same graphs).
+    for row in expected_rows() {
+        let puzzle = read_puzzle(&row.path()).expect("reads");
+        let state = Solver::new(&puzzle, SolverOptions::default()).expect("ok").lock_state();
+        let baseline = row.puzzle.contains("_GA/") || row.puzzle.contains("Cube_4x4x4_E1_Our/Cube_4x4x4_E1_K3_L8");
+        if !baseline {
+            assert_eq!(state, LockState::Interlocking, "{}", row.name());
+        }
+    }
+}
+
+#[test]
+fn lock_states_of_small_hand_made_puzzles() {
+    use interlock_model::parse_puzzle;
+    use interlock_solver::LockState;
+    let lock = |text: &str| {
+        let p = parse_puzzle(text.as_bytes()).expect("valid");
+        Solver::new(&p, SolverOptions::default()).expect("ok").lock_state()
+    };
+    // Piece 1 enclosed in piece 2: nothing moves.
+    let mut enclosed = String::from("3 3 3 1 1 1 ");
+    for i in 0..27 {
+        enclosed.push_str(if i == 13 { "1 " } else { "2 " });
+    }
+    assert_eq!(lock(&enclosed), LockState::DeadLock);
+    // Two pieces side by side: the free one moves, but two pieces never interlock.
+    assert_eq!(lock("2 1 1 1 1 1 1 2"), LockState::PieceMove);
+    // Three in a row: piece 1 moves -x (and ±y, ±z): free in too many directions.
+    assert_eq!(lock("3 1 1 1 1 1 1 2 3"), LockState::PieceMove);
+}
