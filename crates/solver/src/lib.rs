@@ -173,6 +173,14 @@ impl Solver {
         Ok(KernelGraph::new(g))
     }
 
+    /// The complete disassembly from `kernel`'s nearest target (computed by this solver), with
+    /// a fresh budget; `None` when nothing can be removed.
+    pub fn disassemble(&mut self, kernel: &KernelGraph) -> Option<Disassembly> {
+        let mut budget = Budget::new(self.options.max_configs);
+        let t = kernel.nearest_target()?;
+        Some(disassembly::disassemble(&mut self.cache, &mut self.ws, &mut budget, kernel.graph(), t))
+    }
+
     /// Lock state, kernel graph, level, complete disassembly and plan.
     ///
     /// # Errors

@@ -1,0 +1,22 @@
+//! `cargo run --release -p interlock-design --example design_one -- VOLUME K L [SEED] [SECONDS]`
+
+use std::time::Duration;
+
+use interlock_design::{DesignOptions, NoProgress, design, verify_design};
+use interlock_model::read_volume;
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let (shape, _) = read_volume(a[1].as_ref()).expect("volume");
+    let k: usize = a[2].parse().expect("K");
+    let l: usize = a[3].parse().expect("L");
+    let mut o = DesignOptions::new(k, l);
+    o.seed = a.get(4).map_or(1, |s| s.parse().expect("seed"));
+    o.time_limit = Some(Duration::from_secs_f64(a.get(5).map_or(60.0, |s| s.parse().expect("seconds"))));
+    let out = design(&shape, &o, &NoProgress).expect("design");
+    let verified = out.puzzle.as_ref().map(|p| verify_design(&shape, p, k, 1));
+    println!(
+        "K{k} L{l}: level {} reached {} in {:.2}s, {} trials, {} evaluations, history {:?}, verified {:?}",
+        out.level, out.reached, out.seconds, out.trials, out.evaluations, out.history, verified
+    );
+}

@@ -1,0 +1,114 @@
+//! "Construct" (official-implementation.md §3.1–§3.6) as a beam search.
+//!
+//! The authors restart from scratch until one random trial reaches the target level. Here every
+//! stage (one more piece) generates many candidate cuts from each of the best partial puzzles
+//! of the previous stage, scores them with the exact solver, and keeps the best few: an
+//! intermediate puzzle scores by how far its furthest configuration is from the assembled state
+//! (the next piece will start moving there), then by its graph size; the final stage by level.
+//! All candidates of a stage are independent and run in parallel; each has its own random
+//! stream, and ties are broken by candidate index, so the result does not depend on `--jobs`.
+
+use std::collections::HashSet;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use interlock_model::Puzzle;
+use rayon::prelude::*;
+
+use crate::carve::CarvePlan;
+use crate::evaluate;
+use crate::streams::stream;
+
+/// Tunables of one construction.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ConstructSettings {
+    pub seed: u64,
+    pub beam_width: usize,
+    pub candidates_per_state: usize,
+    pub budget: usize,
+}
+
+struct Partial {
+    puzzle: Puzzle,
+    plan: CarvePlan,
+}
+
+/// Target piece sizes: as equal as possible, the larger ones last (the authors' split for
+/// variance 0, §3.2).
+pub(crate) fn piece_sizes(voxels: usize, pieces: usize) -> Vec<usize> {
+    let base = voxels / pieces;
+    let extra = voxels % pieces;
+    (0..pieces).map(|i| base + usize::from(i >= pieces - extra)).collect()
+}
+
+/// One construction trial from the single-piece `shape`: the complete puzzles found at the
+/// last stage, best level first, or nothing when a stage found no valid cut.
+pub(crate) fn construct(
+    shape: &Puzzle,
+    pieces: usize,
+    trial: u64,
+    settings: ConstructSettings,
+    evaluations: &AtomicU64,
+) -> Vec<(Puzzle, usize)> {
+    let sizes = piece_sizes(shape.filled_voxels(), pieces);
+    let mut beam = vec![Partial { puzzle: shape.clone(), plan: CarvePlan::new(shape, None) }];
+    for stage in 0..pieces - 1 {
+        let final_stage = stage + 2 == pieces;
+        let tasks: Vec<(usize, usize)> =
+            (0..beam.len()).flat_map(|b| (0..settings.candidates_per_state).map(move |c| (b, c))).collect();
+        let candidates: Vec<Option<Puzzle>> = tasks
+            .par_iter()
+            .map(|&(b, c)| {
+                let state = &beam[b];
+                let mut rng = stream(settings.seed, &[trial, stage as u64, b as u64, c as u64]);
+                let labels = state.plan.carve(&state.puzzle, sizes[stage], &mut rng)?;
+                let p = Puzzle::new(shape.dims(), shape.voxel_size(), labels).ok()?;
+                (p.num_pieces() == stage + 2 && !p.disconnected_pieces().contains(&(stage + 1))).then_some(p)
+            })
+            .collect();
+        let mut seen = HashSet::new();
+        let unique: Vec<Puzzle> =
+            candidates.into_iter().flatten().filter(|p| seen.insert(p.labels().to_vec())).collect();
+        evaluations.fetch_add(unique.len() as u64, Ordering::Relaxed);
+        if final_stage {
+            let mut done: Vec<(Puzzle, usize)> = unique
+                .into_par_iter()
+                .filter_map(|p| evaluate::complete(&p, settings.budget, 1).map(|level| (p, level)))
+                .collect();
+            done.sort_by_key(|(_, level)| std::cmp::Reverse(*level));
+            return done;
+        }
+        let mut scored: Vec<(Puzzle, evaluate::Intermediate)> = unique
+            .into_par_iter()
+            .filter_map(|p| evaluate::intermediate(&p, settings.budget).map(|i| (p, i)))
+            .collect();
+        scored.sort_by_key(|(_, i)| std::cmp::Reverse((i.max_depth, i.kernel.graph().len())));
+        scored.truncate(settings.beam_width);
+        beam = scored
+            .into_par_iter()
+            .map(|(puzzle, i)| {
+                let plan = CarvePlan::new(&puzzle, Some(i.kernel.graph()));
+                Partial { puzzle, plan }
+            })
+            .filter(|p| !p.plan.is_empty())
+            .collect();
+        if beam.is_empty() {
+            return Vec::new();
+        }
+    }
+    Vec::new()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn piece_sizes_add_up_and_differ_by_at_most_one() {
+        for (n, k) in [(124, 4), (124, 3), (215, 5), (10, 3), (8, 8)] {
+            let s = piece_sizes(n, k);
+            assert_eq!(s.iter().sum::<usize>(), n);
+            assert!(s.iter().max().expect("non-empty") - s.iter().min().expect("non-empty") <= 1);
+        }
+        assert_eq!(piece_sizes(124, 3), vec![41, 41, 42]);
+    }
+}

@@ -1,0 +1,35 @@
+//! Why a design cannot start.
+
+/// Bad input to [`crate::design`] or [`crate::modify`]; each says what to change.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum DesignError {
+    /// Fewer than two pieces were asked for.
+    #[error("--pieces {0}: a puzzle needs at least 2 pieces")]
+    TooFewPieces(usize),
+    /// More pieces than the shape can hold with at least two voxels each.
+    #[error("--pieces {pieces}: the shape has {voxels} voxels, enough for at most {max} pieces of 2 or more voxels")]
+    TooManyPieces {
+        /// Asked for.
+        pieces: usize,
+        /// Filled voxels of the shape.
+        voxels: usize,
+        /// The most that fits.
+        max: usize,
+    },
+    /// The target level is below 1.
+    #[error("--level {0}: the level of difficulty is at least 1")]
+    BadLevel(usize),
+    /// The filled voxels are not one 6-connected shape.
+    #[error("the shape is not 6-connected ({components} parts); pieces cut from it could not hold together")]
+    ShapeNotConnected {
+        /// Number of 6-connected parts.
+        components: usize,
+    },
+    /// The puzzle to modify is not a valid starting point.
+    #[error("the puzzle to modify is not valid: {0}")]
+    InvalidStart(String),
+    /// The solver cannot handle the puzzle.
+    #[error(transparent)]
+    Solver(#[from] interlock_solver::SolveError),
+}

@@ -1,0 +1,45 @@
+//! Scoring a candidate puzzle with the exact solver: the acceptance tests of the paper's
+//! sequential construction (official-implementation.md §3.6) and of Modify (§3.7).
+
+use interlock_model::Puzzle;
+use interlock_solver::{Completion, KernelGraph, LockState, Solver, SolverOptions};
+
+/// An intermediate puzzle (fewer than K pieces) that passed: its pieces can move but nothing can
+/// ever be removed.
+pub(crate) struct Intermediate {
+    pub kernel: KernelGraph,
+    /// The largest BFS depth: how far the configurations furthest from the assembled state are.
+    pub max_depth: u32,
+}
+
+/// Accepts an intermediate puzzle of `p` pieces: the key can move (p = 2) or the puzzle
+/// interlocks (p ≥ 3), and no group can ever be removed. `None` when it fails, or when its
+/// graph exceeds `budget` configurations (the authors' code let those through, §7.2 item 2).
+pub(crate) fn intermediate(puzzle: &Puzzle, budget: usize) -> Option<Intermediate> {
+    let mut solver = Solver::new(puzzle, SolverOptions { max_configs: budget }).ok()?;
+    let lock = solver.lock_state();
+    let ok = if puzzle.num_pieces() == 2 { lock == LockState::PieceMove } else { lock.is_interlocking() };
+    if !ok {
+        return None;
+    }
+    let kernel = solver.kernel_graph().ok()?;
+    if kernel.nearest_target().is_some() {
+        return None;
+    }
+    let g = kernel.graph();
+    let max_depth = (0..g.len() as u32).map(|v| g.depth(v)).max().unwrap_or(0);
+    Some(Intermediate { kernel, max_depth })
+}
+
+/// The level of a complete puzzle if it is acceptable: interlocking, fully disassemblable,
+/// and of level at least `at_least`; `None` otherwise.
+pub(crate) fn complete(puzzle: &Puzzle, budget: usize, at_least: usize) -> Option<usize> {
+    let mut solver = Solver::new(puzzle, SolverOptions { max_configs: budget }).ok()?;
+    if !solver.lock_state().is_interlocking() {
+        return None;
+    }
+    let kernel = solver.kernel_graph().ok()?;
+    let level = kernel.level().filter(|&l| l >= at_least)?;
+    let d = solver.disassemble(&kernel)?;
+    (d.completion == Completion::Complete).then_some(level)
+}

@@ -1,0 +1,321 @@
+//! Designing high-level interlocking puzzles (Chen et al. 2022, §3 of
+//! official-implementation.md): from a voxel shape, K pieces whose level of difficulty is at
+//! least L; and raising the level of an existing puzzle.
+//!
+//! [`design`] runs the paper's two steps as one pipeline:
+//! 1. **Construct** ([`construct`](self)): cut the key, then each next piece from the
+//!    configurations furthest from the assembled state (§3.5), as a beam search over stages
+//!    instead of the authors' pure random restarts (§3.1).
+//! 2. **Modify** ([`modify`](self), §3.7): parallel local-search chains that hand voxels across
+//!    piece boundaries and keep every change that leaves the puzzle valid and its level no lower.
+//!
+//! Both steps only accept puzzles the exact solver ([`interlock_solver`]) has checked, and the
+//! final puzzle is verified again from scratch by [`verify_design`].
+//!
+//! Determinism: all randomness comes from streams derived from `seed` and the coordinates of
+//! each unit of work (trial, stage, candidate; round, chain), and ties go to the lowest index,
+//! so the same input and seed give the same puzzle on any number of threads, unless a time limit
+//! cuts the search at a different point.
+//!
+//! ```no_run
+//! use interlock_design::{DesignOptions, NoProgress, design};
+//! let shape = interlock_model::read_volume("Cube_5x5x5_E1.vol".as_ref()).unwrap().0;
+//! let outcome = design(&shape, &DesignOptions::new(4, 8), &NoProgress).unwrap();
+//! println!("level {}", outcome.level);
+//! ```
+
+mod carve;
+mod construct;
+mod error;
+mod evaluate;
+mod modify;
+mod streams;
+mod verify;
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use interlock_model::Puzzle;
+
+pub use error::DesignError;
+pub use verify::{Verified, verify_design};
+
+use construct::{ConstructSettings, construct};
+use modify::ModifySettings;
+
+/// Settings of a design or modify run.
+#[derive(Clone, Debug)]
+pub struct DesignOptions {
+    /// K.
+    pub pieces: usize,
+    /// L: stop as soon as a puzzle of at least this level is found.
+    pub target_level: usize,
+    /// Seed of every random choice.
+    pub seed: u64,
+    /// Stop after this long with the best puzzle so far.
+    pub time_limit: Option<Duration>,
+    /// Most configurations one candidate's solver run may create.
+    pub budget: usize,
+    /// Partial puzzles kept per construction stage.
+    pub beam_width: usize,
+    /// Cuts tried per partial puzzle and stage.
+    pub candidates: usize,
+    /// Parallel local-search chains.
+    pub chains: usize,
+    /// Proposals per chain and round.
+    pub steps_per_round: usize,
+    /// Modify rounds without improvement before a new construction trial.
+    pub patience: usize,
+}
+
+impl DesignOptions {
+    /// Defaults for `pieces` pieces and level `target_level`.
+    pub fn new(pieces: usize, target_level: usize) -> DesignOptions {
+        DesignOptions {
+            pieces,
+            target_level,
+            seed: 1,
+            time_limit: None,
+            budget: 50_000,
+            beam_width: 8,
+            candidates: 48,
+            chains: 8,
+            steps_per_round: 150,
+            patience: 30,
+        }
+    }
+}
+
+/// What a run reports while it works.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProgressReport {
+    /// Seconds since the start.
+    pub seconds: f64,
+    /// Construction trials started.
+    pub trials: u64,
+    /// Candidate puzzles evaluated by the solver.
+    pub evaluations: u64,
+    /// Best level so far (0 before the first valid puzzle).
+    pub best_level: usize,
+}
+
+/// Receives progress; the CLI shows it as a progress bar.
+pub trait Progress: Sync {
+    /// Called after every construction trial and modify round.
+    fn report(&self, report: &ProgressReport);
+}
+
+/// Ignores progress.
+pub struct NoProgress;
+
+impl Progress for NoProgress {
+    fn report(&self, _: &ProgressReport) {}
+}
+
+/// The result of [`design`] or [`modify`].
+#[derive(Clone, Debug)]
+pub struct DesignOutcome {
+    /// The best valid puzzle found (none if no valid puzzle was found in time).
+    pub puzzle: Option<Puzzle>,
+    /// Its level (0 without a puzzle).
+    pub level: usize,
+    /// Whether the level reached the target.
+    pub reached: bool,
+    /// Construction trials run.
+    pub trials: u64,
+    /// Candidate puzzles evaluated.
+    pub evaluations: u64,
+    /// Seconds spent.
+    pub seconds: f64,
+    /// (seconds, level) each time the best level went up.
+    pub history: Vec<(f64, usize)>,
+}
+
+struct Run<'a> {
+    options: &'a DesignOptions,
+    progress: &'a dyn Progress,
+    start: Instant,
+    deadline: Option<Instant>,
+    evaluations: AtomicU64,
+    trials: u64,
+    best: Option<(Puzzle, usize)>,
+    history: Vec<(f64, usize)>,
+}
+
+impl Run<'_> {
+    fn new<'a>(options: &'a DesignOptions, progress: &'a dyn Progress) -> Run<'a> {
+        let start = Instant::now();
+        Run {
+            options,
+            progress,
+            start,
+            deadline: options.time_limit.map(|t| start + t),
+            evaluations: AtomicU64::new(0),
+            trials: 0,
+            best: None,
+            history: Vec::new(),
+        }
+    }
+
+    fn timed_out(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
+    fn reached(&self) -> bool {
+        self.best.as_ref().is_some_and(|b| b.1 >= self.options.target_level)
+    }
+
+    fn offer(&mut self, puzzle: Puzzle, level: usize) {
+        if self.best.as_ref().is_none_or(|b| level > b.1) {
+            self.history.push((self.start.elapsed().as_secs_f64(), level));
+            self.best = Some((puzzle, level));
+        }
+    }
+
+    fn report(&self) {
+        self.progress.report(&ProgressReport {
+            seconds: self.start.elapsed().as_secs_f64(),
+            trials: self.trials,
+            evaluations: self.evaluations.load(Ordering::Relaxed),
+            best_level: self.best.as_ref().map_or(0, |b| b.1),
+        });
+    }
+
+    fn modify_settings(&self) -> ModifySettings {
+        ModifySettings {
+            seed: self.options.seed,
+            chains: self.options.chains,
+            steps_per_round: self.options.steps_per_round,
+            budget: self.options.budget,
+        }
+    }
+
+    /// Modify rounds from `start` until the target, the deadline, or `patience` rounds without
+    /// improvement (unlimited when `patience` is `None`).
+    fn improve(&mut self, start: (Puzzle, usize), first_round: &mut u64, patience: Option<usize>) {
+        let (mut cur, mut level) = start;
+        let mut stale = 0;
+        while !self.reached() && !self.timed_out() && patience.is_none_or(|p| stale < p) {
+            let (next, l) =
+                modify::round(&cur, level, *first_round, self.modify_settings(), self.deadline, &self.evaluations);
+            *first_round += 1;
+            stale = if l > level { 0 } else { stale + 1 };
+            cur = next;
+            level = l;
+            self.offer(cur.clone(), level);
+            self.report();
+        }
+    }
+
+    fn outcome(self) -> DesignOutcome {
+        let reached = self.reached();
+        let (puzzle, level) = match self.best {
+            Some((p, l)) => (Some(p), l),
+            None => (None, 0),
+        };
+        DesignOutcome {
+            puzzle,
+            level,
+            reached,
+            trials: self.trials,
+            evaluations: self.evaluations.into_inner(),
+            seconds: self.start.elapsed().as_secs_f64(),
+            history: self.history,
+        }
+    }
+}
+
+fn check_request(filled: usize, options: &DesignOptions) -> Result<(), DesignError> {
+    if options.pieces < 2 {
+        return Err(DesignError::TooFewPieces(options.pieces));
+    }
+    if options.pieces * 2 > filled {
+        return Err(DesignError::TooManyPieces { pieces: options.pieces, voxels: filled, max: filled / 2 });
+    }
+    if options.target_level < 1 {
+        return Err(DesignError::BadLevel(options.target_level));
+    }
+    Ok(())
+}
+
+/// Designs a puzzle of `options.pieces` pieces and level at least `options.target_level` from
+/// the filled cells of `shape` (its labels are ignored).
+///
+/// Without a time limit it runs until the level is reached.
+///
+/// # Errors
+/// [`DesignError`] for a request that cannot work (see its variants).
+pub fn design(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress) -> Result<DesignOutcome, DesignError> {
+    let labels: Vec<u8> = shape.labels().iter().map(|&l| u8::from(l > 0)).collect();
+    let shape =
+        Puzzle::new(shape.dims(), shape.voxel_size(), labels).map_err(|e| DesignError::InvalidStart(e.to_string()))?;
+    check_request(shape.filled_voxels(), options)?;
+    if !shape.disconnected_pieces().is_empty() {
+        return Err(DesignError::ShapeNotConnected { components: components(&shape) });
+    }
+    interlock_solver::Solver::new(&shape, Default::default())?;
+    let mut run = Run::new(options, progress);
+    let mut modify_round = 0;
+    while !run.reached() && !run.timed_out() {
+        let settings = ConstructSettings {
+            seed: options.seed,
+            beam_width: options.beam_width,
+            candidates_per_state: options.candidates,
+            budget: options.budget,
+        };
+        let found = construct(&shape, options.pieces, run.trials, settings, &run.evaluations);
+        run.trials += 1;
+        let Some((p, l)) = found.into_iter().next() else {
+            run.report();
+            continue;
+        };
+        run.offer(p.clone(), l);
+        run.report();
+        run.improve((p, l), &mut modify_round, Some(options.patience));
+    }
+    Ok(run.outcome())
+}
+
+/// Raises the level of `puzzle` (valid: K pieces, connected, interlocking, disassemblable) to
+/// at least `options.target_level`, keeping its shape and number of pieces.
+///
+/// # Errors
+/// [`DesignError::InvalidStart`] when `puzzle` is not valid, or a bad level.
+pub fn modify(puzzle: &Puzzle, options: &DesignOptions, progress: &dyn Progress) -> Result<DesignOutcome, DesignError> {
+    if options.target_level < 1 {
+        return Err(DesignError::BadLevel(options.target_level));
+    }
+    let shape = puzzle.clone();
+    let level = verify_design(&shape, puzzle, puzzle.num_pieces(), 1).map_err(DesignError::InvalidStart)?.level;
+    let mut run = Run::new(options, progress);
+    run.offer(puzzle.clone(), level);
+    run.report();
+    let mut modify_round = 0;
+    run.improve((puzzle.clone(), level), &mut modify_round, None);
+    Ok(run.outcome())
+}
+
+fn components(shape: &Puzzle) -> usize {
+    let dims = shape.dims();
+    let mut seen = vec![false; dims.cells()];
+    let mut count = 0;
+    for start in 0..dims.cells() {
+        if shape.labels()[start] == 0 || seen[start] {
+            continue;
+        }
+        count += 1;
+        let mut stack = vec![start];
+        seen[start] = true;
+        while let Some(i) = stack.pop() {
+            for d in interlock_model::Direction::ALL {
+                if let Some(j) = dims.index(interlock_model::Dims::step(dims.cell(i), d)) {
+                    if shape.labels()[j] != 0 && !seen[j] {
+                        seen[j] = true;
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+    }
+    count
+}

@@ -1,0 +1,84 @@
+//! "Modify" (official-implementation.md §3.7, Section 4 of the paper): a local search that
+//! hands single voxels from one piece to a neighbouring one and keeps the change when the puzzle
+//! stays valid (pieces connected, interlocking, fully disassemblable) and its level does not drop.
+//!
+//! Departures from the authors: a proposal only moves a voxel across a piece boundary (theirs
+//! relabels a random voxel to a random label, which is almost always rejected); several chains
+//! run in parallel from the best puzzle so far, each with its own random stream, and after every
+//! round the best chain wins (ties to the lowest chain number), so results do not depend on the
+//! number of threads.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use interlock_model::{Dims, Direction, Puzzle};
+use rand::Rng;
+use rayon::prelude::*;
+
+use crate::evaluate;
+use crate::streams::stream;
+
+/// Tunables of the local search.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ModifySettings {
+    pub seed: u64,
+    pub chains: usize,
+    pub steps_per_round: usize,
+    pub budget: usize,
+}
+
+/// A neighbouring puzzle: one voxel handed to an adjacent piece, every piece still non-empty
+/// and connected. `None` when the draw is not such a move.
+fn propose(puzzle: &Puzzle, rng: &mut impl Rng) -> Option<Puzzle> {
+    let dims = puzzle.dims();
+    let labels = puzzle.labels();
+    let i = rng.random_range(0..labels.len());
+    let from = labels[i];
+    let n = dims.index(Dims::step(dims.cell(i), Direction::from_index(rng.random_range(0..6))))?;
+    let to = labels[n];
+    if from == 0 || to == 0 || to == from {
+        return None;
+    }
+    let mut next = labels.to_vec();
+    next[i] = to;
+    let p = Puzzle::new(dims, puzzle.voxel_size(), next).ok()?;
+    (p.num_pieces() == puzzle.num_pieces() && !p.disconnected_pieces().contains(&(from as usize - 1))).then_some(p)
+}
+
+/// One round: every chain walks `steps_per_round` proposals from `start` (of level `level`);
+/// returns the best end point and its level.
+pub(crate) fn round(
+    start: &Puzzle,
+    level: usize,
+    round: u64,
+    settings: ModifySettings,
+    deadline: Option<Instant>,
+    evaluations: &AtomicU64,
+) -> (Puzzle, usize) {
+    let ends: Vec<(Puzzle, usize)> = (0..settings.chains)
+        .into_par_iter()
+        .map(|chain| {
+            let mut rng = stream(settings.seed, &[0x6d6f_6469_6679, round, chain as u64]);
+            let (mut cur, mut cur_level) = (start.clone(), level);
+            for _ in 0..settings.steps_per_round {
+                if deadline.is_some_and(|d| Instant::now() >= d) {
+                    break;
+                }
+                let Some(cand) = propose(&cur, &mut rng) else { continue };
+                evaluations.fetch_add(1, Ordering::Relaxed);
+                if let Some(l) = evaluate::complete(&cand, settings.budget, cur_level) {
+                    cur = cand;
+                    cur_level = l;
+                }
+            }
+            (cur, cur_level)
+        })
+        .collect();
+    let mut best = 0;
+    for (i, e) in ends.iter().enumerate() {
+        if e.1 > ends[best].1 {
+            best = i;
+        }
+    }
+    ends.into_iter().nth(best).expect("invariant: at least one chain")
+}
