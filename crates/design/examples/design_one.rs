@@ -13,6 +13,15 @@ fn main() {
     let mut o = DesignOptions::new(k, l);
     o.seed = a.get(4).map_or(1, |s| s.parse().expect("seed"));
     o.time_limit = Some(Duration::from_secs_f64(a.get(5).map_or(60.0, |s| s.parse().expect("seconds"))));
+    if let Ok(v) = std::env::var("PATIENCE") {
+        o.patience = v.parse().expect("n");
+    }
+    if let Ok(v) = std::env::var("STEPS") {
+        o.steps_per_round = v.parse().expect("n");
+    }
+    if let Ok(v) = std::env::var("CHAINS") {
+        o.chains = v.parse().expect("n");
+    }
     let out = design(&shape, &o, &NoProgress).expect("design");
     let verified = out.puzzle.as_ref().map(|p| verify_design(&shape, p, k, 1));
     println!(

@@ -15,7 +15,7 @@ use interlock_model::Puzzle;
 use rayon::prelude::*;
 
 use crate::carve::CarvePlan;
-use crate::evaluate;
+use crate::evaluate::{self, Score};
 use crate::streams::stream;
 
 /// Tunables of one construction.
@@ -41,14 +41,14 @@ pub(crate) fn piece_sizes(voxels: usize, pieces: usize) -> Vec<usize> {
 }
 
 /// One construction trial from the single-piece `shape`: the complete puzzles found at the
-/// last stage, best level first, or nothing when a stage found no valid cut.
+/// last stage, best first, or nothing when a stage found no valid cut.
 pub(crate) fn construct(
     shape: &Puzzle,
     pieces: usize,
     trial: u64,
     settings: ConstructSettings,
     evaluations: &AtomicU64,
-) -> Vec<(Puzzle, usize)> {
+) -> Vec<(Puzzle, Score)> {
     let sizes = piece_sizes(shape.filled_voxels(), pieces);
     let mut beam = vec![Partial { puzzle: shape.clone(), plan: CarvePlan::new(shape, None) }];
     for stage in 0..pieces - 1 {
@@ -70,11 +70,11 @@ pub(crate) fn construct(
             candidates.into_iter().flatten().filter(|p| seen.insert(p.labels().to_vec())).collect();
         evaluations.fetch_add(unique.len() as u64, Ordering::Relaxed);
         if final_stage {
-            let mut done: Vec<(Puzzle, usize)> = unique
+            let mut done: Vec<(Puzzle, Score)> = unique
                 .into_par_iter()
-                .filter_map(|p| evaluate::complete(&p, settings.budget, 1).map(|level| (p, level)))
+                .filter_map(|p| evaluate::complete(&p, settings.budget, Score::floor(1)).map(|s| (p, s)))
                 .collect();
-            done.sort_by_key(|(_, level)| std::cmp::Reverse(*level));
+            done.sort_by_key(|(_, score)| std::cmp::Reverse(*score));
             return done;
         }
         let mut scored: Vec<(Puzzle, evaluate::Intermediate)> = unique

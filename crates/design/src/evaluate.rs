@@ -31,15 +31,37 @@ pub(crate) fn intermediate(puzzle: &Puzzle, budget: usize) -> Option<Intermediat
     Some(Intermediate { kernel, max_depth })
 }
 
-/// The level of a complete puzzle if it is acceptable: interlocking, fully disassemblable,
-/// and of level at least `at_least`; `None` otherwise.
-pub(crate) fn complete(puzzle: &Puzzle, budget: usize, at_least: usize) -> Option<usize> {
+/// How good a complete puzzle is: its level first, then fewer nearest targets (configurations
+/// at distance level − 1 from which a group comes out), which guides the local search across
+/// plateaus of equal level: when the last of them is gone, the level goes up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) struct Score {
+    pub level: usize,
+    pub fewer_nearest_targets: std::cmp::Reverse<usize>,
+}
+
+impl Score {
+    /// The lowest score of a puzzle of `level`.
+    pub(crate) fn floor(level: usize) -> Score {
+        Score { level, fewer_nearest_targets: std::cmp::Reverse(usize::MAX) }
+    }
+}
+
+/// The score of a complete puzzle if it is acceptable: interlocking, fully disassemblable, and
+/// scoring at least `at_least`; `None` otherwise.
+pub(crate) fn complete(puzzle: &Puzzle, budget: usize, at_least: Score) -> Option<Score> {
     let mut solver = Solver::new(puzzle, SolverOptions { max_configs: budget }).ok()?;
     if !solver.lock_state().is_interlocking() {
         return None;
     }
     let kernel = solver.kernel_graph().ok()?;
-    let level = kernel.level().filter(|&l| l >= at_least)?;
+    let level = kernel.level()?;
+    let g = kernel.graph();
+    let nearest = g.targets().filter(|&t| g.depth(t) as usize + 1 == level).count();
+    let score = Score { level, fewer_nearest_targets: std::cmp::Reverse(nearest) };
+    if score < at_least {
+        return None;
+    }
     let d = solver.disassemble(&kernel)?;
-    (d.completion == Completion::Complete).then_some(level)
+    (d.completion == Completion::Complete).then_some(score)
 }

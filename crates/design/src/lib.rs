@@ -41,6 +41,7 @@ pub use error::DesignError;
 pub use verify::{Verified, verify_design};
 
 use construct::{ConstructSettings, construct};
+use evaluate::Score;
 use modify::ModifySettings;
 
 /// Settings of a design or modify run.
@@ -81,7 +82,7 @@ impl DesignOptions {
             candidates: 48,
             chains: 8,
             steps_per_round: 150,
-            patience: 30,
+            patience: 100,
         }
     }
 }
@@ -192,17 +193,17 @@ impl Run<'_> {
 
     /// Modify rounds from `start` until the target, the deadline, or `patience` rounds without
     /// improvement (unlimited when `patience` is `None`).
-    fn improve(&mut self, start: (Puzzle, usize), first_round: &mut u64, patience: Option<usize>) {
-        let (mut cur, mut level) = start;
+    fn improve(&mut self, start: (Puzzle, Score), first_round: &mut u64, patience: Option<usize>) {
+        let mut chains = vec![start; self.options.chains.max(1)];
+        let mut score = chains[0].1;
         let mut stale = 0;
         while !self.reached() && !self.timed_out() && patience.is_none_or(|p| stale < p) {
-            let (next, l) =
-                modify::round(&cur, level, *first_round, self.modify_settings(), self.deadline, &self.evaluations);
+            modify::round(&mut chains, *first_round, self.modify_settings(), self.deadline, &self.evaluations);
             *first_round += 1;
-            stale = if l > level { 0 } else { stale + 1 };
-            cur = next;
-            level = l;
-            self.offer(cur.clone(), level);
+            let (best, s) = modify::best(&chains);
+            stale = if *s > score { 0 } else { stale + 1 };
+            score = score.max(*s);
+            self.offer(best.clone(), s.level);
             self.report();
         }
     }
@@ -265,13 +266,13 @@ pub fn design(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress) 
         };
         let found = construct(&shape, options.pieces, run.trials, settings, &run.evaluations);
         run.trials += 1;
-        let Some((p, l)) = found.into_iter().next() else {
+        let Some((p, score)) = found.into_iter().next() else {
             run.report();
             continue;
         };
-        run.offer(p.clone(), l);
+        run.offer(p.clone(), score.level);
         run.report();
-        run.improve((p, l), &mut modify_round, Some(options.patience));
+        run.improve((p, score), &mut modify_round, Some(options.patience));
     }
     Ok(run.outcome())
 }
@@ -291,7 +292,10 @@ pub fn modify(puzzle: &Puzzle, options: &DesignOptions, progress: &dyn Progress)
     run.offer(puzzle.clone(), level);
     run.report();
     let mut modify_round = 0;
-    run.improve((puzzle.clone(), level), &mut modify_round, None);
+    let score = evaluate::complete(puzzle, options.budget, Score::floor(1)).ok_or_else(|| {
+        DesignError::InvalidStart(format!("its graph exceeds the budget of {} configurations", options.budget))
+    })?;
+    run.improve((puzzle.clone(), score), &mut modify_round, None);
     Ok(run.outcome())
 }
 

@@ -15,7 +15,7 @@ use interlock_model::{Dims, Direction, Puzzle};
 use rand::Rng;
 use rayon::prelude::*;
 
-use crate::evaluate;
+use crate::evaluate::{self, Score};
 use crate::streams::stream;
 
 /// Tunables of the local search.
@@ -45,40 +45,52 @@ fn propose(puzzle: &Puzzle, rng: &mut impl Rng) -> Option<Puzzle> {
     (p.num_pieces() == puzzle.num_pieces() && !p.disconnected_pieces().contains(&(from as usize - 1))).then_some(p)
 }
 
-/// One round: every chain walks `steps_per_round` proposals from `start` (of level `level`);
-/// returns the best end point and its level.
+/// One round: chain `i` walks `steps_per_round` proposals from `chains[i]`, keeping each one
+/// that scores no lower. Then the better half of the chains is copied over the worse half (ties
+/// to the lower chain number), which keeps several lines of search alive while feeding the best.
 pub(crate) fn round(
-    start: &Puzzle,
-    level: usize,
+    chains: &mut Vec<(Puzzle, Score)>,
     round: u64,
     settings: ModifySettings,
     deadline: Option<Instant>,
     evaluations: &AtomicU64,
-) -> (Puzzle, usize) {
-    let ends: Vec<(Puzzle, usize)> = (0..settings.chains)
+) {
+    let ends: Vec<(Puzzle, Score)> = std::mem::take(chains)
         .into_par_iter()
-        .map(|chain| {
+        .enumerate()
+        .map(|(chain, (mut cur, mut cur_score))| {
             let mut rng = stream(settings.seed, &[0x6d6f_6469_6679, round, chain as u64]);
-            let (mut cur, mut cur_level) = (start.clone(), level);
             for _ in 0..settings.steps_per_round {
                 if deadline.is_some_and(|d| Instant::now() >= d) {
                     break;
                 }
                 let Some(cand) = propose(&cur, &mut rng) else { continue };
                 evaluations.fetch_add(1, Ordering::Relaxed);
-                if let Some(l) = evaluate::complete(&cand, settings.budget, cur_level) {
+                if let Some(s) = evaluate::complete(&cand, settings.budget, cur_score) {
                     cur = cand;
-                    cur_level = l;
+                    cur_score = s;
                 }
             }
-            (cur, cur_level)
+            (cur, cur_score)
         })
         .collect();
-    let mut best = 0;
-    for (i, e) in ends.iter().enumerate() {
-        if e.1 > ends[best].1 {
-            best = i;
+    let mut order: Vec<usize> = (0..ends.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(ends[i].1));
+    let half = ends.len().div_ceil(2);
+    let mut next = ends.clone();
+    for (k, &worse) in order[half..].iter().enumerate() {
+        next[worse] = ends[order[k % half]].clone();
+    }
+    *chains = next;
+}
+
+/// The best chain: highest score, ties to the lowest chain number.
+pub(crate) fn best(chains: &[(Puzzle, Score)]) -> &(Puzzle, Score) {
+    let mut b = 0;
+    for (i, c) in chains.iter().enumerate() {
+        if c.1 > chains[b].1 {
+            b = i;
         }
     }
-    ends.into_iter().nth(best).expect("invariant: at least one chain")
+    &chains[b]
 }
