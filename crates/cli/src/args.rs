@@ -22,6 +22,16 @@ pub enum Command {
     /// Exit status: 0 when every file was analysed, 1 when a graph went over --max-configs,
     /// 2 when a file could not be read or is not a valid puzzle.
     Analyze(AnalyzeArgs),
+    /// Design a puzzle of K pieces and level at least L from a voxel shape.
+    ///
+    /// Writes puzzle.puz, report.json, kernel_graph.dot, complete_graph.dot and
+    /// animation.motion.xml into --out. Exit status: 0 when the level was reached (verified on the
+    /// written file), 1 when the time limit came first (the best valid puzzle is still written),
+    /// 2 on bad input.
+    Design(DesignArgs),
+    /// Raise the level of an existing puzzle, keeping its shape and pieces connected and
+    /// interlocking. Outputs and exit status as for `design`.
+    Modify(ModifyArgs),
 }
 
 /// Flags of `interlock analyze`.
@@ -49,4 +59,52 @@ pub struct AnalyzeArgs {
     /// Worker threads (default: all cores). The output does not depend on it.
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
+}
+
+/// Flags shared by `design` and `modify`.
+#[derive(clap::Args, Debug)]
+pub struct SearchArgs {
+    /// Target level of difficulty L: stop at the first puzzle of at least this level.
+    #[arg(long, value_name = "L")]
+    pub level: usize,
+    /// Seed of every random choice: the same input, seed and limits give the same puzzle on any
+    /// number of threads (unless the time limit cuts the search at a different point).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+    /// Stop after this many seconds and keep the best valid puzzle found (exit 1).
+    #[arg(long, value_name = "SECONDS", default_value_t = 120.0)]
+    pub time_limit: f64,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Folder for puzzle.puz, report.json, kernel_graph.dot, complete_graph.dot and
+    /// animation.motion.xml (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+/// Flags of `interlock design`.
+#[derive(clap::Args, Debug)]
+pub struct DesignArgs {
+    /// The shape: a `.vol` (or a `.puz`, whose labels are ignored).
+    pub volume: PathBuf,
+    /// Number of pieces K.
+    #[arg(long, value_name = "K")]
+    pub pieces: usize,
+    /// Level, seed, time limit, threads, output.
+    #[command(flatten)]
+    pub search: SearchArgs,
+}
+
+/// Flags of `interlock modify`.
+#[derive(clap::Args, Debug)]
+pub struct ModifyArgs {
+    /// The puzzle to improve (`.puz`).
+    pub puzzle: PathBuf,
+    /// Level, seed, time limit, threads, output.
+    #[command(flatten)]
+    pub search: SearchArgs,
 }

@@ -26,6 +26,8 @@ fn main() -> ExitCode {
     let args = args::Args::parse();
     let result = match args.command {
         args::Command::Analyze(a) => cmd::analyze::run(a),
+        args::Command::Design(a) => cmd::design::run_design(a),
+        args::Command::Modify(a) => cmd::design::run_modify(a),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

@@ -185,7 +185,6 @@ impl Run<'_> {
     fn modify_settings(&self) -> ModifySettings {
         ModifySettings {
             seed: self.options.seed,
-            chains: self.options.chains,
             steps_per_round: self.options.steps_per_round,
             budget: self.options.budget,
         }

@@ -22,13 +22,16 @@ use crate::streams::stream;
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ModifySettings {
     pub seed: u64,
-    pub chains: usize,
     pub steps_per_round: usize,
     pub budget: usize,
 }
 
-/// A neighbouring puzzle: one voxel handed to an adjacent piece, every piece still non-empty
-/// and connected. `None` when the draw is not such a move.
+/// Pieces stay within this factor of the average size, so Modify does not starve one piece to
+/// feed another (the authors' Modify has no such bound).
+const SIZE_SLACK: f64 = 0.5;
+
+/// A neighbouring puzzle: one voxel handed to an adjacent piece, every piece still connected
+/// and within [`SIZE_SLACK`] of the average size. `None` when the draw is not such a move.
 fn propose(puzzle: &Puzzle, rng: &mut impl Rng) -> Option<Puzzle> {
     let dims = puzzle.dims();
     let labels = puzzle.labels();
@@ -37,6 +40,12 @@ fn propose(puzzle: &Puzzle, rng: &mut impl Rng) -> Option<Puzzle> {
     let n = dims.index(Dims::step(dims.cell(i), Direction::from_index(rng.random_range(0..6))))?;
     let to = labels[n];
     if from == 0 || to == 0 || to == from {
+        return None;
+    }
+    let sizes = puzzle.piece_sizes();
+    let average = puzzle.filled_voxels() as f64 / sizes.len() as f64;
+    let (from_size, to_size) = (sizes[from as usize - 1] as f64, sizes[to as usize - 1] as f64);
+    if from_size - 1.0 < (average * (1.0 - SIZE_SLACK)).max(2.0) || to_size + 1.0 > average * (1.0 + SIZE_SLACK) {
         return None;
     }
     let mut next = labels.to_vec();
