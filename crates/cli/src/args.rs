@@ -72,7 +72,7 @@ pub struct SearchArgs {
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub seed: u64,
     /// Stop after this many seconds and keep the best valid puzzle found (exit 1).
-    #[arg(long, value_name = "SECONDS", default_value_t = 120.0)]
+    #[arg(long, value_name = "SECONDS", default_value_t = 120.0, allow_negative_numbers = true)]
     pub time_limit: f64,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]

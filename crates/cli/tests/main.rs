@@ -1,4 +1,5 @@
 //! End-to-end tests of the `interlock` binary.
 
 mod analyze;
+mod design;
 mod util;

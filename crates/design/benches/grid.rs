@@ -38,7 +38,10 @@ fn main() {
         }
         return;
     }
-    println!("{:<48} {:>2} {:>6} {:>7} {:>9} {:>12}  verified", "shape", "K", "target", "reached", "seconds", "evaluations");
+    println!(
+        "{:<48} {:>2} {:>6} {:>7} {:>9} {:>12}  verified",
+        "shape", "K", "target", "reached", "seconds", "evaluations"
+    );
     for (path, k, l, seconds) in cases {
         let (shape, _) = read_volume(&volumes.join(&path)).expect("reference volume");
         let mut o = DesignOptions::new(k, l);

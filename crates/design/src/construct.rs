@@ -51,7 +51,7 @@ pub(crate) fn construct(
 ) -> Vec<(Puzzle, Score)> {
     let sizes = piece_sizes(shape.filled_voxels(), pieces);
     let mut beam = vec![Partial { puzzle: shape.clone(), plan: CarvePlan::new(shape, None) }];
-    for stage in 0..pieces - 1 {
+    for (stage, &size) in sizes.iter().enumerate().take(pieces - 1) {
         let final_stage = stage + 2 == pieces;
         let tasks: Vec<(usize, usize)> =
             (0..beam.len()).flat_map(|b| (0..settings.candidates_per_state).map(move |c| (b, c))).collect();
@@ -60,7 +60,7 @@ pub(crate) fn construct(
             .map(|&(b, c)| {
                 let state = &beam[b];
                 let mut rng = stream(settings.seed, &[trial, stage as u64, b as u64, c as u64]);
-                let labels = state.plan.carve(&state.puzzle, sizes[stage], &mut rng)?;
+                let labels = state.plan.carve(&state.puzzle, size, &mut rng)?;
                 let p = Puzzle::new(shape.dims(), shape.voxel_size(), labels).ok()?;
                 (p.num_pieces() == stage + 2 && !p.disconnected_pieces().contains(&(stage + 1))).then_some(p)
             })

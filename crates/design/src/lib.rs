@@ -250,8 +250,9 @@ pub fn design(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress) 
     let shape =
         Puzzle::new(shape.dims(), shape.voxel_size(), labels).map_err(|e| DesignError::InvalidStart(e.to_string()))?;
     check_request(shape.filled_voxels(), options)?;
-    if !shape.disconnected_pieces().is_empty() {
-        return Err(DesignError::ShapeNotConnected { components: components(&shape) });
+    let components = shape.shape_components();
+    if components > 1 {
+        return Err(DesignError::ShapeNotConnected { components });
     }
     interlock_solver::Solver::new(&shape, Default::default())?;
     let mut run = Run::new(options, progress);
@@ -296,29 +297,4 @@ pub fn modify(puzzle: &Puzzle, options: &DesignOptions, progress: &dyn Progress)
     })?;
     run.improve((puzzle.clone(), score), &mut modify_round, None);
     Ok(run.outcome())
-}
-
-fn components(shape: &Puzzle) -> usize {
-    let dims = shape.dims();
-    let mut seen = vec![false; dims.cells()];
-    let mut count = 0;
-    for start in 0..dims.cells() {
-        if shape.labels()[start] == 0 || seen[start] {
-            continue;
-        }
-        count += 1;
-        let mut stack = vec![start];
-        seen[start] = true;
-        while let Some(i) = stack.pop() {
-            for d in interlock_model::Direction::ALL {
-                if let Some(j) = dims.index(interlock_model::Dims::step(dims.cell(i), d)) {
-                    if shape.labels()[j] != 0 && !seen[j] {
-                        seen[j] = true;
-                        stack.push(j);
-                    }
-                }
-            }
-        }
-    }
-    count
 }

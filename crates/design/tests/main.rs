@@ -1,1 +1,134 @@
-//! Design tests.
+//! Designed puzzles checked by routines of this test, not by the designer's own bookkeeping:
+//! same filled cells, K connected pieces, interlocking, a plan that replays voxel by voxel, the
+//! level; and determinism across thread counts.
+
+use interlock_design::{DesignError, DesignOptions, NoProgress, design, modify};
+use interlock_model::{Dims, Puzzle, read_puzzle, read_volume};
+use interlock_solver::{Completion, Solver, SolverOptions};
+use interlock_testkit::{ReplayStep, expected_rows, reference_dir, replay_plan};
+
+fn volume(name: &str) -> Puzzle {
+    read_volume(&reference_dir().join("volumes").join(name)).expect("volume").0
+}
+
+/// Independent check of a designed puzzle; returns its level.
+fn check(shape: &Puzzle, p: &Puzzle, pieces: usize, at_least: usize) -> usize {
+    assert_eq!(p.dims(), shape.dims());
+    for (a, b) in shape.labels().iter().zip(p.labels()) {
+        assert_eq!(*a == 0, *b == 0, "same filled cells");
+    }
+    assert_eq!(p.num_pieces(), pieces);
+    // Connectivity by our own flood fill.
+    let dims = p.dims();
+    for piece in 1..=pieces as u8 {
+        let cells: Vec<usize> = (0..dims.cells()).filter(|&i| p.labels()[i] == piece).collect();
+        let mut seen = vec![cells[0]];
+        let mut k = 0;
+        while k < seen.len() {
+            let c = dims.cell(seen[k]);
+            for d in [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]] {
+                if let Some(j) = dims.index([c[0] + d[0], c[1] + d[1], c[2] + d[2]])
+                    && p.labels()[j] == piece
+                    && !seen.contains(&j)
+                {
+                    seen.push(j);
+                }
+            }
+            k += 1;
+        }
+        assert_eq!(seen.len(), cells.len(), "piece {piece} is 6-connected");
+    }
+    let mut solver = Solver::new(p, SolverOptions::default()).expect("solvable");
+    assert!(solver.lock_state().is_interlocking(), "interlocking");
+    let a = solver.analyze().expect("fits");
+    let d = a.disassembly.expect("a removal exists");
+    assert_eq!(d.completion, Completion::Complete);
+    let steps: Vec<ReplayStep> = d
+        .plan
+        .steps
+        .iter()
+        .map(|s| ReplayStep { pieces: s.pieces.clone(), direction: s.direction.unit(), distance: s.distance })
+        .collect();
+    assert_eq!(replay_plan(p, &steps), Ok(()), "the plan replays and takes every piece apart");
+    let first_removal = d.plan.steps.iter().position(|s| s.removed).expect("a removal") + 1;
+    assert_eq!(Some(first_removal), a.level);
+    assert!(first_removal >= at_least, "level {first_removal} ≥ {at_least}");
+    first_removal
+}
+
+fn options(k: usize, l: usize, seed: u64) -> DesignOptions {
+    let mut o = DesignOptions::new(k, l);
+    o.seed = seed;
+    o.time_limit = Some(std::time::Duration::from_secs(120));
+    o
+}
+
+#[test]
+fn designs_small_cubes_to_their_level() {
+    for (name, k, l, seed) in
+        [("tbl_2_cubes_compare/Cube_4x4x4_E1.vol", 3, 3, 1), ("tbl_3_cubes_performance/Cube_5x5x5_E1.vol", 4, 5, 2)]
+    {
+        let shape = volume(name);
+        let out = design(&shape, &options(k, l, seed), &NoProgress).expect("valid request");
+        assert!(out.reached, "{name} K{k} L{l}");
+        check(&shape, out.puzzle.as_ref().expect("a puzzle"), k, l);
+        assert!(out.history.windows(2).all(|w| w[0].1 < w[1].1), "history only goes up");
+        assert_eq!(out.history.last().map(|h| h.1), Some(out.level));
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_puzzle_on_one_and_two_threads() {
+    let shape = volume("tbl_3_cubes_performance/Cube_5x5x5_E1.vol");
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+        pool.install(|| design(&shape, &options(4, 8, 7), &NoProgress).expect("ok"))
+    };
+    let (a, b) = (run(1), run(2));
+    assert!(a.reached && b.reached);
+    assert_eq!(a.puzzle, b.puzzle);
+    assert_eq!((a.trials, a.evaluations), (b.trials, b.evaluations));
+    let c = design(&shape, &options(4, 8, 8), &NoProgress).expect("ok");
+    assert_ne!(a.puzzle, c.puzzle, "another seed, another puzzle");
+}
+
+#[test]
+fn modify_raises_the_level_of_a_published_puzzle() {
+    let row = expected_rows()
+        .into_iter()
+        .find(|r| r.name() == "Cube_5x5x5_E1_K4_L8.puz" && r.puzzle.contains("_GA"))
+        .expect("row");
+    let start = read_puzzle(&row.path()).expect("reads");
+    let out = modify(&start, &options(4, row.level + 3, 1), &NoProgress).expect("valid start");
+    assert!(out.reached);
+    let level = check(&start, out.puzzle.as_ref().expect("puzzle"), 4, row.level + 3);
+    assert!(level > row.level);
+}
+
+#[test]
+fn impossible_requests_are_refused() {
+    let shape = volume("tbl_2_cubes_compare/Cube_4x4x4_E1.vol");
+    assert_eq!(design(&shape, &options(1, 3, 1), &NoProgress).err(), Some(DesignError::TooFewPieces(1)));
+    assert!(matches!(design(&shape, &options(40, 3, 1), &NoProgress), Err(DesignError::TooManyPieces { .. })));
+    assert_eq!(design(&shape, &options(3, 0, 1), &NoProgress).err(), Some(DesignError::BadLevel(0)));
+    let two_blobs = Puzzle::new(Dims::new(5, 1, 1), [1.0; 3], vec![1, 1, 0, 1, 1]).expect("valid");
+    assert_eq!(
+        design(&two_blobs, &options(2, 1, 1), &NoProgress).err(),
+        Some(DesignError::ShapeNotConnected { components: 2 })
+    );
+    let not_interlocking = Puzzle::new(Dims::new(3, 1, 1), [1.0; 3], vec![1, 2, 3]).expect("valid");
+    assert!(matches!(modify(&not_interlocking, &options(3, 2, 1), &NoProgress), Err(DesignError::InvalidStart(_))));
+}
+
+#[test]
+fn a_time_limit_ends_the_search_with_the_best_puzzle() {
+    let shape = volume("tbl_2_cubes_compare/Cube_4x4x4_E1.vol");
+    let mut o = options(3, 60, 1);
+    o.time_limit = Some(std::time::Duration::from_millis(1500));
+    let out = design(&shape, &o, &NoProgress).expect("valid request");
+    assert!(!out.reached);
+    assert!(out.seconds < 10.0, "stopped after {} s", out.seconds);
+    if let Some(p) = &out.puzzle {
+        assert_eq!(check(&shape, p, 3, 1), out.level);
+    }
+}

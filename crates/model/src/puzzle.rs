@@ -153,6 +153,20 @@ impl Puzzle {
         (0..self.num_pieces).filter(|&p| components[p] > 1).collect()
     }
 
+    /// Number of 6-connected parts of the filled cells, whatever their labels (1 for a shape
+    /// that holds together).
+    pub fn shape_components(&self) -> usize {
+        let mut seen = vec![false; self.labels.len()];
+        let mut count = 0;
+        for start in 0..self.labels.len() {
+            if self.labels[start] != 0 && !seen[start] {
+                count += 1;
+                self.flood(start, &mut seen, |l| l != 0);
+            }
+        }
+        count
+    }
+
     /// Empty cells not 6-connected to the outside of the grid (the paper's E in Table 1).
     pub fn holes(&self) -> usize {
         let mut seen = vec![false; self.labels.len()];
@@ -214,6 +228,9 @@ mod tests {
         let split = Puzzle::new(Dims::new(3, 1, 1), [1.0; 3], vec![1, 2, 1]).expect("valid");
         assert_eq!(split.disconnected_pieces(), vec![0]);
         assert_eq!(split.holes(), 0);
+        assert_eq!(split.shape_components(), 1);
+        let apart = Puzzle::new(Dims::new(3, 1, 1), [1.0; 3], vec![1, 0, 1]).expect("valid");
+        assert_eq!(apart.shape_components(), 2);
         assert_eq!(split.piece_sizes(), vec![2, 1]);
     }
 }

@@ -1,0 +1,121 @@
+//! `interlock design` / `interlock modify`: outputs, exit codes, determinism, bad input.
+
+use serde_json::Value;
+
+use crate::util::{arg, file, interlock};
+
+fn cube(n: usize) -> String {
+    let p = interlock_testkit::reference_dir().join(format!("volumes/tbl_2_cubes_compare/Cube_{n}x{n}x{n}_E1.vol"));
+    arg(&p)
+}
+
+fn report(dir: &std::path::Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).expect("report written")).expect("JSON")
+}
+
+#[test]
+fn design_writes_a_verified_puzzle_and_its_files() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run =
+        interlock(dir.path(), &["design", &cube(5), "--pieces", "4", "--level", "6", "--seed", "3", "--out", "out"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let out = dir.path().join("out");
+    for f in ["puzzle.puz", "report.json", "kernel_graph.dot", "complete_graph.dot", "animation.motion.xml"] {
+        assert!(out.join(f).is_file(), "{f} written");
+    }
+    let r = report(&out);
+    assert_eq!(r["reached"], true);
+    assert!(r["level"].as_u64().is_some_and(|l| l >= 6));
+    assert_eq!(r["pieces"], 4);
+    assert_eq!(r["seed"], 3);
+    assert_eq!(r["piece_sizes"].as_array().map(Vec::len), Some(4));
+    assert!(r["history"].as_array().is_some_and(|h| !h.is_empty()));
+    // The written puzzle analyses to the reported level.
+    let a = interlock(dir.path(), &["analyze", "--json", "out/puzzle.puz"]);
+    let v: Value = serde_json::from_str(a.stdout.trim()).expect("JSON");
+    assert_eq!(v["level"], r["level"]);
+    assert_eq!(v["state"], "interlocking");
+    assert_eq!(v["kernel_graph"], r["kernel_graph"]);
+}
+
+#[test]
+fn design_is_deterministic_across_jobs() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for jobs in ["1", "2"] {
+        let run = interlock(
+            dir.path(),
+            &["design", &cube(4), "--pieces", "3", "--level", "5", "--jobs", jobs, "--out", jobs],
+        );
+        assert_eq!(run.code, 0, "{}", run.stderr);
+    }
+    let a = std::fs::read(dir.path().join("1/puzzle.puz")).expect("written");
+    assert_eq!(a, std::fs::read(dir.path().join("2/puzzle.puz")).expect("written"));
+}
+
+#[test]
+fn an_unreachable_level_exits_1_within_the_time_limit_and_keeps_the_best() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = interlock(
+        dir.path(),
+        &["design", &cube(4), "--pieces", "3", "--level", "60", "--time-limit", "2", "--out", "o"],
+    );
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    let r = report(&dir.path().join("o"));
+    assert_eq!(r["reached"], false);
+    assert!(r["seconds"].as_f64().is_some_and(|s| s < 6.0), "{r}");
+    assert!(dir.path().join("o/puzzle.puz").is_file(), "the best valid puzzle is written");
+    assert!(r["message"].as_str().is_some_and(|m| m.contains("time limit")));
+}
+
+#[test]
+fn modify_raises_the_level_of_a_designed_puzzle() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = interlock(dir.path(), &["design", &cube(5), "--pieces", "4", "--level", "4", "--out", "a"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let level = report(&dir.path().join("a"))["level"].as_u64().expect("level");
+    let target = (level + 3).to_string();
+    let run = interlock(dir.path(), &["modify", "a/puzzle.puz", "--level", &target, "--out", "b"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let r = report(&dir.path().join("b"));
+    assert!(r["level"].as_u64().is_some_and(|l| l >= level + 3));
+    assert_eq!(r["command"], "modify");
+}
+
+#[test]
+fn bad_design_requests_exit_2() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    let blobs = file(d, "blobs.vol", b"5 1 1\n1 1 1\n1 1 0 1 1 ");
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec!["--pieces".into(), "1".into(), "--level".into(), "3".into(), cube(4)], "at least 2 pieces"),
+        (vec!["--pieces".into(), "40".into(), "--level".into(), "3".into(), cube(4)], "enough for at most"),
+        (vec!["--pieces".into(), "3".into(), "--level".into(), "0".into(), cube(4)], "at least 1"),
+        (vec!["--pieces".into(), "2".into(), "--level".into(), "2".into(), arg(&blobs)], "not 6-connected"),
+        (vec!["--pieces".into(), "2".into(), "--level".into(), "2".into(), "missing.vol".into()], "missing.vol"),
+        (
+            vec![
+                "--pieces".into(),
+                "3".into(),
+                "--level".into(),
+                "3".into(),
+                "--time-limit".into(),
+                "-1".into(),
+                cube(4),
+            ],
+            "time-limit",
+        ),
+    ];
+    for (args, message) in cases {
+        let mut all = vec!["design".to_string(), "--out".into(), "x".into()];
+        all.extend(args);
+        let refs: Vec<&str> = all.iter().map(String::as_str).collect();
+        let run = interlock(d, &refs);
+        assert_eq!(run.code, 2, "{all:?}: {}", run.stderr);
+        assert!(run.stderr.contains(message), "{all:?}: {}", run.stderr);
+        assert!(!run.stderr.contains("panicked"));
+    }
+    let split = file(d, "split.puz", b"3 1 1\n1 1 1\n1 2 3 ");
+    let run = interlock(d, &["modify", &arg(&split), "--level", "3", "--out", "y"]);
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert!(run.stderr.contains("not valid"), "{}", run.stderr);
+}
