@@ -15,7 +15,7 @@ use interlock_model::Puzzle;
 use rayon::prelude::*;
 
 use crate::carve::CarvePlan;
-use crate::evaluate::{self, Score};
+use crate::evaluate::{self, Score, SolverSlot};
 use crate::streams::stream;
 
 /// Tunables of one construction.
@@ -72,14 +72,18 @@ pub(crate) fn construct(
         if final_stage {
             let mut done: Vec<(Puzzle, Score)> = unique
                 .into_par_iter()
-                .filter_map(|p| evaluate::complete(&p, settings.budget, Score::floor(1)).map(|s| (p, s)))
+                .map_init(SolverSlot::default, |slot, p| {
+                    evaluate::complete(slot, &p, settings.budget, Score::floor(1)).map(|s| (p, s))
+                })
+                .flatten()
                 .collect();
             done.sort_by_key(|(_, score)| std::cmp::Reverse(*score));
             return done;
         }
         let mut scored: Vec<(Puzzle, evaluate::Intermediate)> = unique
             .into_par_iter()
-            .filter_map(|p| evaluate::intermediate(&p, settings.budget).map(|i| (p, i)))
+            .map_init(SolverSlot::default, |slot, p| evaluate::intermediate(slot, &p, settings.budget).map(|i| (p, i)))
+            .flatten()
             .collect();
         scored.sort_by_key(|(_, i)| std::cmp::Reverse((i.max_depth, i.kernel.graph().len())));
         scored.truncate(settings.beam_width);

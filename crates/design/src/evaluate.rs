@@ -4,6 +4,25 @@
 use interlock_model::Puzzle;
 use interlock_solver::{Completion, KernelGraph, LockState, Solver, SolverOptions};
 
+/// A solver kept by one worker across candidates, so an evaluation reuses its buffers.
+#[derive(Default)]
+pub(crate) struct SolverSlot(Option<Solver>);
+
+impl SolverSlot {
+    /// The slot's solver, now working on `puzzle` with `budget`.
+    fn load(&mut self, puzzle: &Puzzle, budget: usize) -> Option<&mut Solver> {
+        let options = SolverOptions { max_configs: budget };
+        match &mut self.0 {
+            Some(s) => {
+                s.reset(puzzle).ok()?;
+                s.set_options(options);
+            }
+            None => self.0 = Some(Solver::new(puzzle, options).ok()?),
+        }
+        self.0.as_mut()
+    }
+}
+
 /// An intermediate puzzle (fewer than K pieces) that passed: its pieces can move but nothing can
 /// ever be removed.
 pub(crate) struct Intermediate {
@@ -15,8 +34,8 @@ pub(crate) struct Intermediate {
 /// Accepts an intermediate puzzle of `p` pieces: the key can move (p = 2) or the puzzle
 /// interlocks (p ≥ 3), and no group can ever be removed. `None` when it fails, or when its
 /// graph exceeds `budget` configurations (the authors' code let those through, §7.2 item 2).
-pub(crate) fn intermediate(puzzle: &Puzzle, budget: usize) -> Option<Intermediate> {
-    let mut solver = Solver::new(puzzle, SolverOptions { max_configs: budget }).ok()?;
+pub(crate) fn intermediate(slot: &mut SolverSlot, puzzle: &Puzzle, budget: usize) -> Option<Intermediate> {
+    let solver = slot.load(puzzle, budget)?;
     let lock = solver.lock_state();
     let ok = if puzzle.num_pieces() == 2 { lock == LockState::PieceMove } else { lock.is_interlocking() };
     if !ok {
@@ -49,8 +68,8 @@ impl Score {
 
 /// The score of a complete puzzle if it is acceptable: interlocking, fully disassemblable, and
 /// scoring at least `at_least`; `None` otherwise.
-pub(crate) fn complete(puzzle: &Puzzle, budget: usize, at_least: Score) -> Option<Score> {
-    let mut solver = Solver::new(puzzle, SolverOptions { max_configs: budget }).ok()?;
+pub(crate) fn complete(slot: &mut SolverSlot, puzzle: &Puzzle, budget: usize, at_least: Score) -> Option<Score> {
+    let solver = slot.load(puzzle, budget)?;
     if !solver.lock_state().is_interlocking() {
         return None;
     }

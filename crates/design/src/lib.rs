@@ -292,9 +292,10 @@ pub fn modify(puzzle: &Puzzle, options: &DesignOptions, progress: &dyn Progress)
     run.offer(puzzle.clone(), level);
     run.report();
     let mut modify_round = 0;
-    let score = evaluate::complete(puzzle, options.budget, Score::floor(1)).ok_or_else(|| {
-        DesignError::InvalidStart(format!("its graph exceeds the budget of {} configurations", options.budget))
-    })?;
+    let score = evaluate::complete(&mut evaluate::SolverSlot::default(), puzzle, options.budget, Score::floor(1))
+        .ok_or_else(|| {
+            DesignError::InvalidStart(format!("its graph exceeds the budget of {} configurations", options.budget))
+        })?;
     run.improve((puzzle.clone(), score), &mut modify_round, None);
     Ok(run.outcome())
 }

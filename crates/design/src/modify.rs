@@ -15,7 +15,7 @@ use interlock_model::{Dims, Direction, Puzzle};
 use rand::Rng;
 use rayon::prelude::*;
 
-use crate::evaluate::{self, Score};
+use crate::evaluate::{self, Score, SolverSlot};
 use crate::streams::stream;
 
 /// Tunables of the local search.
@@ -69,13 +69,14 @@ pub(crate) fn round(
         .enumerate()
         .map(|(chain, (mut cur, mut cur_score))| {
             let mut rng = stream(settings.seed, &[0x6d6f_6469_6679, round, chain as u64]);
+            let mut slot = SolverSlot::default();
             for _ in 0..settings.steps_per_round {
                 if deadline.is_some_and(|d| Instant::now() >= d) {
                     break;
                 }
                 let Some(cand) = propose(&cur, &mut rng) else { continue };
                 evaluations.fetch_add(1, Ordering::Relaxed);
-                if let Some(s) = evaluate::complete(&cand, settings.budget, cur_score) {
+                if let Some(s) = evaluate::complete(&mut slot, &cand, settings.budget, cur_score) {
                     cur = cand;
                     cur_score = s;
                 }

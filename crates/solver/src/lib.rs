@@ -118,6 +118,17 @@ impl Analysis {
     }
 }
 
+fn check_limits(puzzle: &Puzzle) -> Result<(), SolveError> {
+    let dims = puzzle.dims().as_array();
+    if dims.iter().any(|&d| d > MAX_SOLVER_DIM) {
+        return Err(SolveError::GridTooLarge { dims, max: MAX_SOLVER_DIM });
+    }
+    if puzzle.num_pieces() > MAX_SOLVER_PIECES {
+        return Err(SolveError::TooManyPieces { count: puzzle.num_pieces(), max: MAX_SOLVER_PIECES });
+    }
+    Ok(())
+}
+
 /// The solver for one puzzle; keeps its movement cache between calls.
 pub struct Solver {
     num_pieces: usize,
@@ -132,19 +143,30 @@ impl Solver {
     /// # Errors
     /// [`SolveError::TooManyPieces`] or [`SolveError::GridTooLarge`] beyond the solver's limits.
     pub fn new(puzzle: &Puzzle, options: SolverOptions) -> Result<Solver, SolveError> {
-        let dims = puzzle.dims().as_array();
-        if dims.iter().any(|&d| d > MAX_SOLVER_DIM) {
-            return Err(SolveError::GridTooLarge { dims, max: MAX_SOLVER_DIM });
-        }
-        if puzzle.num_pieces() > MAX_SOLVER_PIECES {
-            return Err(SolveError::TooManyPieces { count: puzzle.num_pieces(), max: MAX_SOLVER_PIECES });
-        }
+        check_limits(puzzle)?;
         Ok(Solver {
             num_pieces: puzzle.num_pieces(),
             cache: MovementCache::new(PieceShapes::new(puzzle)),
             ws: Workspace::default(),
             options,
         })
+    }
+
+    /// Makes this solver work on `puzzle` instead, keeping every buffer it has allocated (the
+    /// designer evaluates thousands of candidates per second with one solver per thread).
+    ///
+    /// # Errors
+    /// As [`Solver::new`].
+    pub fn reset(&mut self, puzzle: &Puzzle) -> Result<(), SolveError> {
+        check_limits(puzzle)?;
+        self.num_pieces = puzzle.num_pieces();
+        self.cache.reset(puzzle);
+        Ok(())
+    }
+
+    /// Sets the budget of later calls.
+    pub fn set_options(&mut self, options: SolverOptions) {
+        self.options = options;
     }
 
     fn assembled(&self) -> (Vec<u8>, Vec<[i16; 3]>) {

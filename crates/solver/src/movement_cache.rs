@@ -21,6 +21,12 @@ impl MovementCache {
         MovementCache { shapes, limits: FxHashMap::default() }
     }
 
+    /// Forgets everything and takes the shapes of `puzzle`, keeping the allocated memory.
+    pub(crate) fn reset(&mut self, puzzle: &interlock_model::Puzzle) {
+        self.shapes.rebuild(puzzle);
+        self.limits.clear();
+    }
+
     /// How far piece `p` can slide in each direction before meeting piece `q`, where `q`'s
     /// offset minus `p`'s is `rel`.
     #[inline]

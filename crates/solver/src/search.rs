@@ -127,10 +127,38 @@ fn hash_offsets(offsets: &[[i16; 3]]) -> u64 {
     h.finish()
 }
 
+/// Buffers of one search, kept in the [`Workspace`] so that searching allocates only the graph
+/// it returns.
+#[derive(Default)]
+pub(crate) struct SearchScratch {
+    table: HashTable<NodeId>,
+    edge_set: FxHashSet<u64>,
+    queued: Vec<bool>,
+    queue: VecDeque<NodeId>,
+    current: Vec<[i16; 3]>,
+    neighbour: Vec<[i16; 3]>,
+    reached: Vec<NodeId>,
+}
+
 /// Runs the search of §2.6 (or §2.7) from `root` for the listed `pieces`.
 pub(crate) fn search(
     cache: &mut MovementCache,
     ws: &mut Workspace,
+    pieces: Vec<u8>,
+    root: Vec<[i16; 3]>,
+    mode: SearchMode,
+    budget: &mut Budget,
+) -> Result<SearchGraph, SolveError> {
+    let mut scratch = std::mem::take(&mut ws.search);
+    let result = search_with(cache, ws, &mut scratch, pieces, root, mode, budget);
+    ws.search = scratch;
+    result
+}
+
+fn search_with(
+    cache: &mut MovementCache,
+    ws: &mut Workspace,
+    s: &mut SearchScratch,
     pieces: Vec<u8>,
     root: Vec<[i16; 3]>,
     mode: SearchMode,
@@ -147,54 +175,53 @@ pub(crate) fn search(
         expanded: Vec::new(),
         first_removal: None,
     };
-    let mut table: HashTable<NodeId> = HashTable::new();
-    let mut edge_set: FxHashSet<u64> = FxHashSet::default();
-    let mut queued: Vec<bool> = Vec::new();
-    let mut queue = VecDeque::new();
-    let mut current = root;
-    let mut neighbour = current.clone();
+    s.table.clear();
+    s.edge_set.clear();
+    s.queued.clear();
+    s.queue.clear();
+    s.current.clear();
+    s.current.extend_from_slice(&root);
+    s.neighbour.clear();
+    s.neighbour.extend_from_slice(&root);
 
     budget.spend(1)?;
-    add_node(&mut g, &mut table, &current, NO_PARENT, 0);
-    queued.push(true);
-    queue.push_back(0 as NodeId);
+    add_node(&mut g, &mut s.table, &root, NO_PARENT, 0);
+    s.queued.push(true);
+    s.queue.push_back(0 as NodeId);
 
-    while let Some(c) = queue.pop_front() {
-        current.copy_from_slice(g.offsets(c));
-        ws.prepare(cache, &g.pieces, &current);
+    while let Some(c) = s.queue.pop_front() {
+        s.current.copy_from_slice(g.offsets(c));
+        ws.prepare(cache, &g.pieces, &s.current);
         let removal = expand(ws, n);
         g.expanded[c as usize] = true;
-        let mut generated = std::mem::take(&mut ws.moves);
-        let mut reached = Vec::with_capacity(generated.len());
-        for m in &generated {
-            neighbour.copy_from_slice(&current);
+        s.reached.clear();
+        for m in &ws.moves {
+            s.neighbour.copy_from_slice(&s.current);
             let unit = m.direction.unit();
-            for (i, o) in neighbour.iter_mut().enumerate() {
+            for (i, o) in s.neighbour.iter_mut().enumerate() {
                 if m.group & (1 << i) != 0 {
                     for a in 0..3 {
                         o[a] += unit[a] as i16 * m.distance as i16;
                     }
                 }
             }
-            let hash = hash_offsets(&neighbour);
-            let found = table.find(hash, |&v| g.offsets(v) == neighbour.as_slice()).copied();
+            let hash = hash_offsets(&s.neighbour);
+            let found = s.table.find(hash, |&v| g.offsets(v) == s.neighbour.as_slice()).copied();
             let id = match found {
                 Some(v) => v,
                 None => {
                     budget.spend(1)?;
-                    queued.push(false);
+                    s.queued.push(false);
                     let depth = g.depth[c as usize] + 1;
-                    add_node(&mut g, &mut table, &neighbour, c, depth)
+                    add_node(&mut g, &mut s.table, &s.neighbour, c, depth)
                 }
             };
             let key = (c.min(id) as u64) << 32 | c.max(id) as u64;
-            if edge_set.insert(key) {
+            if s.edge_set.insert(key) {
                 g.edges.push([c, id]);
             }
-            reached.push(id);
+            s.reached.push(id);
         }
-        generated.clear();
-        ws.moves = generated;
         if let Some(r) = removal {
             g.removal[c as usize] = Some(r);
             if g.first_removal.is_none() {
@@ -204,10 +231,10 @@ pub(crate) fn search(
                 break;
             }
         } else {
-            for id in reached {
-                if !queued[id as usize] {
-                    queued[id as usize] = true;
-                    queue.push_back(id);
+            for &id in &s.reached {
+                if !s.queued[id as usize] {
+                    s.queued[id as usize] = true;
+                    s.queue.push_back(id);
                 }
             }
         }

@@ -32,26 +32,50 @@ pub(crate) struct PieceShapes {
 impl PieceShapes {
     /// The shapes of `puzzle`'s pieces; the caller has checked every dim is at most 64.
     pub(crate) fn new(puzzle: &Puzzle) -> PieceShapes {
+        let mut shapes = PieceShapes { pieces: Vec::new() };
+        shapes.rebuild(puzzle);
+        shapes
+    }
+
+    /// Replaces the shapes by those of `puzzle`, reusing the buffers.
+    pub(crate) fn rebuild(&mut self, puzzle: &Puzzle) {
         let size = puzzle.dims().as_array().map(|s| s as i32);
-        let pieces = (0..puzzle.num_pieces())
-            .map(|p| {
-                let cells = puzzle.piece_cells(p);
-                Axis::ALL.map(|axis| {
-                    let (u, v) = axis.others();
-                    let (nu, nv) = (size[u.index()], size[v.index()]);
-                    let mut dense = vec![0u64; (nu * nv) as usize];
-                    for c in &cells {
-                        dense[(c[u.index()] + c[v.index()] * nu) as usize] |= 1u64 << c[axis.index()];
+        let k = puzzle.num_pieces();
+        self.pieces.truncate(k);
+        while self.pieces.len() < k {
+            self.pieces.push(std::array::from_fn(|_| AxisLines { nu: 0, nv: 0, dense: Vec::new(), lines: Vec::new() }));
+        }
+        for piece in &mut self.pieces {
+            for (a, lines) in piece.iter_mut().enumerate() {
+                let (u, v) = Axis::ALL[a].others();
+                lines.nu = size[u.index()];
+                lines.nv = size[v.index()];
+                lines.dense.clear();
+                lines.dense.resize((lines.nu * lines.nv) as usize, 0);
+                lines.lines.clear();
+            }
+        }
+        let dims = puzzle.dims();
+        for (i, &label) in puzzle.labels().iter().enumerate() {
+            if label == 0 {
+                continue;
+            }
+            let c = dims.cell(i);
+            for (a, lines) in self.pieces[label as usize - 1].iter_mut().enumerate() {
+                let (u, v) = Axis::ALL[a].others();
+                lines.dense[(c[u.index()] + c[v.index()] * lines.nu) as usize] |= 1u64 << c[a];
+            }
+        }
+        for piece in &mut self.pieces {
+            for lines in piece.iter_mut() {
+                let nu = lines.nu;
+                for (i, &m) in lines.dense.iter().enumerate() {
+                    if m != 0 {
+                        lines.lines.push((i as i32 % nu, i as i32 / nu, m));
                     }
-                    let lines = (0..nu * nv)
-                        .filter(|&i| dense[i as usize] != 0)
-                        .map(|i| (i % nu, i / nu, dense[i as usize]))
-                        .collect();
-                    AxisLines { nu, nv, dense, lines }
-                })
-            })
-            .collect();
-        PieceShapes { pieces }
+                }
+            }
+        }
     }
 
     /// How far piece `p` can slide in each direction (indexed as [`interlock_model::Direction`])

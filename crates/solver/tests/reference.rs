@@ -76,3 +76,23 @@ fn lock_states_of_small_hand_made_puzzles() {
     // Three in a row: piece 1 moves -x (and ±y, ±z): free in too many directions.
     assert_eq!(lock("3 1 1 1 1 1 1 2 3"), LockState::PieceMove);
 }
+
+#[test]
+fn a_reused_solver_gives_the_same_results_as_a_fresh_one() {
+    let rows = expected_rows();
+    let first = read_puzzle(&rows[0].path()).expect("reads");
+    let mut reused = Solver::new(&first, SolverOptions::default()).expect("ok");
+    for row in rows.iter().rev() {
+        let puzzle = read_puzzle(&row.path()).expect("reads");
+        reused.reset(&puzzle).expect("fits the limits");
+        let a = reused.analyze().expect("fits");
+        let b = Solver::new(&puzzle, SolverOptions::default()).expect("ok").analyze().expect("fits");
+        assert_eq!(
+            (a.level, a.kernel.stats(), a.complete_stats()),
+            (b.level, b.kernel.stats(), b.complete_stats()),
+            "{}",
+            row.name()
+        );
+        assert_eq!(a.disassembly.map(|d| d.plan), b.disassembly.map(|d| d.plan), "{}", row.name());
+    }
+}
