@@ -1,5 +1,7 @@
 //! The design targets of the paper's Tables 2 and 3 and Spider, with a fixed seed:
-//! `cargo bench -p interlock-design -- [table3] [spider] [table2]` (all by default).
+//! `cargo bench -p interlock-design -- [table3] [spider] [table2] [table2max]` (all but
+//! `table2max` by default; `table2max` asks for level 99 on the Table 2 cubes and reports the best
+//! level found within the time cap, to compare with the paper's "Our" column).
 //! Prints one row per case: shape, K, target level, level reached, seconds, evaluations.
 //! `INTERLOCK_BENCH_SECONDS` caps each case (default 60 for Table 3 and Spider, 600 for Table 2).
 
@@ -11,7 +13,7 @@ use interlock_testkit::reference_dir;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
-    let want = |name: &str| args.is_empty() || args.iter().any(|a| a == name);
+    let want = |name: &str| (args.is_empty() && name != "table2max") || args.iter().any(|a| a == name);
     let cap = std::env::var("INTERLOCK_BENCH_SECONDS").ok().and_then(|s| s.parse::<f64>().ok());
     let volumes = reference_dir().join("volumes");
     let mut cases: Vec<(String, usize, usize, f64)> = Vec::new();
@@ -28,6 +30,13 @@ fn main() {
         for (n, levels) in [(4, [8, 6, 8, 5]), (5, [11, 16, 14, 13]), (6, [15, 20, 27, 17])] {
             for (i, l) in levels.into_iter().enumerate() {
                 cases.push((format!("tbl_2_cubes_compare/Cube_{n}x{n}x{n}_E1.vol"), i + 3, l, cap.unwrap_or(600.0)));
+            }
+        }
+    }
+    if want("table2max") {
+        for n in [4, 5, 6] {
+            for k in 3..=6 {
+                cases.push((format!("tbl_2_cubes_compare/Cube_{n}x{n}x{n}_E1.vol"), k, 99, cap.unwrap_or(600.0)));
             }
         }
     }
