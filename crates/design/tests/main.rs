@@ -5,7 +5,7 @@
 use interlock_design::{DesignError, DesignOptions, NoProgress, design, modify};
 use interlock_model::{Dims, Puzzle, read_puzzle, read_volume};
 use interlock_solver::{Completion, Solver, SolverOptions};
-use interlock_testkit::{ReplayStep, expected_rows, reference_dir, replay_plan};
+use interlock_testkit::{expected_rows, reference_dir, replay_solver_plan};
 
 fn volume(name: &str) -> Puzzle {
     read_volume(&reference_dir().join("volumes").join(name)).expect("volume").0
@@ -43,13 +43,7 @@ fn check(shape: &Puzzle, p: &Puzzle, pieces: usize, at_least: usize) -> usize {
     let a = solver.analyze().expect("fits");
     let d = a.disassembly.expect("a removal exists");
     assert_eq!(d.completion, Completion::Complete);
-    let steps: Vec<ReplayStep> = d
-        .plan
-        .steps
-        .iter()
-        .map(|s| ReplayStep { pieces: s.pieces.clone(), direction: s.direction.unit(), distance: s.distance })
-        .collect();
-    assert_eq!(replay_plan(p, &steps), Ok(()), "the plan replays and takes every piece apart");
+    assert_eq!(replay_solver_plan(p, &d.plan), Ok(()), "the plan replays and takes every piece apart");
     let first_removal = d.plan.steps.iter().position(|s| s.removed).expect("a removal") + 1;
     assert_eq!(Some(first_removal), a.level);
     assert!(first_removal >= at_least, "level {first_removal} ≥ {at_least}");

@@ -4,7 +4,7 @@ use std::sync::OnceLock;
 
 use interlock_model::{Axis, Dims, Puzzle, Symmetry, read_puzzle};
 use interlock_solver::{Analysis, Solver, SolverOptions};
-use interlock_testkit::{ReplayStep, expected_rows, perturb_puzzle, random_puzzle, replay_plan};
+use interlock_testkit::{ReplayStep, expected_rows, perturb_puzzle, random_puzzle, replay_plan, replay_solver_plan};
 use proptest::prelude::*;
 
 fn analyze(p: &Puzzle) -> Analysis {
@@ -66,14 +66,11 @@ proptest! {
     fn every_plan_replays_without_collision(p in small_puzzle()) {
         let a = analyze(&p);
         if let Some(d) = &a.disassembly {
-            let steps: Vec<ReplayStep> = d.plan.steps.iter()
-                .map(|s| ReplayStep { pieces: s.pieces.clone(), direction: s.direction.unit(), distance: s.distance })
-                .collect();
             if d.completion == interlock_solver::Completion::Complete {
-                prop_assert_eq!(replay_plan(&p, &steps), Ok(()));
+                prop_assert_eq!(replay_solver_plan(&p, &d.plan), Ok(()));
             } else {
                 // A stuck disassembly replays as far as it went, and leaves pieces together.
-                let r = replay_plan(&p, &steps);
+                let r = replay_solver_plan(&p, &d.plan);
                 prop_assert!(matches!(r, Err(interlock_testkit::ReplayError::NotApart { .. })), "{:?}", r);
             }
             prop_assert_eq!(d.plan.steps.iter().position(|s| s.removed), a.level.map(|l| l - 1));

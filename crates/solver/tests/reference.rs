@@ -2,7 +2,7 @@
 
 use interlock_model::read_puzzle;
 use interlock_solver::{Completion, Solver, SolverOptions};
-use interlock_testkit::{ReplayStep, expected_rows, replay_plan};
+use interlock_testkit::{expected_rows, replay_solver_plan};
 
 #[test]
 fn all_published_puzzles_match_expected_tsv() {
@@ -29,13 +29,7 @@ fn all_published_puzzles_match_expected_tsv() {
         }
         let d = analysis.disassembly.as_ref().expect("has a disassembly");
         assert_eq!(d.completion, Completion::Complete, "{}", row.name());
-        let steps: Vec<ReplayStep> = d
-            .plan
-            .steps
-            .iter()
-            .map(|s| ReplayStep { pieces: s.pieces.clone(), direction: s.direction.unit(), distance: s.distance })
-            .collect();
-        if let Err(e) = replay_plan(&puzzle, &steps) {
+        if let Err(e) = replay_solver_plan(&puzzle, &d.plan) {
             mismatches.push(format!("{}: plan does not replay: {e:?}", row.name()));
         }
     }

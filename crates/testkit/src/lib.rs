@@ -7,7 +7,7 @@ mod replay;
 
 pub use expected::{ExpectedRow, expected_rows};
 pub use random::{perturb_puzzle, random_puzzle};
-pub use replay::{ReplayError, ReplayStep, replay_plan};
+pub use replay::{ReplayError, ReplayStep, replay_plan, replay_solver_plan};
 
 use std::path::PathBuf;
 

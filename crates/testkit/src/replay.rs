@@ -36,6 +36,16 @@ pub enum ReplayError {
     },
 }
 
+/// Replays the solver's `plan` on `puzzle` with [`replay_plan`].
+pub fn replay_solver_plan(puzzle: &Puzzle, plan: &interlock_solver::Plan) -> Result<(), ReplayError> {
+    let steps: Vec<ReplayStep> = plan
+        .steps
+        .iter()
+        .map(|s| ReplayStep { pieces: s.pieces.clone(), direction: s.direction.unit(), distance: s.distance })
+        .collect();
+    replay_plan(puzzle, &steps)
+}
+
 /// Replays `steps` on `puzzle` and checks that every motion is collision-free and that all
 /// pieces end up apart.
 pub fn replay_plan(puzzle: &Puzzle, steps: &[ReplayStep]) -> Result<(), ReplayError> {

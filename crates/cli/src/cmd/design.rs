@@ -9,7 +9,7 @@ use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use interlock_design::{DesignOptions, DesignOutcome, Progress, ProgressReport, design, modify, verify_design};
 use interlock_formats::{complete_graph_dot, kernel_graph_dot, motion_xml, write_atomic};
-use interlock_model::{Puzzle, parse_puzzle, puzzle_to_string, read_puzzle, read_volume};
+use interlock_model::{Puzzle, puzzle_to_string, read_puzzle, read_volume};
 use interlock_solver::{Solver, SolverOptions};
 use serde_json::json;
 
@@ -134,7 +134,8 @@ fn finish(
         return Ok(Outcome::TaskFailed);
     };
     let text = puzzle_to_string(puzzle);
-    let written = parse_puzzle(text.as_bytes()).context("re-reading the designed puzzle")?;
+    write("puzzle.puz", &text)?;
+    let written = read_puzzle(&dir.join("puzzle.puz")).context("re-reading the designed puzzle")?;
     let verified = verify_design(shape, &written, opts.pieces, 1)
         .map_err(|e| anyhow::anyhow!("the designed puzzle failed verification: {e}"))?;
     let analysis = Solver::new(&written, SolverOptions::default())?.analyze()?;
@@ -149,7 +150,6 @@ fn finish(
         report["message"] =
             json!(format!("time limit reached; best level {} of {}", verified.level, opts.target_level));
     }
-    write("puzzle.puz", &text)?;
     write("kernel_graph.dot", &kernel_graph_dot(&analysis))?;
     write("complete_graph.dot", &complete_graph_dot(&analysis))?;
     if let Some(d) = &analysis.disassembly {
