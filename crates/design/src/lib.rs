@@ -255,6 +255,9 @@ pub fn design(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress) 
         return Err(DesignError::ShapeNotConnected { components });
     }
     interlock_solver::Solver::new(&shape, Default::default())?;
+    if carve::CarvePlan::new(&shape, None).is_empty() {
+        return Err(DesignError::NoRoomForKey);
+    }
     let mut run = Run::new(options, progress);
     let mut modify_round = 0;
     while !run.reached() && !run.timed_out() {

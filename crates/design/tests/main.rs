@@ -110,6 +110,8 @@ fn impossible_requests_are_refused() {
         design(&two_blobs, &options(2, 1, 1), &NoProgress).err(),
         Some(DesignError::ShapeNotConnected { components: 2 })
     );
+    let solid = Puzzle::new(Dims::new(3, 3, 3), [1.0; 3], vec![1; 27]).expect("valid");
+    assert_eq!(design(&solid, &options(3, 2, 1), &NoProgress).err(), Some(DesignError::NoRoomForKey));
     let not_interlocking = Puzzle::new(Dims::new(3, 1, 1), [1.0; 3], vec![1, 2, 3]).expect("valid");
     assert!(matches!(modify(&not_interlocking, &options(3, 2, 1), &NoProgress), Err(DesignError::InvalidStart(_))));
 }
