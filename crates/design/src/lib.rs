@@ -235,6 +235,10 @@ fn check_request(filled: usize, options: &DesignOptions) -> Result<(), DesignErr
     if options.target_level < 1 {
         return Err(DesignError::BadLevel(options.target_level));
     }
+    let max = interlock_solver::MAX_SOLVER_PIECES;
+    if options.pieces > max {
+        return Err(interlock_solver::SolveError::TooManyPieces { count: options.pieces, max }.into());
+    }
     Ok(())
 }
 
