@@ -28,7 +28,9 @@ pub enum DesignError {
     },
     /// No key piece can move in the assembled shape: it has no hole or concavity to slide into
     /// (a solid box cannot interlock; the paper's cubes carry one empty voxel, "E1").
-    #[error("the shape has no hole or concavity for a key piece to slide into; empty at least one voxel (like the paper's E1 cubes)")]
+    #[error(
+        "the shape has no hole or concavity for a key piece to slide into; empty at least one voxel (like the paper's E1 cubes)"
+    )]
     NoRoomForKey,
     /// The puzzle to modify is not a valid starting point.
     #[error("the puzzle to modify is not valid: {0}")]

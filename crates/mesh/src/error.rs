@@ -1,0 +1,33 @@
+//! What can be wrong with a mesh or a mesh file.
+
+/// A mesh that cannot be used, or a mesh file that cannot be read or written.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MeshError {
+    /// No triangles: nothing to voxelise or print.
+    #[error("the mesh has no triangles")]
+    Empty,
+    /// A coordinate is NaN or infinite.
+    #[error("vertex {vertex} has a coordinate that is not a finite number")]
+    NotFinite {
+        /// Index of the vertex.
+        vertex: usize,
+    },
+    /// A triangle refers to a vertex that does not exist.
+    #[error("triangle {triangle} refers to a vertex beyond the {vertices} there are")]
+    BadIndex {
+        /// Index of the triangle.
+        triangle: usize,
+        /// Number of vertices.
+        vertices: usize,
+    },
+    /// Every triangle has zero area.
+    #[error("every triangle is degenerate (zero area)")]
+    AllDegenerate,
+    /// The file's format is not one Interlock reads or writes.
+    #[error("unknown mesh format {0:?}: use .obj, .stl, .ply or .3mf")]
+    UnknownFormat(String),
+    /// The file could not be parsed or written.
+    #[error("{0}")]
+    Format(String),
+}

@@ -1,0 +1,177 @@
+//! An indexed triangle mesh and the checks a printable mesh must pass.
+
+use std::collections::HashMap;
+
+use crate::MeshError;
+
+/// A point or vector in 3D.
+pub type Point = [f64; 3];
+
+/// Triangles over shared vertex positions; #V positions, #F triangles, counter-clockwise seen
+/// from outside.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TriMesh {
+    /// #V vertex positions.
+    pub positions: Vec<Point>,
+    /// #F triangles as indices into `positions`.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// What [`TriMesh::topology`] found.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Topology {
+    /// Edges used by one triangle only (holes in the surface).
+    pub boundary_edges: usize,
+    /// Edges used by more than two triangles, or twice in the same direction.
+    pub non_manifold_edges: usize,
+    /// Triangles of zero area.
+    pub degenerate_triangles: usize,
+}
+
+impl Topology {
+    /// Closed and 2-manifold with consistent orientation: every edge is shared by exactly two
+    /// triangles that run along it in opposite directions.
+    pub fn is_closed_manifold(&self) -> bool {
+        self.boundary_edges == 0 && self.non_manifold_edges == 0 && self.degenerate_triangles == 0
+    }
+}
+
+fn sub(a: Point, b: Point) -> Point {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: Point, b: Point) -> Point {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+fn dot(a: Point, b: Point) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+impl TriMesh {
+    /// A mesh from positions and triangles, checked: at least one triangle, finite coordinates,
+    /// indices in range, not every triangle degenerate.
+    ///
+    /// # Errors
+    /// [`MeshError::Empty`], [`MeshError::NotFinite`], [`MeshError::BadIndex`],
+    /// [`MeshError::AllDegenerate`].
+    pub fn new(positions: Vec<Point>, triangles: Vec<[u32; 3]>) -> Result<TriMesh, MeshError> {
+        if triangles.is_empty() || positions.is_empty() {
+            return Err(MeshError::Empty);
+        }
+        if let Some(i) = positions.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
+            return Err(MeshError::NotFinite { vertex: i });
+        }
+        if let Some(t) = triangles.iter().position(|t| t.iter().any(|&i| i as usize >= positions.len())) {
+            return Err(MeshError::BadIndex { triangle: t, vertices: positions.len() });
+        }
+        let mesh = TriMesh { positions, triangles };
+        if mesh.triangles.iter().all(|t| mesh.triangle_area(t) == 0.0) {
+            return Err(MeshError::AllDegenerate);
+        }
+        Ok(mesh)
+    }
+
+    fn corners(&self, t: &[u32; 3]) -> [Point; 3] {
+        t.map(|i| self.positions[i as usize])
+    }
+
+    /// Area of triangle `t`.
+    pub fn triangle_area(&self, t: &[u32; 3]) -> f64 {
+        let [a, b, c] = self.corners(t);
+        let n = cross(sub(b, a), sub(c, a));
+        0.5 * dot(n, n).sqrt()
+    }
+
+    /// Signed enclosed volume (positive for an outward-oriented closed mesh).
+    pub fn volume(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = self.corners(t);
+                dot(a, cross(b, c)) / 6.0
+            })
+            .sum()
+    }
+
+    /// Smallest and largest corner of the bounding box.
+    pub fn bounds(&self) -> (Point, Point) {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for p in &self.positions {
+            for a in 0..3 {
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
+            }
+        }
+        (lo, hi)
+    }
+
+    /// Edge and triangle counts that decide whether the mesh is closed and 2-manifold.
+    pub fn topology(&self) -> Topology {
+        let mut directed: HashMap<(u32, u32), u32> = HashMap::new();
+        let mut topo = Topology::default();
+        for t in &self.triangles {
+            if self.triangle_area(t) == 0.0 {
+                topo.degenerate_triangles += 1;
+            }
+            for k in 0..3 {
+                *directed.entry((t[k], t[(k + 1) % 3])).or_insert(0) += 1;
+            }
+        }
+        for (&(a, b), &n) in &directed {
+            let back = directed.get(&(b, a)).copied().unwrap_or(0);
+            if n > 1 || back > 1 {
+                if a < b {
+                    topo.non_manifold_edges += 1;
+                }
+            } else if back == 0 {
+                topo.boundary_edges += 1;
+            }
+        }
+        topo
+    }
+
+    /// The mesh with every position mapped by `f`.
+    pub fn map_positions(mut self, f: impl Fn(Point) -> Point) -> TriMesh {
+        for p in &mut self.positions {
+            *p = f(*p);
+        }
+        self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The unit tetrahedron, outward oriented.
+    fn tetra() -> TriMesh {
+        let p = vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        TriMesh::new(p, vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]).expect("valid")
+    }
+
+    #[test]
+    fn tetrahedron_volume_and_topology() {
+        let t = tetra();
+        assert!((t.volume() - 1.0 / 6.0).abs() < 1e-12);
+        assert!(t.topology().is_closed_manifold());
+        let mut open = t.clone();
+        open.triangles.pop();
+        assert_eq!(open.topology().boundary_edges, 3);
+    }
+
+    #[test]
+    fn bad_meshes_are_refused() {
+        assert_eq!(TriMesh::new(vec![], vec![]), Err(MeshError::Empty));
+        assert_eq!(
+            TriMesh::new(vec![[f64::NAN, 0.0, 0.0]; 3], vec![[0, 1, 2]]),
+            Err(MeshError::NotFinite { vertex: 0 })
+        );
+        assert_eq!(
+            TriMesh::new(vec![[0.0; 3]; 3], vec![[0, 1, 5]]),
+            Err(MeshError::BadIndex { triangle: 0, vertices: 3 })
+        );
+        assert_eq!(TriMesh::new(vec![[0.0; 3]; 3], vec![[0, 1, 2]]), Err(MeshError::AllDegenerate));
+    }
+}
