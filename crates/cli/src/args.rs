@@ -32,6 +32,13 @@ pub enum Command {
     /// Raise the level of an existing puzzle, keeping its shape and pieces connected and
     /// interlocking. Outputs and exit status as for `design`.
     Modify(ModifyArgs),
+    /// Printable meshes of a puzzle's voxel pieces: closed, 2-manifold, with a fabrication gap.
+    ///
+    /// `--format 3mf` writes pieces.3mf with every piece a separate object (one file a slicer
+    /// opens); `stl` one piece<i>.stl per piece; `obj` one piece<i>.obj per piece and pieces.obj
+    /// with all of them. Coordinates are in the puzzle's frame (grid centred at the origin) and
+    /// units unless --voxel-mm is given.
+    Export(ExportArgs),
 }
 
 /// Flags of `interlock analyze`.
@@ -107,4 +114,36 @@ pub struct ModifyArgs {
     /// Level, seed, time limit, threads, output.
     #[command(flatten)]
     pub search: SearchArgs,
+}
+
+/// Mesh file formats of `interlock export`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshFormat {
+    /// One 3MF file, every piece a separate object.
+    #[value(name = "3mf")]
+    ThreeMf,
+    /// One binary STL file per piece.
+    Stl,
+    /// One OBJ file per piece, and all pieces in pieces.obj.
+    Obj,
+}
+
+/// Flags of `interlock export`.
+#[derive(clap::Args, Debug)]
+pub struct ExportArgs {
+    /// The puzzle (`.puz`).
+    pub puzzle: PathBuf,
+    /// The gap: every face not touching the same piece moves inward by this fraction of the
+    /// voxel size (the paper's user study printed with 0.02). 0 ≤ T < 0.5.
+    #[arg(long, value_name = "T", default_value_t = 0.02, allow_negative_numbers = true)]
+    pub tolerance: f64,
+    /// File format.
+    #[arg(long, value_enum, default_value_t = MeshFormat::ThreeMf)]
+    pub format: MeshFormat,
+    /// Scale so that one voxel measures this many millimetres (3MF and STL are read as mm).
+    #[arg(long, value_name = "MM")]
+    pub voxel_mm: Option<f64>,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
 }

@@ -28,6 +28,7 @@ fn main() -> ExitCode {
         args::Command::Analyze(a) => cmd::analyze::run(a),
         args::Command::Design(a) => cmd::design::run_design(a),
         args::Command::Modify(a) => cmd::design::run_modify(a),
+        args::Command::Export(a) => cmd::export::run(a),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

@@ -2,4 +2,5 @@
 
 mod analyze;
 mod design;
+mod export;
 mod util;

@@ -86,3 +86,65 @@ fn files_are_written() {
     let three = write_3mf(&named).expect("3mf");
     assert_eq!(&three[..2], b"PK", "a zip archive");
 }
+
+mod files {
+    use interlock_mesh::{MeshError, TriMesh, piece_mesh, read_mesh, write_3mf, write_obj, write_stl};
+    use interlock_model::read_puzzle;
+    use interlock_testkit::{expected_rows, reference_dir};
+
+    fn write(dir: &std::path::Path, name: &str, bytes: &[u8]) -> std::path::PathBuf {
+        let p = dir.join(name);
+        std::fs::write(&p, bytes).expect("write");
+        p
+    }
+
+    #[test]
+    fn every_reference_mesh_reads() {
+        for name in ["Moai.obj", "Cow_after_optimization.obj", "AngryBird_after_optimization.obj"] {
+            let m = read_mesh(&reference_dir().join("meshes").join(name)).expect(name);
+            assert!(m.triangles.len() > 1000, "{name}");
+            assert!(m.volume() > 0.0, "{name} is outward oriented");
+        }
+    }
+
+    #[test]
+    fn written_files_read_back() {
+        let tmp = tempfile::tempdir().expect("tempdir");
+        let dir = tmp.path().to_path_buf();
+        let p = read_puzzle(&expected_rows()[0].path()).expect("reads");
+        let m = piece_mesh(&p, 0, 0.02);
+        let named = [("piece1".to_string(), &m)];
+        for (name, bytes) in [
+            ("a.obj", write_obj(&named).into_bytes()),
+            ("a.stl", write_stl(&m).expect("stl")),
+            ("a.3mf", write_3mf(&named).expect("3mf")),
+        ] {
+            let back: TriMesh = read_mesh(&write(&dir, name, &bytes)).expect(name);
+            assert_eq!(back.triangles.len(), m.triangles.len(), "{name}");
+            assert!((back.volume() - m.volume()).abs() < 1e-5 * m.volume(), "{name}");
+        }
+        let ply = b"ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+        let back = read_mesh(&write(&dir, "q.ply", ply)).expect("ply");
+        assert_eq!(back.triangles.len(), 2, "a quad becomes two triangles");
+    }
+
+    #[test]
+    fn bad_mesh_files_are_refused_with_a_message() {
+        let tmp = tempfile::tempdir().expect("tempdir");
+        let dir = tmp.path().to_path_buf();
+        assert!(matches!(read_mesh(&write(&dir, "e.obj", b"")), Err(MeshError::Empty)));
+        assert!(matches!(
+            read_mesh(&write(&dir, "n.obj", b"v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")),
+            Err(MeshError::NotFinite { .. })
+        ));
+        assert!(matches!(
+            read_mesh(&write(&dir, "d.obj", b"v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n")),
+            Err(MeshError::AllDegenerate)
+        ));
+        let e = read_mesh(&write(&dir, "g.stl", b"\x00\x01garbage")).expect_err("garbage").to_string();
+        assert!(e.contains("g.stl"), "{e}");
+        assert!(read_mesh(&write(&dir, "g.3mf", b"not a zip")).is_err());
+        assert!(read_mesh(&write(&dir, "g.ply", b"ply\nnonsense")).is_err());
+        assert!(matches!(read_mesh(&write(&dir, "x.dae", b"")), Err(MeshError::UnknownFormat(_))));
+    }
+}

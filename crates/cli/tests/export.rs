@@ -1,0 +1,60 @@
+//! `interlock export`: every format written and readable, closed manifold pieces, bad flags.
+
+use interlock_mesh::read_mesh;
+use interlock_testkit::expected_rows;
+
+use crate::util::{arg, interlock};
+
+fn sofa() -> String {
+    arg(&expected_rows().into_iter().find(|r| r.name() == "Sofa_7x8x6_K4_L8.puz").expect("row").path())
+}
+
+#[test]
+fn every_format_is_written_and_reads_back_as_closed_manifolds() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for (format, files) in [
+        ("3mf", vec!["pieces.3mf"]),
+        ("stl", vec!["piece1.stl", "piece2.stl", "piece3.stl", "piece4.stl"]),
+        ("obj", vec!["piece1.obj", "piece4.obj", "pieces.obj"]),
+    ] {
+        let run = interlock(dir.path(), &["export", &sofa(), "--format", format, "--out", format]);
+        assert_eq!(run.code, 0, "{format}: {}", run.stderr);
+        assert_eq!(run.stdout.lines().count(), 4, "one line per piece");
+        for f in files {
+            let m = read_mesh(&dir.path().join(format).join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+            assert!(m.volume() > 0.0);
+            if format != "stl" {
+                // STL has no shared vertices of its own; OBJ and 3MF keep the mesh's.
+                assert_eq!(m.topology().non_manifold_edges, 0, "{f}");
+            }
+        }
+    }
+}
+
+#[test]
+fn voxel_mm_scales_the_pieces() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let a = interlock(dir.path(), &["export", &sofa(), "--format", "obj", "--tolerance", "0", "--out", "a"]);
+    let b = interlock(
+        dir.path(),
+        &["export", &sofa(), "--format", "obj", "--tolerance", "0", "--voxel-mm", "10", "--out", "b"],
+    );
+    assert_eq!((a.code, b.code), (0, 0));
+    let va = read_mesh(&dir.path().join("a/piece1.obj")).expect("a").volume();
+    let vb = read_mesh(&dir.path().join("b/piece1.obj")).expect("b").volume();
+    let factor: f64 = 10.0 / 0.28; // Sofa's voxel size
+    assert!((vb / va - factor.powi(3)).abs() < 1e-6 * factor.powi(3));
+}
+
+#[test]
+fn bad_export_flags_exit_2() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for args in [["--tolerance", "0.5"], ["--tolerance", "-0.1"], ["--voxel-mm", "0"], ["--format", "dae"]] {
+        let mut all = vec!["export", "--out", "x"];
+        let s = sofa();
+        all.push(&s);
+        all.extend(args);
+        let run = interlock(dir.path(), &all);
+        assert_eq!(run.code, 2, "{args:?}: {}", run.stderr);
+    }
+}

@@ -1,0 +1,119 @@
+//! Reading meshes: OBJ (tobj), STL ASCII and binary (stl_io), PLY ASCII and binary (ply-rs-bw)
+//! and 3MF (threemf), chosen by the file extension. Every reader ends in [`TriMesh::new`], so a
+//! mesh that is empty, has NaN coordinates or only degenerate triangles is refused the same way
+//! whatever its format. Polygons are fan-triangulated.
+
+use std::io::Cursor;
+use std::path::Path;
+
+use crate::{MeshError, Point, TriMesh};
+
+/// Reads the mesh at `path`.
+///
+/// # Errors
+/// [`MeshError::UnknownFormat`] for another extension, [`MeshError::Format`] when the file does
+/// not parse (the message names the file), or a validation error of [`TriMesh::new`].
+pub fn read_mesh(path: &Path) -> Result<TriMesh, MeshError> {
+    let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
+    let bytes = std::fs::read(path).map_err(|e| MeshError::Format(format!("{}: {e}", path.display())))?;
+    let named = |e: String| MeshError::Format(format!("{}: {e}", path.display()));
+    let (positions, triangles) = match ext.as_str() {
+        "obj" => obj(&bytes).map_err(named)?,
+        "stl" => stl(&bytes).map_err(named)?,
+        "ply" => ply(&bytes).map_err(named)?,
+        "3mf" => three_mf(&bytes).map_err(named)?,
+        other => return Err(MeshError::UnknownFormat(other.to_string())),
+    };
+    TriMesh::new(positions, triangles)
+}
+
+type Soup = (Vec<Point>, Vec<[u32; 3]>);
+
+fn fan(polygon: &[u32], triangles: &mut Vec<[u32; 3]>) {
+    for k in 1..polygon.len().saturating_sub(1) {
+        triangles.push([polygon[0], polygon[k], polygon[k + 1]]);
+    }
+}
+
+fn obj(bytes: &[u8]) -> Result<Soup, String> {
+    let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
+    let (models, _) = tobj::load_obj_buf(&mut Cursor::new(bytes), &options, |_| Ok(Default::default()))
+        .map_err(|e| format!("not a readable OBJ file: {e}"))?;
+    let mut positions = Vec::new();
+    let mut triangles = Vec::new();
+    for m in models {
+        let base = positions.len() as u32;
+        positions.extend(m.mesh.positions.chunks_exact(3).map(|c| [c[0] as f64, c[1] as f64, c[2] as f64]));
+        for t in m.mesh.indices.chunks_exact(3) {
+            triangles.push([t[0] + base, t[1] + base, t[2] + base]);
+        }
+    }
+    Ok((positions, triangles))
+}
+
+fn stl(bytes: &[u8]) -> Result<Soup, String> {
+    let mesh = stl_io::read_stl(&mut Cursor::new(bytes)).map_err(|e| format!("not a readable STL file: {e}"))?;
+    let positions = mesh.vertices.iter().map(|v| [v[0] as f64, v[1] as f64, v[2] as f64]).collect();
+    let triangles = mesh.faces.iter().map(|f| f.vertices.map(|i| i as u32)).collect();
+    Ok((positions, triangles))
+}
+
+fn ply(bytes: &[u8]) -> Result<Soup, String> {
+    use ply_rs_bw::parser::Parser;
+    use ply_rs_bw::ply::{DefaultElement, Property};
+    let ply = Parser::<DefaultElement>::new()
+        .read_ply(&mut Cursor::new(bytes))
+        .map_err(|e| format!("not a readable PLY file: {e}"))?;
+    let scalar = |p: &Property| -> Option<f64> {
+        Some(match *p {
+            Property::Char(v) => v as f64,
+            Property::UChar(v) => v as f64,
+            Property::Short(v) => v as f64,
+            Property::UShort(v) => v as f64,
+            Property::Int(v) => v as f64,
+            Property::UInt(v) => v as f64,
+            Property::Float(v) => v as f64,
+            Property::Double(v) => v,
+            _ => return None,
+        })
+    };
+    let vertices = ply.payload.get("vertex").ok_or("PLY file without a vertex element")?;
+    let mut positions = Vec::with_capacity(vertices.len());
+    for v in vertices {
+        let get = |k: &str| v.get(k).and_then(scalar).ok_or_else(|| format!("PLY vertex without a numeric {k}"));
+        positions.push([get("x")?, get("y")?, get("z")?]);
+    }
+    let mut triangles = Vec::new();
+    for f in ply.payload.get("face").map(Vec::as_slice).unwrap_or(&[]) {
+        let list =
+            f.get("vertex_indices").or_else(|| f.get("vertex_index")).ok_or("PLY face without vertex_indices")?;
+        let idx: Vec<u32> = match list {
+            Property::ListInt(l) => l.iter().map(|&i| i.max(0) as u32).collect(),
+            Property::ListUInt(l) => l.clone(),
+            Property::ListShort(l) => l.iter().map(|&i| i.max(0) as u32).collect(),
+            Property::ListUShort(l) => l.iter().map(|&i| i as u32).collect(),
+            Property::ListChar(l) => l.iter().map(|&i| i.max(0) as u32).collect(),
+            Property::ListUChar(l) => l.iter().map(|&i| i as u32).collect(),
+            _ => return Err("PLY vertex_indices is not an integer list".into()),
+        };
+        fan(&idx, &mut triangles);
+    }
+    Ok((positions, triangles))
+}
+
+fn three_mf(bytes: &[u8]) -> Result<Soup, String> {
+    let models = threemf::read(Cursor::new(bytes)).map_err(|e| format!("not a readable 3MF file: {e}"))?;
+    let mut positions = Vec::new();
+    let mut triangles = Vec::new();
+    for model in models {
+        for object in model.resources.object {
+            let Some(mesh) = object.mesh else { continue };
+            let base = positions.len() as u32;
+            positions.extend(mesh.vertices.vertex.iter().map(|v| [v.x, v.y, v.z]));
+            triangles.extend(
+                mesh.triangles.triangle.iter().map(|t| [t.v1 as u32 + base, t.v2 as u32 + base, t.v3 as u32 + base]),
+            );
+        }
+    }
+    Ok((positions, triangles))
+}
