@@ -3,18 +3,24 @@
 //! * [`TriMesh`]: an indexed triangle mesh, validated on construction, with its volume and a
 //!   closed-2-manifold check ([`TriMesh::topology`]).
 //! * [`piece_mesh`]: the printable mesh of one voxel piece with a fabrication gap.
+//! * [`winding_number`] (exact) and [`FastWindingNumber`] (Barill et al. 2018): inside/outside
+//!   that works for open and self-intersecting meshes too.
 //! * [`read_mesh`]: OBJ, STL, PLY and 3MF in; [`write_obj`], [`write_stl`], [`write_3mf`] out.
 //!
 //! The solver never sees a mesh; this crate depends only on the puzzle model.
 
 mod error;
+mod fast_winding_number;
 mod files;
 mod read;
 mod tri_mesh;
 mod voxel_mesh;
+mod winding_number;
 
 pub use error::MeshError;
+pub use fast_winding_number::FastWindingNumber;
 pub use files::{write_3mf, write_obj, write_stl};
 pub use read::read_mesh;
 pub use tri_mesh::{Point, Topology, TriMesh};
 pub use voxel_mesh::piece_mesh;
+pub use winding_number::winding_number;

@@ -148,3 +148,103 @@ mod files {
         assert!(matches!(read_mesh(&write(&dir, "x.dae", b"")), Err(MeshError::UnknownFormat(_))));
     }
 }
+
+mod winding {
+    use interlock_mesh::{FastWindingNumber, TriMesh, read_mesh, winding_number};
+    use interlock_testkit::reference_dir;
+
+    /// A closed UV sphere of radius 1, outward oriented.
+    fn sphere(rings: usize, segments: usize) -> TriMesh {
+        let mut p = vec![[0.0, 0.0, 1.0]];
+        for i in 1..rings {
+            let th = std::f64::consts::PI * i as f64 / rings as f64;
+            for j in 0..segments {
+                let ph = 2.0 * std::f64::consts::PI * j as f64 / segments as f64;
+                p.push([th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos()]);
+            }
+        }
+        p.push([0.0, 0.0, -1.0]);
+        let s = segments as u32;
+        let ring = |i: u32, j: u32| 1 + (i - 1) * s + j % s;
+        let mut t = Vec::new();
+        for j in 0..s {
+            t.push([0, ring(1, j), ring(1, j + 1)]);
+        }
+        for i in 1..rings as u32 - 1 {
+            for j in 0..s {
+                t.push([ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)]);
+                t.push([ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)]);
+            }
+        }
+        let south = p.len() as u32 - 1;
+        for j in 0..s {
+            t.push([south, ring(rings as u32 - 1, j + 1), ring(rings as u32 - 1, j)]);
+        }
+        TriMesh::new(p, t).expect("valid sphere")
+    }
+
+    fn cube() -> TriMesh {
+        let p: Vec<[f64; 3]> = (0..8).map(|i| [(i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2) as f64]).collect();
+        let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+        let t = quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
+        TriMesh::new(p, t).expect("valid cube")
+    }
+
+    /// Deterministic pseudo-random points in [-1.5, 1.5]³.
+    fn points(n: usize) -> Vec<[f64; 3]> {
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 3.0 - 1.5
+        };
+        (0..n).map(|_| [next(), next(), next()]).collect()
+    }
+
+    #[test]
+    fn one_inside_zero_outside_a_sphere_and_a_cube() {
+        let s = sphere(24, 48);
+        assert!(s.volume() > 0.0 && s.topology().is_closed_manifold());
+        let c = cube();
+        assert!((c.volume() - 1.0).abs() < 1e-12);
+        for (mesh, inside) in [
+            (&s, &(|p: [f64; 3]| p.iter().map(|x| x * x).sum::<f64>() < 1.0) as &dyn Fn([f64; 3]) -> bool),
+            (&c, &|p: [f64; 3]| p.iter().all(|x| (0.0..1.0).contains(x))),
+        ] {
+            let fast = FastWindingNumber::new(mesh, FastWindingNumber::DEFAULT_BETA);
+            for q in points(400) {
+                let r2: f64 = q.iter().map(|x| x * x).sum();
+                if (r2.sqrt() - 1.0).abs() < 0.05 || q.iter().any(|x| x.abs() < 0.03 || (x - 1.0).abs() < 0.03) {
+                    continue; // too close to a surface for a clean 0/1
+                }
+                let want = if inside(q) { 1.0 } else { 0.0 };
+                let exact = winding_number(mesh, q);
+                assert!(
+                    (exact - want).abs() < 1e-2 || (mesh == &s && (exact - want).abs() < 0.02),
+                    "exact {exact} at {q:?}"
+                );
+                let f = fast.evaluate(q);
+                assert!((f - exact).abs() < 5e-2 && (f > 0.5) == (want > 0.5), "fast {f} vs exact {exact} at {q:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn fast_agrees_with_exact_on_a_real_mesh() {
+        let moai = read_mesh(&reference_dir().join("meshes/Moai.obj")).expect("Moai");
+        let (lo, hi) = moai.bounds();
+        let fast = FastWindingNumber::new(&moai, FastWindingNumber::DEFAULT_BETA);
+        let mut worst: f64 = 0.0;
+        let mut disagree = 0;
+        let pts = points(300);
+        for u in &pts {
+            let q = [0, 1, 2].map(|a| lo[a] + (u[a] + 1.5) / 3.0 * (hi[a] - lo[a]));
+            let (e, f) = (winding_number(&moai, q), fast.evaluate(q));
+            worst = worst.max((e - f).abs());
+            disagree += usize::from((e > 0.5) != (f > 0.5));
+        }
+        assert!(worst < 0.02, "largest difference {worst}");
+        assert_eq!(disagree, 0, "inside/outside decisions agree");
+    }
+}

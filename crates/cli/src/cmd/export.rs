@@ -13,10 +13,8 @@ pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
     if !(0.0..0.5).contains(&args.tolerance) {
         bail!("--tolerance {}: give a fraction of the voxel size from 0 up to (not including) 0.5", args.tolerance);
     }
-    if let Some(mm) = args.voxel_mm {
-        if !(mm.is_finite() && mm > 0.0) {
-            bail!("--voxel-mm {mm}: give a positive size");
-        }
+    if let Some(mm) = args.voxel_mm.filter(|mm| !(mm.is_finite() && *mm > 0.0)) {
+        bail!("--voxel-mm {mm}: give a positive size");
     }
     let puzzle = read_puzzle(&args.puzzle)?;
     let scale = args.voxel_mm.map_or(1.0, |mm| mm / puzzle.voxel_size()[0]);
