@@ -39,6 +39,14 @@ pub enum Command {
     /// with all of them. Coordinates are in the puzzle's frame (grid centred at the origin) and
     /// units unless --voxel-mm is given.
     Export(ExportArgs),
+    /// Voxelise a smooth mesh (OBJ, STL, PLY, 3MF) into a shape for `design`.
+    ///
+    /// Finds the grid placement with the least ambiguous voxelisation (the paper's
+    /// TransformationOpt, with fast winding numbers) and writes volume.vol, optimized.obj (the
+    /// mesh in the frame of the puzzle files: grid centred at the origin) and report.json.
+    /// The mesh deformation of the paper's Algorithm 1 (ARAP) is not implemented yet: the mesh
+    /// is only moved, and the report says how clean the voxelisation is.
+    Voxelize(VoxelizeArgs),
 }
 
 /// Flags of `interlock analyze`.
@@ -146,4 +154,36 @@ pub struct ExportArgs {
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+}
+
+/// Flags of `interlock voxelize`.
+#[derive(clap::Args, Debug)]
+#[command(group(clap::ArgGroup::new("size").required(true).args(["dims", "resolution"])))]
+pub struct VoxelizeArgs {
+    /// The mesh.
+    pub mesh: PathBuf,
+    /// Grid size W x H x D, e.g. 8x6x9.
+    #[arg(long, value_name = "WxHxD", value_parser = parse_dims)]
+    pub dims: Option<[usize; 3]>,
+    /// Voxels along the mesh's longest side.
+    #[arg(long, value_name = "N")]
+    pub resolution: Option<usize>,
+    /// Keep the naive grid (smallest fitting voxel size, centred) instead of searching.
+    #[arg(long)]
+    pub no_optimize: bool,
+    /// Recorded in the report; the search itself uses no randomness.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+fn parse_dims(s: &str) -> Result<[usize; 3], String> {
+    let parts: Vec<&str> = s.split(['x', 'X']).collect();
+    let nums: Result<Vec<usize>, _> = parts.iter().map(|p| p.trim().parse::<usize>()).collect();
+    match nums {
+        Ok(n) if n.len() == 3 && n.iter().all(|&v| v > 0) => Ok([n[0], n[1], n[2]]),
+        _ => Err(format!("{s:?} is not W x H x D with three positive integers, e.g. 8x6x9")),
+    }
 }

@@ -29,6 +29,7 @@ fn main() -> ExitCode {
         args::Command::Design(a) => cmd::design::run_design(a),
         args::Command::Modify(a) => cmd::design::run_modify(a),
         args::Command::Export(a) => cmd::export::run(a),
+        args::Command::Voxelize(a) => cmd::voxelize::run(a),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

@@ -4,3 +4,4 @@ mod analyze;
 mod design;
 mod export;
 mod util;
+mod voxelize;

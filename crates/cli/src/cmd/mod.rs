@@ -3,3 +3,4 @@
 pub mod analyze;
 pub mod design;
 pub mod export;
+pub mod voxelize;

@@ -1,0 +1,101 @@
+//! `interlock voxelize`: mesh in, `.vol` shape, placed mesh and report out.
+
+use std::time::Instant;
+
+use anyhow::Context;
+use interlock_deform::{GridSize, VoxelizeOptions, voxelize};
+use interlock_formats::write_atomic;
+use interlock_mesh::{read_mesh, write_obj};
+use interlock_model::{Dims, Puzzle, puzzle_to_string};
+use serde_json::json;
+
+use crate::Outcome;
+use crate::args::VoxelizeArgs;
+
+pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
+    let start = Instant::now();
+    let mesh = read_mesh(&args.mesh).map_err(|e| {
+        let msg = e.to_string();
+        let shown = args.mesh.display().to_string();
+        anyhow::anyhow!(if msg.contains(&shown) { msg } else { format!("{shown}: {msg}") })
+    })?;
+    let topo = mesh.topology();
+    let mut warnings = Vec::new();
+    if topo.boundary_edges > 0 || topo.non_manifold_edges > 0 {
+        warnings.push(format!(
+            "the mesh is not closed ({} boundary, {} non-manifold edges); winding numbers still decide inside and outside",
+            topo.boundary_edges, topo.non_manifold_edges
+        ));
+    }
+    let size = match (args.dims, args.resolution) {
+        (Some(d), _) => GridSize::Dims(d),
+        (None, Some(n)) => GridSize::Resolution(n),
+        (None, None) => unreachable!("clap requires --dims or --resolution"),
+    };
+    let mut options = VoxelizeOptions::new(size);
+    if args.no_optimize {
+        options.search = None;
+    }
+    let v = voxelize(&mesh, &options)?;
+    let g = v.grid;
+    let dims = Dims::new(g.dims[0], g.dims[1], g.dims[2]);
+    let shape = Puzzle::new(dims, [g.voxel_size; 3], v.labels.clone()).context("building the volume")?;
+    if shape.shape_components() > 1 {
+        warnings.push(format!(
+            "the voxelised shape falls into {} parts; `design` needs one 6-connected shape (try another size)",
+            shape.shape_components()
+        ));
+    }
+    if v.stats.ambiguous > 0 {
+        warnings.push(format!(
+            "{} voxels miss the targets (filled ≥ 0.25, empty ≤ 0.02 of material): the mesh deformation that fixes them is not implemented yet",
+            v.stats.ambiguous
+        ));
+    }
+    let centre = g.centre();
+    let placed = mesh.clone().map_positions(|p| [0, 1, 2].map(|a| p[a] - centre[a]));
+    let dir = &args.out;
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let write = |name: &str, bytes: &[u8]| {
+        let path = dir.join(name);
+        write_atomic(&path, bytes).with_context(|| format!("writing {}", path.display()))
+    };
+    write("volume.vol", puzzle_to_string(&shape).as_bytes())?;
+    write("optimized.obj", write_obj(&[("optimized".to_string(), &placed)]).as_bytes())?;
+    let half = [0, 1, 2].map(|a| -(g.dims[a] as f64) * g.voxel_size / 2.0);
+    let report = json!({
+        "input": args.mesh.display().to_string(),
+        "dims": g.dims,
+        "voxel_size": g.voxel_size,
+        "origin": half,
+        "transform": { "translation": centre.map(|c| -c), "scale": 1.0 },
+        "optimized_grid": !args.no_optimize,
+        "deformed": false,
+        "grids_tried": v.candidates,
+        "lattice_points": v.lattice_points,
+        "energy": { "naive_grid": v.naive_energy, "chosen_grid": v.energy, "sampled": v.stats.energy },
+        "occupancy": { "min_filled": v.stats.min_filled, "max_empty": v.stats.max_empty, "ambiguous": v.stats.ambiguous },
+        "filled_voxels": shape.filled_voxels(),
+        "seed": args.seed,
+        "seconds": start.elapsed().as_secs_f64(),
+        "warnings": warnings,
+    });
+    write("report.json", serde_json::to_string_pretty(&report)?.as_bytes())?;
+    for w in &warnings {
+        eprintln!("interlock: warning: {w}");
+    }
+    println!(
+        "{}x{}x{} voxels of {:.6}: {} filled, E_voxel {:.3} (naive grid {:.3}), min filled {:.2}, max empty {:.2} -> {}",
+        g.dims[0],
+        g.dims[1],
+        g.dims[2],
+        g.voxel_size,
+        shape.filled_voxels(),
+        v.energy,
+        v.naive_energy,
+        v.stats.min_filled,
+        v.stats.max_empty,
+        dir.display()
+    );
+    Ok(Outcome::Success)
+}

@@ -1,0 +1,60 @@
+//! `interlock voxelize`: outputs that the other commands read, the search, bad input.
+
+use serde_json::Value;
+
+use crate::util::{arg, file, interlock};
+
+fn cow() -> String {
+    arg(&interlock_testkit::reference_dir().join("meshes/Cow_after_optimization.obj"))
+}
+
+#[test]
+fn voxelize_writes_a_volume_a_placed_mesh_and_a_report() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = interlock(dir.path(), &["voxelize", &cow(), "--dims", "4x7x8", "--out", "v"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let shape = interlock_model::read_puzzle(&dir.path().join("v/volume.vol")).expect("volume reads");
+    assert_eq!(shape.dims().as_array(), [4, 7, 8]);
+    let r: Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("v/report.json")).expect("report"))
+        .expect("JSON");
+    assert_eq!(r["dims"], serde_json::json!([4, 7, 8]));
+    assert!(r["energy"]["chosen_grid"].as_f64() <= r["energy"]["naive_grid"].as_f64());
+    assert_eq!(r["filled_voxels"], shape.filled_voxels());
+    // The placed mesh sits in the grid centred at the origin.
+    let m = interlock_mesh::read_mesh(&dir.path().join("v/optimized.obj")).expect("mesh");
+    let (lo, hi) = m.bounds();
+    let w = r["voxel_size"].as_f64().expect("size");
+    for a in 0..3 {
+        let half = shape.dims().as_array()[a] as f64 * w / 2.0;
+        assert!(lo[a] >= -half - 1e-9 && hi[a] <= half + 1e-9, "axis {a}: {lo:?} {hi:?} in ±{half}");
+    }
+    let naive = interlock(dir.path(), &["voxelize", &cow(), "--dims", "4x7x8", "--no-optimize", "--out", "n"]);
+    assert_eq!(naive.code, 0);
+    let rn: Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("n/report.json")).expect("report"))
+        .expect("JSON");
+    assert_eq!(rn["grids_tried"], 1);
+}
+
+#[test]
+fn bad_voxelize_input_exits_2() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    let nan = file(d, "nan.obj", b"v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    let empty = file(d, "empty.stl", b"");
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec![arg(&nan), "--dims".into(), "2x2x2".into()], "not a finite number"),
+        (vec![arg(&empty), "--dims".into(), "2x2x2".into()], "empty.stl"),
+        (vec![cow(), "--dims".into(), "4x7".into()], "W x H x D"),
+        (vec![cow()], "required"),
+        (vec![cow(), "--resolution".into(), "5000".into()], "between 1 and"),
+        (vec!["missing.obj".into(), "--resolution".into(), "4".into()], "missing.obj"),
+    ];
+    for (args, message) in cases {
+        let mut all = vec!["voxelize".to_string(), "--out".into(), "o".into()];
+        all.extend(args);
+        let refs: Vec<&str> = all.iter().map(String::as_str).collect();
+        let run = interlock(d, &refs);
+        assert_eq!(run.code, 2, "{all:?}: {}", run.stderr);
+        assert!(run.stderr.contains(message), "{all:?}: {}", run.stderr);
+    }
+}

@@ -1,0 +1,171 @@
+//! From a smooth mesh to a voxel shape for puzzle design (Algorithm 1 of the paper's
+//! supplementary material; our formulation in shape-optimization.md).
+//!
+//! [`voxelize`] samples the mesh's inside on a fine lattice once ([`InsideLattice`], fast
+//! winding numbers), searches the grid placement with the least ambiguous voxelisation
+//! (TransformationOpt, [`transformation_opt`](self)), fills the voxels that are at least half
+//! inside, and measures the result again by direct sampling.
+//!
+//! Not yet here: ShellGeneration and the ARAP/L-BFGS MeshOpt that deform the mesh so that
+//! empty voxels hold no material and filled ones keep enough; the mesh is only placed rigidly.
+
+mod occupancy;
+mod transformation_opt;
+
+pub use occupancy::InsideLattice;
+pub use transformation_opt::{Grid, GridSize, SearchLattice, voxel_energy};
+
+use interlock_mesh::{FastWindingNumber, TriMesh};
+use rayon::prelude::*;
+
+/// Why a mesh cannot be voxelised as asked.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum VoxelizeError {
+    /// A dimension or the resolution is zero or too large.
+    #[error("grid size {0}: each dimension must be between 1 and {max}", max = interlock_model::MAX_DIM)]
+    BadSize(String),
+    /// No voxel is at least half inside the mesh (is it closed and outward oriented?).
+    #[error("no voxel is at least half inside the mesh; is it closed, outward oriented and large enough for the grid?")]
+    Empty,
+}
+
+/// Settings of [`voxelize`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VoxelizeOptions {
+    /// The grid size.
+    pub size: GridSize,
+    /// Lattice samples per voxel edge for the search.
+    pub lattice_per_voxel: usize,
+    /// Grids tried by TransformationOpt; `None` keeps the naive grid (smallest size, centred).
+    pub search: Option<SearchLattice>,
+    /// Samples per voxel edge for the final occupancy report.
+    pub report_samples: usize,
+}
+
+impl VoxelizeOptions {
+    /// Defaults for `size`.
+    pub fn new(size: GridSize) -> VoxelizeOptions {
+        VoxelizeOptions { size, lattice_per_voxel: 10, search: Some(SearchLattice::default()), report_samples: 6 }
+    }
+}
+
+/// Occupancy figures of a voxelisation, by direct sampling.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OccupancyStats {
+    /// Smallest fraction of material in a filled voxel (the target is ≥ 0.25).
+    pub min_filled: f64,
+    /// Largest fraction of material in an empty voxel (the target is ≤ 0.02).
+    pub max_empty: f64,
+    /// Voxels that miss those targets.
+    pub ambiguous: usize,
+    /// Σ min(occ, 1 − occ).
+    pub energy: f64,
+}
+
+/// The result of [`voxelize`].
+#[derive(Clone, Debug)]
+pub struct Voxelization {
+    /// The chosen grid.
+    pub grid: Grid,
+    /// 1 for filled voxels, 0 for empty, x fastest.
+    pub labels: Vec<u8>,
+    /// E_voxel of the chosen grid (lattice estimate).
+    pub energy: f64,
+    /// E_voxel of the naive grid (smallest size, centred).
+    pub naive_energy: f64,
+    /// Grids tried.
+    pub candidates: usize,
+    /// Lattice points sampled.
+    pub lattice_points: usize,
+    /// The chosen grid measured by direct sampling.
+    pub stats: OccupancyStats,
+}
+
+/// Voxelises `mesh` as `options` say.
+///
+/// # Errors
+/// [`VoxelizeError`].
+pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelization, VoxelizeError> {
+    let max = interlock_model::MAX_DIM;
+    match options.size {
+        GridSize::Dims(d) if d.iter().any(|&x| x == 0 || x > max) => {
+            return Err(VoxelizeError::BadSize(format!("{}x{}x{}", d[0], d[1], d[2])));
+        }
+        GridSize::Resolution(n) if n == 0 || n > max => return Err(VoxelizeError::BadSize(n.to_string())),
+        _ => {}
+    }
+    let (lo, hi) = mesh.bounds();
+    let search = options.search.unwrap_or(SearchLattice { sizes: 1, size_range: 0.0, origins: 1 });
+    let grids = transformation_opt::candidates(options.size, lo, hi, search);
+    let grids = if options.search.is_none() { grids[..1].to_vec() } else { grids };
+    let w_max = grids.iter().map(|g| g.voxel_size).fold(0.0, f64::max);
+    let w_min = grids.iter().map(|g| g.voxel_size).fold(f64::INFINITY, f64::min);
+    let pad = w_max * 1.5;
+    let lattice = InsideLattice::new(
+        mesh,
+        lo.map(|v| v - pad),
+        hi.map(|v| v + pad),
+        w_min / options.lattice_per_voxel.max(2) as f64,
+    );
+    let energies: Vec<f64> = grids.par_iter().map(|g| voxel_energy(&lattice, g).0).collect();
+    let mut best = 0;
+    for (i, &e) in energies.iter().enumerate() {
+        if e < energies[best] {
+            best = i;
+        }
+    }
+    let grid = grids[best];
+    let (energy, occ) = voxel_energy(&lattice, &grid);
+    let labels: Vec<u8> = occ.iter().map(|&o| u8::from(o >= 0.5)).collect();
+    if labels.iter().all(|&l| l == 0) {
+        return Err(VoxelizeError::Empty);
+    }
+    let stats = sampled_stats(mesh, &grid, &labels, options.report_samples);
+    Ok(Voxelization {
+        grid,
+        labels,
+        energy,
+        naive_energy: energies[0],
+        candidates: grids.len(),
+        lattice_points: lattice.len(),
+        stats,
+    })
+}
+
+/// Occupancy of every voxel of `grid` with `samples³` stratified points per voxel (cell
+/// centres of a regular sub-grid), measured with fast winding numbers.
+pub fn sampled_occupancy(mesh: &TriMesh, grid: &Grid, samples: usize) -> Vec<f64> {
+    let fwn = FastWindingNumber::new(mesh, FastWindingNumber::DEFAULT_BETA);
+    let s = samples.max(1);
+    (0..grid.cells())
+        .into_par_iter()
+        .map(|i| {
+            let (b0, _) = grid.cell_box(grid.cell(i));
+            let inside = (0..s * s * s)
+                .filter(|&j| {
+                    let c = [j % s, (j / s) % s, j / (s * s)];
+                    let q = [0, 1, 2].map(|a| b0[a] + (c[a] as f64 + 0.5) / s as f64 * grid.voxel_size);
+                    fwn.evaluate(q) > 0.5
+                })
+                .count();
+            inside as f64 / (s * s * s) as f64
+        })
+        .collect()
+}
+
+fn sampled_stats(mesh: &TriMesh, grid: &Grid, labels: &[u8], samples: usize) -> OccupancyStats {
+    let occ = sampled_occupancy(mesh, grid, samples);
+    let mut stats = OccupancyStats { min_filled: 1.0, max_empty: 0.0, ambiguous: 0, energy: 0.0 };
+    for (&o, &l) in occ.iter().zip(labels) {
+        stats.energy += o.min(1.0 - o);
+        if l > 0 {
+            stats.min_filled = stats.min_filled.min(o);
+            stats.ambiguous += usize::from(o < 0.25);
+        } else {
+            stats.max_empty = stats.max_empty.max(o);
+            stats.ambiguous += usize::from(o > 0.02);
+        }
+    }
+    stats
+}

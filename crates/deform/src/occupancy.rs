@@ -1,0 +1,87 @@
+//! How much of a box lies inside a mesh, for many boxes at once.
+//!
+//! The inside/outside test (fast winding number > 0.5) runs once on a fine lattice of sample
+//! points covering every grid the search may try; a 3D prefix sum over the lattice then gives the
+//! fraction of inside samples of any axis-aligned box in O(1). This is the "sample reuse" of the
+//! paper's TransformationOpt: trying another grid origin or voxel size costs a pass over the
+//! voxels, not new winding numbers.
+
+use interlock_mesh::{FastWindingNumber, Point, TriMesh};
+use rayon::prelude::*;
+
+/// Inside flags of a regular lattice, with prefix sums for box queries.
+pub struct InsideLattice {
+    /// Centre of lattice point (0, 0, 0).
+    first: Point,
+    spacing: f64,
+    dims: [usize; 3],
+    /// `prefix[(i, j, k)]` = inside points with indices `< (i, j, k)`, over (dims + 1)³.
+    prefix: Vec<u32>,
+}
+
+impl InsideLattice {
+    /// Samples `[lo, hi]` every `spacing` with the winding number of `mesh`.
+    pub fn new(mesh: &TriMesh, lo: Point, hi: Point, spacing: f64) -> InsideLattice {
+        let fwn = FastWindingNumber::new(mesh, FastWindingNumber::DEFAULT_BETA);
+        let dims = [0, 1, 2].map(|a| (((hi[a] - lo[a]) / spacing).ceil() as usize).max(1));
+        let first = [0, 1, 2].map(|a| lo[a] + 0.5 * spacing);
+        let (nx, ny, nz) = (dims[0], dims[1], dims[2]);
+        let inside: Vec<bool> = (0..nx * ny * nz)
+            .into_par_iter()
+            .map(|i| {
+                let c = [i % nx, (i / nx) % ny, i / (nx * ny)];
+                fwn.evaluate([0, 1, 2].map(|a| first[a] + c[a] as f64 * spacing)) > 0.5
+            })
+            .collect();
+        let (px, py) = (nx + 1, ny + 1);
+        let mut prefix = vec![0u32; px * py * (nz + 1)];
+        for z in 0..nz {
+            for y in 0..ny {
+                for x in 0..nx {
+                    let v = u32::from(inside[x + nx * (y + ny * z)]);
+                    let at = |x: usize, y: usize, z: usize| x + px * (y + py * z);
+                    prefix[at(x + 1, y + 1, z + 1)] =
+                        v + prefix[at(x, y + 1, z + 1)] + prefix[at(x + 1, y, z + 1)] + prefix[at(x + 1, y + 1, z)]
+                            - prefix[at(x, y, z + 1)]
+                            - prefix[at(x, y + 1, z)]
+                            - prefix[at(x + 1, y, z)]
+                            + prefix[at(x, y, z)];
+                }
+            }
+        }
+        InsideLattice { first, spacing, dims, prefix }
+    }
+
+    /// Number of lattice points.
+    pub fn len(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    /// Whether the lattice has no points (never: at least one per axis).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Fraction of the lattice points in the box `[b0, b1)` that are inside the mesh (0 when the
+    /// box holds no lattice point).
+    pub fn occupancy(&self, b0: Point, b1: Point) -> f64 {
+        let range = |a: usize| -> (usize, usize) {
+            let lo = ((b0[a] - self.first[a]) / self.spacing).ceil().max(0.0) as usize;
+            let hi = (((b1[a] - self.first[a]) / self.spacing).ceil().max(0.0) as usize).min(self.dims[a]);
+            (lo.min(hi), hi)
+        };
+        let ((x0, x1), (y0, y1), (z0, z1)) = (range(0), range(1), range(2));
+        let count = (x1 - x0) * (y1 - y0) * (z1 - z0);
+        if count == 0 {
+            return 0.0;
+        }
+        let (px, py) = (self.dims[0] + 1, self.dims[1] + 1);
+        let p = |x: usize, y: usize, z: usize| self.prefix[x + px * (y + py * z)] as i64;
+        let inside = p(x1, y1, z1) - p(x0, y1, z1) - p(x1, y0, z1) - p(x1, y1, z0)
+            + p(x0, y0, z1)
+            + p(x0, y1, z0)
+            + p(x1, y0, z0)
+            - p(x0, y0, z0);
+        inside as f64 / count as f64
+    }
+}

@@ -1,0 +1,43 @@
+//! Voxelising the reference meshes: the search never does worse than the naive grid, the
+//! lattice occupancy agrees with direct sampling, bad sizes are refused.
+
+use interlock_deform::{GridSize, VoxelizeError, VoxelizeOptions, sampled_occupancy, voxelize};
+use interlock_mesh::read_mesh;
+use interlock_testkit::reference_dir;
+
+#[test]
+fn the_search_beats_the_naive_grid_on_the_cow() {
+    let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
+    let mut o = VoxelizeOptions::new(GridSize::Dims([4, 7, 8]));
+    o.search = Some(interlock_deform::SearchLattice { sizes: 3, size_range: 0.1, origins: 3 });
+    let v = voxelize(&cow, &o).expect("voxelises");
+    assert_eq!(v.grid.dims, [4, 7, 8]);
+    assert!(v.energy <= v.naive_energy, "{} > {}", v.energy, v.naive_energy);
+    assert_eq!(v.candidates, 1 + 3 * 27);
+    // About as many voxels as the mesh's volume holds.
+    let filled = v.labels.iter().filter(|&&l| l > 0).count() as f64;
+    let expected = cow.volume() / v.grid.voxel_size.powi(3);
+    assert!(filled > 0.6 * expected && filled < 1.4 * expected, "{filled} filled, volume says {expected}");
+    // The lattice estimate and direct sampling agree voxel by voxel up to the lattice's
+    // resolution.
+    let direct = sampled_occupancy(&cow, &v.grid, 6);
+    let (_, lattice) = interlock_deform::voxel_energy(
+        &interlock_deform::InsideLattice::new(
+            &cow,
+            v.grid.origin,
+            v.grid.cell_box([3, 6, 7]).1,
+            v.grid.voxel_size / 10.0,
+        ),
+        &v.grid,
+    );
+    let worst = direct.iter().zip(&lattice).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(worst < 0.2, "lattice and direct occupancy differ by {worst}");
+}
+
+#[test]
+fn bad_sizes_are_refused() {
+    let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
+    let e = voxelize(&cow, &VoxelizeOptions::new(GridSize::Dims([0, 7, 8]))).expect_err("zero");
+    assert!(matches!(e, VoxelizeError::BadSize(_)));
+    assert!(voxelize(&cow, &VoxelizeOptions::new(GridSize::Resolution(0))).is_err());
+}
