@@ -42,10 +42,10 @@ pub enum Command {
     /// Voxelise a smooth mesh (OBJ, STL, PLY, 3MF) into a shape for `design`.
     ///
     /// Finds the grid placement with the least ambiguous voxelisation (the paper's
-    /// TransformationOpt, with fast winding numbers) and writes volume.vol, optimized.obj (the
-    /// mesh in the frame of the puzzle files: grid centred at the origin) and report.json.
-    /// The mesh deformation of the paper's Algorithm 1 (ARAP) is not implemented yet: the mesh
-    /// is only moved, and the report says how clean the voxelisation is.
+    /// TransformationOpt, with fast winding numbers), then deforms the mesh as rigidly as
+    /// possible into the shell of that voxelisation (ARAP and L-BFGS), and writes volume.vol,
+    /// optimized.obj (the deformed mesh in the frame of the puzzle files: grid centred at the
+    /// origin) and report.json.
     Voxelize(VoxelizeArgs),
 }
 
@@ -168,7 +168,7 @@ pub struct VoxelizeArgs {
     /// Voxels along the mesh's longest side.
     #[arg(long, value_name = "N")]
     pub resolution: Option<usize>,
-    /// Keep the naive grid (smallest fitting voxel size, centred) instead of searching.
+    /// Keep the naive grid (smallest fitting voxel size, centred) and the mesh undeformed.
     #[arg(long)]
     pub no_optimize: bool,
     /// Recorded in the report; the search itself uses no randomness.

@@ -20,6 +20,10 @@ fn voxelize_writes_a_volume_a_placed_mesh_and_a_report() {
     assert_eq!(r["dims"], serde_json::json!([4, 7, 8]));
     assert!(r["energy"]["chosen_grid"].as_f64() <= r["energy"]["naive_grid"].as_f64());
     assert_eq!(r["filled_voxels"], shape.filled_voxels());
+    assert_eq!(r["deformed"], true);
+    assert!(r["occupancy_after"]["max_empty"].as_f64() <= r["occupancy_before"]["max_empty"].as_f64());
+    assert!(r["iterations"].as_array().is_some_and(|i| i.len() > 2));
+    assert!(r["arap_energy_normalized"].as_f64().is_some_and(|e| e >= 0.0));
     // The placed mesh sits in the grid centred at the origin.
     let m = interlock_mesh::read_mesh(&dir.path().join("v/optimized.obj")).expect("mesh");
     let (lo, hi) = m.bounds();
@@ -33,6 +37,7 @@ fn voxelize_writes_a_volume_a_placed_mesh_and_a_report() {
     let rn: Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("n/report.json")).expect("report"))
         .expect("JSON");
     assert_eq!(rn["grids_tried"], 1);
+    assert_eq!(rn["deformed"], false);
 }
 
 #[test]

@@ -6,10 +6,17 @@
 //! (TransformationOpt, [`transformation_opt`](self)), fills the voxels that are at least half
 //! inside, and measures the result again by direct sampling.
 //!
-//! Not yet here: ShellGeneration and the ARAP/L-BFGS MeshOpt that deform the mesh so that
-//! empty voxels hold no material and filled ones keep enough; the mesh is only placed rigidly.
+//! Then [`deform_to_shell`] moves the mesh into the shell of that voxelisation (ShellGeneration,
+//! [`shell`](self)) as rigidly as possible ([`arap`](self) local/global steps with one
+//! factorisation, then [`mesh_opt`](self) with L-BFGS), so that empty voxels hold no material
+//! and filled ones keep about half of their depth. The outer loop of Algorithm 1 runs once: the
+//! grid is not searched again for the deformed mesh.
 
+mod arap;
+mod cotmatrix;
+mod mesh_opt;
 mod occupancy;
+mod shell;
 mod transformation_opt;
 
 pub use occupancy::InsideLattice;
@@ -131,6 +138,136 @@ pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelizatio
         lattice_points: lattice.len(),
         stats,
     })
+}
+
+/// Settings of [`deform_to_shell`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeformOptions {
+    /// β: the shell keeps this fraction of a voxel's depth.
+    pub beta: f64,
+    /// Weight of the voxel term against the shape term (scaled to the mesh).
+    pub stiffness: f64,
+    /// Local/global ARAP iterations.
+    pub arap_iterations: usize,
+    /// L-BFGS iterations of MeshOpt after them.
+    pub lbfgs_iterations: u64,
+    /// The outer limit of the shell lies this fraction of a voxel inside the voxel surface.
+    pub margin: f64,
+}
+
+impl Default for DeformOptions {
+    fn default() -> Self {
+        DeformOptions { beta: 0.5, stiffness: 20.0, arap_iterations: 30, lbfgs_iterations: 60, margin: 0.05 }
+    }
+}
+
+/// The deformed mesh and how far it moved.
+#[derive(Clone, Debug)]
+pub struct Deformation {
+    /// The mesh, same triangles, moved vertices.
+    pub mesh: TriMesh,
+    /// E_shape / Σ w_ij |v0_i − v0_j|² (0 for a rigid motion).
+    pub arap_energy: f64,
+    /// Largest vertex displacement: an upper bound of the Hausdorff distance to the input,
+    /// since both meshes share their triangles.
+    pub max_displacement: f64,
+    /// Symmetric Hausdorff distance between the vertex sets of the input and the deformed mesh
+    /// (each vertex to the nearest vertex of the other): how far the look moved.
+    pub hausdorff: f64,
+    /// Occupancy of the voxels under the deformed mesh, by direct sampling.
+    pub stats: OccupancyStats,
+    /// (E_voxel = Σ a_i d_S(v_i)², normalised E_shape) after every ARAP iteration and after
+    /// L-BFGS.
+    pub iterations: Vec<(f64, f64)>,
+}
+
+/// Deforms `mesh` as rigidly as possible into the shell of `voxels` (Algorithm 1's
+/// RigidTransformation and MeshOpt); `None` if the linear system cannot be factored.
+pub fn deform_to_shell(
+    mesh: &TriMesh,
+    voxels: &Voxelization,
+    options: &DeformOptions,
+    report_samples: usize,
+) -> Option<Deformation> {
+    let shell = shell::Shell::new(voxels.grid, &voxels.labels, options.beta, options.margin);
+    let solver = arap::ArapSolver::new(mesh, options.stiffness)?;
+    let mut v = mesh.positions.clone();
+    let mut rotations = solver.rotations(&v);
+    let mut iterations = Vec::new();
+    let mut record = |v: &[[f64; 3]], r: &[arap::Rotation]| {
+        let voxel: f64 = v.iter().zip(&solver.weights.areas).map(|(p, a)| a * shell.distance(*p).0.powi(2)).sum();
+        let (e, norm) = solver.shape_energy(v, r);
+        iterations.push((voxel, if norm > 0.0 { e / norm } else { 0.0 }));
+    };
+    record(&v, &rotations);
+    for _ in 0..options.arap_iterations {
+        let targets: Vec<[f64; 3]> = v.par_iter().map(|p| shell.project(*p)).collect();
+        v = solver.solve(&rotations, &targets);
+        rotations = solver.rotations(&v);
+        record(&v, &rotations);
+    }
+    if options.lbfgs_iterations > 0 {
+        v = mesh_opt::mesh_opt(&solver, &shell, &rotations, v, options.lbfgs_iterations);
+        rotations = solver.rotations(&v);
+        record(&v, &rotations);
+    }
+    let (e, norm) = solver.shape_energy(&v, &rotations);
+    let max_displacement = v
+        .iter()
+        .zip(&mesh.positions)
+        .map(|(a, b)| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt())
+        .fold(0.0, f64::max);
+    let hausdorff = vertex_hausdorff(&v, &mesh.positions, voxels.grid.voxel_size / 4.0).max(vertex_hausdorff(
+        &mesh.positions,
+        &v,
+        voxels.grid.voxel_size / 4.0,
+    ));
+    let deformed = TriMesh { positions: v, triangles: mesh.triangles.clone() };
+    let stats = sampled_stats(&deformed, &voxels.grid, &voxels.labels, report_samples);
+    Some(Deformation {
+        mesh: deformed,
+        arap_energy: if norm > 0.0 { e / norm } else { 0.0 },
+        max_displacement,
+        hausdorff,
+        stats,
+        iterations,
+    })
+}
+
+/// Largest distance from a point of `from` to its nearest point of `to` (hashed into cells of
+/// size `cell`, searched ring by ring).
+fn vertex_hausdorff(from: &[[f64; 3]], to: &[[f64; 3]], cell: f64) -> f64 {
+    use std::collections::HashMap;
+    let key = |p: &[f64; 3]| p.map(|c| (c / cell).floor() as i64);
+    let mut grid: HashMap<[i64; 3], Vec<[f64; 3]>> = HashMap::new();
+    for p in to {
+        grid.entry(key(p)).or_default().push(*p);
+    }
+    from.par_iter()
+        .map(|p| {
+            let k = key(p);
+            let mut best = f64::INFINITY;
+            for r in 0..64i64 {
+                // Everything within ring r is at most (r + 1)·cell away along some axis.
+                if best.sqrt() <= r as f64 * cell {
+                    break;
+                }
+                for dz in -r..=r {
+                    for dy in -r..=r {
+                        for dx in -r..=r {
+                            if dx.abs().max(dy.abs()).max(dz.abs()) != r {
+                                continue;
+                            }
+                            for q in grid.get(&[k[0] + dx, k[1] + dy, k[2] + dz]).map(Vec::as_slice).unwrap_or(&[]) {
+                                best = best.min((0..3).map(|a| (p[a] - q[a]).powi(2)).sum());
+                            }
+                        }
+                    }
+                }
+            }
+            best.sqrt()
+        })
+        .reduce(|| 0.0, f64::max)
 }
 
 /// Occupancy of every voxel of `grid` with `samples³` stratified points per voxel (cell

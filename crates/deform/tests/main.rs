@@ -41,3 +41,21 @@ fn bad_sizes_are_refused() {
     assert!(matches!(e, VoxelizeError::BadSize(_)));
     assert!(voxelize(&cow, &VoxelizeOptions::new(GridSize::Resolution(0))).is_err());
 }
+
+#[test]
+fn deforming_the_cow_empties_empty_voxels_and_keeps_filled_ones() {
+    use interlock_deform::{DeformOptions, deform_to_shell};
+    let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
+    let v = voxelize(&cow, &VoxelizeOptions::new(GridSize::Dims([4, 7, 8]))).expect("voxelises");
+    let d = deform_to_shell(&cow, &v, &DeformOptions::default(), 6).expect("deforms");
+    assert!(d.stats.max_empty <= 0.02, "{:?}", d.stats);
+    assert!(d.stats.min_filled >= 0.25, "{:?}", d.stats);
+    assert!(d.stats.ambiguous < v.stats.ambiguous, "{:?} vs {:?}", d.stats, v.stats);
+    // The energies: the voxel term falls, the shape term starts at zero.
+    let first = d.iterations[0];
+    let last = *d.iterations.last().expect("iterations");
+    assert!(first.1 < 1e-20);
+    assert!(last.0 < first.0 / 4.0, "{:?}", d.iterations);
+    assert!(d.arap_energy < 0.2);
+    assert_eq!(d.mesh.triangles, cow.triangles);
+}

@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use anyhow::Context;
-use interlock_deform::{GridSize, VoxelizeOptions, voxelize};
+use interlock_deform::{DeformOptions, GridSize, VoxelizeOptions, deform_to_shell, voxelize};
 use interlock_formats::write_atomic;
 use interlock_mesh::{read_mesh, write_obj};
 use interlock_model::{Dims, Puzzle, puzzle_to_string};
@@ -46,14 +46,30 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
             shape.shape_components()
         ));
     }
-    if v.stats.ambiguous > 0 {
-        warnings.push(format!(
-            "{} voxels miss the targets (filled ≥ 0.25, empty ≤ 0.02 of material): the mesh deformation that fixes them is not implemented yet",
-            v.stats.ambiguous
-        ));
+    let deformation = if args.no_optimize {
+        None
+    } else {
+        Some(
+            deform_to_shell(&mesh, &v, &DeformOptions::default(), options.report_samples)
+                .context("factoring the ARAP system")?,
+        )
+    };
+    let after = deformation.as_ref().map_or(v.stats, |d| d.stats);
+    if after.ambiguous > 0 {
+        warnings.push(format!("{} voxels miss the targets (filled ≥ 0.25, empty ≤ 0.02 of material)", after.ambiguous));
+    }
+    if let Some(d) = &deformation {
+        if d.hausdorff > 0.5 * g.voxel_size {
+            warnings.push(format!(
+                "the mesh moved up to {:.3} ({:.2} voxels) to fit the voxels; its look may have changed",
+                d.hausdorff,
+                d.hausdorff / g.voxel_size
+            ));
+        }
     }
     let centre = g.centre();
-    let placed = mesh.clone().map_positions(|p| [0, 1, 2].map(|a| p[a] - centre[a]));
+    let output_mesh = deformation.as_ref().map_or(&mesh, |d| &d.mesh);
+    let placed = output_mesh.clone().map_positions(|p| [0, 1, 2].map(|a| p[a] - centre[a]));
     let dir = &args.out;
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let write = |name: &str, bytes: &[u8]| {
@@ -70,11 +86,17 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
         "origin": half,
         "transform": { "translation": centre.map(|c| -c), "scale": 1.0 },
         "optimized_grid": !args.no_optimize,
-        "deformed": false,
+        "deformed": deformation.is_some(),
         "grids_tried": v.candidates,
         "lattice_points": v.lattice_points,
         "energy": { "naive_grid": v.naive_energy, "chosen_grid": v.energy, "sampled": v.stats.energy },
-        "occupancy": { "min_filled": v.stats.min_filled, "max_empty": v.stats.max_empty, "ambiguous": v.stats.ambiguous },
+        "occupancy_before": { "min_filled": v.stats.min_filled, "max_empty": v.stats.max_empty, "ambiguous": v.stats.ambiguous },
+        "occupancy_after": { "min_filled": after.min_filled, "max_empty": after.max_empty, "ambiguous": after.ambiguous },
+        "iterations": deformation.as_ref().map(|d| d.iterations.iter().map(|(ev, es)| json!({ "e_voxel": ev, "e_shape": es })).collect::<Vec<_>>()),
+        "arap_energy_normalized": deformation.as_ref().map(|d| d.arap_energy),
+        "hausdorff": deformation.as_ref().map(|d| d.hausdorff),
+        "hausdorff_voxels": deformation.as_ref().map(|d| d.hausdorff / g.voxel_size),
+        "max_vertex_displacement": deformation.as_ref().map(|d| d.max_displacement),
         "filled_voxels": shape.filled_voxels(),
         "seed": args.seed,
         "seconds": start.elapsed().as_secs_f64(),
@@ -85,7 +107,7 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
         eprintln!("interlock: warning: {w}");
     }
     println!(
-        "{}x{}x{} voxels of {:.6}: {} filled, E_voxel {:.3} (naive grid {:.3}), min filled {:.2}, max empty {:.2} -> {}",
+        "{}x{}x{} voxels of {:.6}: {} filled, E_voxel {:.3} (naive grid {:.3}), min filled {:.2}, max empty {:.3} -> {}",
         g.dims[0],
         g.dims[1],
         g.dims[2],
@@ -93,8 +115,8 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
         shape.filled_voxels(),
         v.energy,
         v.naive_energy,
-        v.stats.min_filled,
-        v.stats.max_empty,
+        after.min_filled,
+        after.max_empty,
         dir.display()
     );
     Ok(Outcome::Success)
