@@ -58,14 +58,12 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
     if after.ambiguous > 0 {
         warnings.push(format!("{} voxels miss the targets (filled ≥ 0.25, empty ≤ 0.02 of material)", after.ambiguous));
     }
-    if let Some(d) = &deformation {
-        if d.hausdorff > 0.5 * g.voxel_size {
-            warnings.push(format!(
-                "the mesh moved up to {:.3} ({:.2} voxels) to fit the voxels; its look may have changed",
-                d.hausdorff,
-                d.hausdorff / g.voxel_size
-            ));
-        }
+    if let Some(d) = deformation.as_ref().filter(|d| d.hausdorff > 0.5 * g.voxel_size) {
+        warnings.push(format!(
+            "the mesh moved up to {:.3} ({:.2} voxels) to fit the voxels; its look may have changed",
+            d.hausdorff,
+            d.hausdorff / g.voxel_size
+        ));
     }
     let centre = g.centre();
     let output_mesh = deformation.as_ref().map_or(&mesh, |d| &d.mesh);
