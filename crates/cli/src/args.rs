@@ -151,6 +151,11 @@ pub struct ExportArgs {
     /// Scale so that one voxel measures this many millimetres (3MF and STL are read as mm).
     #[arg(long, value_name = "MM")]
     pub voxel_mm: Option<f64>,
+    /// Also cut smooth pieces from this mesh (in the frame of the puzzle files, as
+    /// `voxelize` writes optimized.obj): each piece = mesh ∩ its cells shrunk by the gap, checked
+    /// to be one solid, to keep material in all its voxels and to stay inside its cells.
+    #[arg(long, value_name = "MESH")]
+    pub mesh: Option<PathBuf>,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,

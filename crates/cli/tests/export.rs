@@ -58,3 +58,24 @@ fn bad_export_flags_exit_2() {
         assert_eq!(run.code, 2, "{args:?}: {}", run.stderr);
     }
 }
+
+#[test]
+fn smooth_pieces_are_cut_checked_and_written() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let reference = interlock_testkit::reference_dir();
+    let puz = arg(&reference.join("puzzles/fig_1_teaser/Cow_4x7x8_E1_K4_L6/Cow_4x7x8_E1_K4_L6.puz"));
+    let mesh = arg(&reference.join("meshes/Cow_after_optimization.obj"));
+    let run =
+        interlock(dir.path(), &["export", &puz, "--mesh", &mesh, "--format", "stl", "--tolerance", "0", "--out", "s"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let mut total = 0.0;
+    for i in 1..=4 {
+        let m = read_mesh(&dir.path().join(format!("s/smooth_piece{i}.stl"))).expect("smooth piece");
+        total += m.volume();
+    }
+    let whole = read_mesh(&reference.join("meshes/Cow_after_optimization.obj")).expect("cow").volume();
+    // All of the mesh but its hidden E1 voxel (0.25³), to STL's single precision.
+    assert!((total - (whole - 0.25f64.powi(3))).abs() < 1e-3 * whole, "{total} vs {whole}");
+    // The authors' own pieces leave some voxels nearly empty; the check says so.
+    assert!(run.stdout.contains("FAILS the mechanical check") && run.stderr.contains("thin voxel"), "{}", run.stdout);
+}

@@ -32,7 +32,12 @@ impl Topology {
     /// Closed and 2-manifold with consistent orientation: every edge is shared by exactly two
     /// triangles that run along it in opposite directions.
     pub fn is_closed_manifold(&self) -> bool {
-        self.boundary_edges == 0 && self.non_manifold_edges == 0 && self.degenerate_triangles == 0
+        self.boundary_edges == 0 && self.non_manifold_edges == 0
+    }
+
+    /// Closed, 2-manifold and without zero-area triangles.
+    pub fn is_clean(&self) -> bool {
+        self.is_closed_manifold() && self.degenerate_triangles == 0
     }
 }
 
@@ -132,6 +137,56 @@ impl TriMesh {
         topo
     }
 
+    /// The mesh with vertices at exactly the same position merged (OBJ files often repeat a
+    /// position per normal or texture coordinate), unused vertices dropped.
+    pub fn welded(&self) -> TriMesh {
+        let mut index: HashMap<[u64; 3], u32> = HashMap::new();
+        let mut positions = Vec::new();
+        let remap: Vec<u32> = self
+            .positions
+            .iter()
+            .map(|p| {
+                let key = p.map(|c| (c + 0.0).to_bits());
+                *index.entry(key).or_insert_with(|| {
+                    positions.push(*p);
+                    positions.len() as u32 - 1
+                })
+            })
+            .collect();
+        let triangles = self
+            .triangles
+            .iter()
+            .map(|t| t.map(|i| remap[i as usize]))
+            .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+            .collect();
+        TriMesh { positions, triangles }
+    }
+
+    /// Groups of triangles connected through shared edges: 1 for one connected surface.
+    pub fn edge_components(&self) -> usize {
+        let mut parent: Vec<usize> = (0..self.triangles.len()).collect();
+        fn find(parent: &mut [usize], mut x: usize) -> usize {
+            while parent[x] != x {
+                parent[x] = parent[parent[x]];
+                x = parent[x];
+            }
+            x
+        }
+        let mut by_edge: HashMap<(u32, u32), usize> = HashMap::new();
+        for (i, t) in self.triangles.iter().enumerate() {
+            for k in 0..3 {
+                let (a, b) = (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]));
+                if let Some(&j) = by_edge.get(&(a, b)) {
+                    let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));
+                    parent[ri] = rj;
+                } else {
+                    by_edge.insert((a, b), i);
+                }
+            }
+        }
+        (0..self.triangles.len()).filter(|&i| find(&mut parent, i) == i).count()
+    }
+
     /// The mesh with every position mapped by `f`.
     pub fn map_positions(mut self, f: impl Fn(Point) -> Point) -> TriMesh {
         for p in &mut self.positions {
@@ -155,7 +210,7 @@ mod tests {
     fn tetrahedron_volume_and_topology() {
         let t = tetra();
         assert!((t.volume() - 1.0 / 6.0).abs() < 1e-12);
-        assert!(t.topology().is_closed_manifold());
+        assert!(t.topology().is_clean());
         let mut open = t.clone();
         open.triangles.pop();
         assert_eq!(open.topology().boundary_edges, 3);

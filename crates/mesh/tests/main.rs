@@ -22,7 +22,7 @@ fn every_reference_piece_is_a_closed_manifold_of_the_right_volume() {
                 } else {
                     v < exact && v > size as f64 * (sx * sy * sz) * (1.0 - 2.0 * tolerance).powi(3)
                 };
-                if !topo.is_closed_manifold() || !ok_volume {
+                if !topo.is_clean() || !ok_volume {
                     failures.push(format!(
                         "{} piece {} t={tolerance}: {topo:?}, volume {v} vs {exact}",
                         row.name(),

@@ -1,8 +1,9 @@
 //! `interlock export`: voxel piece meshes for printing.
 
 use anyhow::{Context, bail};
+use interlock_boolean::{ManifoldBoolean, mechanical_check, smooth_pieces};
 use interlock_formats::write_atomic;
-use interlock_mesh::{TriMesh, piece_mesh, write_3mf, write_obj, write_stl};
+use interlock_mesh::{TriMesh, piece_mesh, read_mesh, write_3mf, write_obj, write_stl};
 use interlock_model::read_puzzle;
 use rayon::prelude::*;
 
@@ -32,14 +33,62 @@ pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
     }
     let dir = &args.out;
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let names: Vec<String> = (1..=meshes.len()).map(|i| format!("piece{i}")).collect();
+    write_set(dir, args.format, "piece", "pieces", &meshes)?;
+    for (i, m) in meshes.iter().enumerate() {
+        println!("piece{}: {} triangles, volume {:.6}", i + 1, m.triangles.len(), m.volume());
+    }
+    if let Some(path) = &args.mesh {
+        let smooth_input = read_mesh(path).map_err(|e| {
+            let (msg, shown) = (e.to_string(), path.display().to_string());
+            anyhow::anyhow!(if msg.contains(&shown) { msg } else { format!("{shown}: {msg}") })
+        })?;
+        let smooth = smooth_pieces(&puzzle, &smooth_input, args.tolerance, &ManifoldBoolean)
+            .with_context(|| format!("cutting smooth pieces from {}", path.display()))?;
+        let checks = mechanical_check(&puzzle, &smooth, 5, 0.05);
+        let scaled: Vec<TriMesh> = smooth.iter().map(|m| m.clone().map_positions(|v| v.map(|c| c * scale))).collect();
+        write_set(dir, args.format, "smooth_piece", "smooth_pieces", &scaled)?;
+        for (c, m) in checks.iter().zip(&smooth) {
+            let verdict = if c.passes() { "ok".to_string() } else { "FAILS the mechanical check".to_string() };
+            println!(
+                "smooth_piece{}: {} triangles, volume {:.6}, {} part(s), least material in a voxel {:.2}, {} vertices outside its cells: {verdict}",
+                c.piece + 1,
+                m.triangles.len(),
+                m.volume(),
+                c.components,
+                c.min_material,
+                c.outside_vertices
+            );
+            if !c.passes() {
+                eprintln!(
+                    "interlock: warning: smooth piece {} may not work as designed: {} part(s), {} thin voxel(s), {} vertices outside its cells",
+                    c.piece + 1,
+                    c.components,
+                    c.thin_voxels.len(),
+                    c.outside_vertices
+                );
+            }
+        }
+    }
+    Ok(outcome)
+}
+
+/// Writes `meshes` as `<stem><i>.<ext>` files, or one `<all>.3mf` / `<all>.obj` as the format
+/// asks.
+fn write_set(
+    dir: &std::path::Path,
+    format: MeshFormat,
+    stem: &str,
+    all: &str,
+    meshes: &[TriMesh],
+) -> anyhow::Result<()> {
+    let names: Vec<String> = (1..=meshes.len()).map(|i| format!("{stem}{i}")).collect();
     let named: Vec<(String, &TriMesh)> = names.iter().cloned().zip(meshes.iter()).collect();
     let write = |name: &str, bytes: &[u8]| {
         let path = dir.join(name);
         write_atomic(&path, bytes).with_context(|| format!("writing {}", path.display()))
     };
-    match args.format {
-        MeshFormat::ThreeMf => write("pieces.3mf", &write_3mf(&named)?)?,
+    match format {
+        MeshFormat::ThreeMf => write(&format!("{all}.3mf"), &write_3mf(&named)?)?,
         MeshFormat::Stl => {
             for (name, m) in &named {
                 write(&format!("{name}.stl"), &write_stl(m)?)?;
@@ -49,11 +98,8 @@ pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
             for (name, m) in &named {
                 write(&format!("{name}.obj"), write_obj(&[(name.clone(), *m)]).as_bytes())?;
             }
-            write("pieces.obj", write_obj(&named).as_bytes())?;
+            write(&format!("{all}.obj"), write_obj(&named).as_bytes())?;
         }
     }
-    for (name, m) in &named {
-        println!("{name}: {} triangles, volume {:.6}", m.triangles.len(), m.volume());
-    }
-    Ok(outcome)
+    Ok(())
 }

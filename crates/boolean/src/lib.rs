@@ -1,0 +1,96 @@
+//! Smooth puzzle pieces (official-implementation.md §5): each piece is the smooth mesh
+//! intersected with the piece's voxel cells shrunk by the fabrication gap, so that the printed
+//! pieces look like the model and still move like the voxel pieces.
+//!
+//! The boolean is behind [`MeshBoolean`]; [`ManifoldBoolean`] is the pure-Rust port of Manifold
+//! (manifold-rust), which the crate survey measured as the only library matching the authors'
+//! CGAL results on the official data, self-intersecting meshes included (its `Auto` engine falls
+//! back to the robust arrangement when an operand is a soup). [`mechanical_check`] then says
+//! whether the printed pieces still behave like the designed ones.
+
+mod check;
+
+pub use check::{PieceCheck, mechanical_check};
+
+use interlock_mesh::{TriMesh, piece_mesh};
+use interlock_model::Puzzle;
+use manifold_rust::manifold::Manifold;
+use manifold_rust::types::{BooleanEngine, Error as ManifoldError, MeshGL64};
+use rayon::prelude::*;
+
+/// Why a boolean failed.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum BooleanError {
+    /// An operand is not a closed, orientable surface, so inside and outside are undefined.
+    #[error("{which} is not a closed orientable mesh ({detail})")]
+    NotClosed {
+        /// Which operand.
+        which: &'static str,
+        /// What the backend said.
+        detail: String,
+    },
+    /// The backend failed on the operation itself.
+    #[error("boolean failed: {0}")]
+    Failed(String),
+}
+
+/// Intersection of two closed meshes.
+pub trait MeshBoolean: Sync {
+    /// `a ∩ b`.
+    ///
+    /// # Errors
+    /// [`BooleanError`].
+    fn intersect(&self, a: &TriMesh, b: &TriMesh) -> Result<TriMesh, BooleanError>;
+}
+
+/// The manifold-rust backend.
+pub struct ManifoldBoolean;
+
+fn to_manifold(mesh: &TriMesh, which: &'static str) -> Result<Manifold, BooleanError> {
+    let mesh = mesh.welded();
+    let gl = MeshGL64 {
+        num_prop: 3,
+        vert_properties: mesh.positions.iter().flatten().copied().collect(),
+        tri_verts: mesh.triangles.iter().flatten().map(|&i| i as u64).collect(),
+        ..Default::default()
+    };
+    let m = Manifold::from_mesh_gl64_robust(&gl);
+    match m.status() {
+        ManifoldError::NoError => Ok(m),
+        e => Err(BooleanError::NotClosed { which, detail: format!("{e:?}") }),
+    }
+}
+
+impl MeshBoolean for ManifoldBoolean {
+    fn intersect(&self, a: &TriMesh, b: &TriMesh) -> Result<TriMesh, BooleanError> {
+        let (ma, mb) = (to_manifold(a, "the first mesh")?, to_manifold(b, "the second mesh")?);
+        let r = ma.intersection_with_engine(&mb, BooleanEngine::Auto);
+        if r.status() != ManifoldError::NoError {
+            return Err(BooleanError::Failed(format!("{:?}", r.status())));
+        }
+        let gl = r.get_mesh_gl64(-1);
+        let stride = gl.num_prop as usize;
+        let positions = gl.vert_properties.chunks_exact(stride.max(3)).map(|c| [c[0], c[1], c[2]]).collect();
+        let triangles = gl.tri_verts.chunks_exact(3).map(|t| [t[0] as u32, t[1] as u32, t[2] as u32]).collect();
+        Ok(TriMesh { positions, triangles })
+    }
+}
+
+/// The smooth pieces of `puzzle` cut from `mesh` (in the frame of the puzzle files: grid
+/// centred at the origin), each the mesh ∩ the piece's voxel cells shrunk by `tolerance`
+/// (a fraction of the voxel size). A piece the mesh misses entirely comes out empty.
+///
+/// # Errors
+/// [`BooleanError`] from the first piece that fails.
+pub fn smooth_pieces(
+    puzzle: &Puzzle,
+    mesh: &TriMesh,
+    tolerance: f64,
+    backend: &dyn MeshBoolean,
+) -> Result<Vec<TriMesh>, BooleanError> {
+    (0..puzzle.num_pieces())
+        .into_par_iter()
+        .map(|p| backend.intersect(&piece_mesh(puzzle, p, tolerance), mesh))
+        .collect()
+}
