@@ -104,11 +104,23 @@ pub struct SearchArgs {
 /// Flags of `interlock design`.
 #[derive(clap::Args, Debug)]
 pub struct DesignArgs {
-    /// The shape: a `.vol` (or a `.puz`, whose labels are ignored).
+    /// The shape: a `.vol` (or a `.puz`, whose labels are ignored), or a mesh (`.obj`, `.stl`,
+    /// `.ply`, `.3mf`) with --dims or --resolution: it is voxelised first (into DIR/voxelize),
+    /// and the voxel and smooth pieces are exported for printing (into DIR/print).
     pub volume: PathBuf,
     /// Number of pieces K.
     #[arg(long, value_name = "K")]
     pub pieces: usize,
+    /// For a mesh: grid size W x H x D.
+    #[arg(long, value_name = "WxHxD", value_parser = parse_dims, conflicts_with = "resolution")]
+    pub dims: Option<[usize; 3]>,
+    /// For a mesh: voxels along its longest side.
+    #[arg(long, value_name = "N")]
+    pub resolution: Option<usize>,
+    /// Empty one fully enclosed voxel first (like the paper's "E1" models), so that a key piece
+    /// has somewhere to slide; done anyway for a mesh whose shape has no room for a key.
+    #[arg(long)]
+    pub e1: bool,
     /// Level, seed, time limit, threads, output.
     #[command(flatten)]
     pub search: SearchArgs,

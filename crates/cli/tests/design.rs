@@ -119,3 +119,46 @@ fn bad_design_requests_exit_2() {
     assert_eq!(run.code, 2, "{}", run.stderr);
     assert!(run.stderr.contains("not valid"), "{}", run.stderr);
 }
+
+#[test]
+fn a_mesh_becomes_a_printable_puzzle_in_one_command() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let cow = arg(&interlock_testkit::reference_dir().join("meshes/Cow_after_optimization.obj"));
+    let run =
+        interlock(dir.path(), &["design", &cow, "--dims", "4x7x8", "--pieces", "3", "--level", "3", "--out", "cow"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    for f in [
+        "voxelize/volume.vol",
+        "voxelize/optimized.obj",
+        "puzzle.puz",
+        "report.json",
+        "print/pieces.3mf",
+        "print/smooth_pieces.3mf",
+    ] {
+        assert!(dir.path().join("cow").join(f).is_file(), "{f} written");
+    }
+    for stage in ["[1/3]", "[2/3]", "[3/3]"] {
+        assert!(run.stderr.contains(stage), "{}", run.stderr);
+    }
+    let smooth = interlock_mesh::read_mesh(&dir.path().join("cow/print/smooth_pieces.3mf")).expect("3mf reads");
+    assert!(smooth.volume() > 0.0);
+    let no_size = interlock(dir.path(), &["design", &cow, "--pieces", "3", "--level", "3", "--out", "x"]);
+    assert_eq!(no_size.code, 2);
+    assert!(no_size.stderr.contains("--dims"), "{}", no_size.stderr);
+}
+
+#[test]
+fn e1_empties_an_enclosed_voxel_of_a_solid_shape() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut text = String::from("5 5 5\n1 1 1\n");
+    for _ in 0..125 {
+        text.push_str("1 ");
+    }
+    let solid = file(dir.path(), "solid.vol", text.as_bytes());
+    let refused = interlock(dir.path(), &["design", &arg(&solid), "--pieces", "3", "--level", "3", "--out", "a"]);
+    assert_eq!(refused.code, 2);
+    assert!(refused.stderr.contains("no hole or concavity"), "{}", refused.stderr);
+    let run = interlock(dir.path(), &["design", &arg(&solid), "--pieces", "3", "--level", "3", "--e1", "--out", "b"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(run.stderr.contains("[2, 2, 2]"), "the centre is emptied: {}", run.stderr);
+}

@@ -225,6 +225,30 @@ impl Run<'_> {
     }
 }
 
+/// The shape with one hidden empty voxel, like the paper's "E1" models: the filled voxel with
+/// all six neighbours filled that is closest to the shape's centre (lowest index on ties), so a
+/// key piece has somewhere to slide. `None` when no voxel is enclosed on all six sides.
+pub fn with_hidden_hole(shape: &Puzzle) -> Option<(Puzzle, [i32; 3])> {
+    let dims = shape.dims();
+    let labels = shape.labels();
+    let filled: Vec<usize> = (0..labels.len()).filter(|&i| labels[i] != 0).collect();
+    let centre =
+        [0, 1, 2].map(|a| filled.iter().map(|&i| dims.cell(i)[a] as f64).sum::<f64>() / filled.len().max(1) as f64);
+    let enclosed = filled.iter().copied().filter(|&i| {
+        let c = dims.cell(i);
+        interlock_model::Direction::ALL
+            .iter()
+            .all(|&d| dims.index(interlock_model::Dims::step(c, d)).is_some_and(|j| labels[j] != 0))
+    });
+    let best = enclosed.min_by(|&a, &b| {
+        let dist = |i: usize| (0..3).map(|k| (dims.cell(i)[k] as f64 - centre[k]).powi(2)).sum::<f64>();
+        dist(a).total_cmp(&dist(b)).then(a.cmp(&b))
+    })?;
+    let mut next = labels.to_vec();
+    next[best] = 0;
+    Some((Puzzle::new(dims, shape.voxel_size(), next).ok()?, dims.cell(best)))
+}
+
 fn check_request(filled: usize, options: &DesignOptions) -> Result<(), DesignError> {
     if options.pieces < 2 {
         return Err(DesignError::TooFewPieces(options.pieces));

@@ -66,20 +66,71 @@ fn in_pool<T: Send>(jobs: Option<usize>, f: impl FnOnce() -> T + Send) -> anyhow
 }
 
 pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
-    let (shape, trailing) = read_volume(&args.volume)?;
-    if trailing > 0 {
-        eprintln!(
-            "interlock: {}: warning: ignoring {trailing} number(s) after the last label, as the authors' reader does",
-            args.volume.display()
-        );
-    }
+    let ext = args.volume.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
+    let from_mesh = matches!(ext.as_str(), "obj" | "stl" | "ply" | "3mf");
     let opts = options(&args.search, args.pieces)?;
+    let stage = |n: usize, what: &str| {
+        if from_mesh && !args.search.quiet {
+            eprintln!("interlock: [{n}/3] {what}");
+        }
+    };
+    let shape = if from_mesh {
+        let size = match (args.dims, args.resolution) {
+            (Some(d), _) => interlock_deform::GridSize::Dims(d),
+            (None, Some(n)) => interlock_deform::GridSize::Resolution(n),
+            (None, None) => {
+                bail!("{}: a mesh needs --dims WxHxD or --resolution N to be voxelised", args.volume.display())
+            }
+        };
+        stage(1, "voxelising and deforming the mesh");
+        let dir = args.search.out.join("voxelize");
+        in_pool(args.search.jobs, || {
+            super::voxelize::voxelize_into(&args.volume, size, false, args.search.seed, &dir)
+        })??
+    } else {
+        let (shape, trailing) = read_volume(&args.volume)?;
+        if trailing > 0 {
+            eprintln!(
+                "interlock: {}: warning: ignoring {trailing} number(s) after the last label, as the authors' reader does",
+                args.volume.display()
+            );
+        }
+        shape
+    };
+    let needs_hole = args.e1
+        || (from_mesh
+            && interlock_design::design(&shape, &probe_options(&opts), &interlock_design::NoProgress).err()
+                == Some(interlock_design::DesignError::NoRoomForKey));
+    let shape = if needs_hole {
+        match interlock_design::with_hidden_hole(&shape) {
+            Some((holed, cell)) => {
+                eprintln!("interlock: emptied the enclosed voxel {cell:?} so a key piece can slide (an \"E1\" shape)");
+                holed
+            }
+            None => bail!(
+                "{}: no voxel is enclosed on all six sides, so none can be emptied for a key; try a finer grid",
+                args.volume.display()
+            ),
+        }
+    } else {
+        shape
+    };
+    stage(2, "designing the pieces");
     let bar = Bar::new(args.search.quiet, opts.target_level);
     let outcome = in_pool(args.search.jobs, || design(&shape, &opts, &bar))??;
     if let Some(b) = &bar.0 {
         b.finish_and_clear();
     }
-    finish(&args.search, &shape, &opts, &outcome, &args.volume, "design")
+    let result = finish(&args.search, &shape, &opts, &outcome, &args.volume, "design")?;
+    if let Some(puzzle) = outcome.puzzle.as_ref().filter(|_| from_mesh) {
+        stage(3, "exporting voxel and smooth pieces for printing");
+        let smooth = args.search.out.join("voxelize/optimized.obj");
+        let print = args.search.out.join("print");
+        in_pool(args.search.jobs, || {
+            super::export::export_into(puzzle, Some(&smooth), 0.02, crate::args::MeshFormat::ThreeMf, None, &print)
+        })??;
+    }
+    Ok(result)
 }
 
 pub fn run_modify(args: ModifyArgs) -> anyhow::Result<Outcome> {
@@ -91,6 +142,13 @@ pub fn run_modify(args: ModifyArgs) -> anyhow::Result<Outcome> {
         b.finish_and_clear();
     }
     finish(&args.search, &start, &opts, &outcome, &args.puzzle, "modify")
+}
+
+/// Options that make `design` only check the request (its errors come before any search).
+fn probe_options(opts: &DesignOptions) -> DesignOptions {
+    let mut o = opts.clone();
+    o.time_limit = Some(Duration::ZERO);
+    o
 }
 
 /// Verifies the best puzzle from its written text, writes every output, and says how it went.

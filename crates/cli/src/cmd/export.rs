@@ -11,13 +11,27 @@ use crate::Outcome;
 use crate::args::{ExportArgs, MeshFormat};
 
 pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
+    let puzzle = read_puzzle(&args.puzzle)?;
+    export_into(&puzzle, args.mesh.as_deref(), args.tolerance, args.format, args.voxel_mm, &args.out)
+}
+
+/// Writes the voxel pieces of `puzzle` (and its smooth pieces cut from `mesh`) into `dir`.
+pub fn export_into(
+    puzzle: &interlock_model::Puzzle,
+    mesh: Option<&std::path::Path>,
+    tolerance: f64,
+    format: MeshFormat,
+    voxel_mm: Option<f64>,
+    dir: &std::path::Path,
+) -> anyhow::Result<Outcome> {
+    let args = ExportSettings { tolerance, format, voxel_mm, mesh };
     if !(0.0..0.5).contains(&args.tolerance) {
         bail!("--tolerance {}: give a fraction of the voxel size from 0 up to (not including) 0.5", args.tolerance);
     }
     if let Some(mm) = args.voxel_mm.filter(|mm| !(mm.is_finite() && *mm > 0.0)) {
         bail!("--voxel-mm {mm}: give a positive size");
     }
-    let puzzle = read_puzzle(&args.puzzle)?;
+    let puzzle = puzzle.clone();
     let scale = args.voxel_mm.map_or(1.0, |mm| mm / puzzle.voxel_size()[0]);
     let meshes: Vec<TriMesh> = (0..puzzle.num_pieces())
         .into_par_iter()
@@ -31,13 +45,12 @@ pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
             outcome = Outcome::TaskFailed;
         }
     }
-    let dir = &args.out;
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     write_set(dir, args.format, "piece", "pieces", &meshes)?;
     for (i, m) in meshes.iter().enumerate() {
         println!("piece{}: {} triangles, volume {:.6}", i + 1, m.triangles.len(), m.volume());
     }
-    if let Some(path) = &args.mesh {
+    if let Some(path) = args.mesh {
         let smooth_input = read_mesh(path).map_err(|e| {
             let (msg, shown) = (e.to_string(), path.display().to_string());
             anyhow::anyhow!(if msg.contains(&shown) { msg } else { format!("{shown}: {msg}") })
@@ -70,6 +83,13 @@ pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
         }
     }
     Ok(outcome)
+}
+
+struct ExportSettings<'a> {
+    tolerance: f64,
+    format: MeshFormat,
+    voxel_mm: Option<f64>,
+    mesh: Option<&'a std::path::Path>,
 }
 
 /// Writes `meshes` as `<stem><i>.<ext>` files, or one `<all>.3mf` / `<all>.obj` as the format

@@ -13,10 +13,28 @@ use crate::Outcome;
 use crate::args::VoxelizeArgs;
 
 pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
+    let size = match (args.dims, args.resolution) {
+        (Some(d), _) => GridSize::Dims(d),
+        (None, Some(n)) => GridSize::Resolution(n),
+        (None, None) => unreachable!("clap requires --dims or --resolution"),
+    };
+    voxelize_into(&args.mesh, size, args.no_optimize, args.seed, &args.out)?;
+    Ok(Outcome::Success)
+}
+
+/// Voxelises the mesh at `mesh_path` into `dir` (volume.vol, optimized.obj, report.json) and
+/// returns the shape.
+pub fn voxelize_into(
+    mesh_path: &std::path::Path,
+    size: GridSize,
+    no_optimize: bool,
+    seed: u64,
+    dir: &std::path::Path,
+) -> anyhow::Result<Puzzle> {
     let start = Instant::now();
-    let mesh = read_mesh(&args.mesh).map_err(|e| {
+    let mesh = read_mesh(mesh_path).map_err(|e| {
         let msg = e.to_string();
-        let shown = args.mesh.display().to_string();
+        let shown = mesh_path.display().to_string();
         anyhow::anyhow!(if msg.contains(&shown) { msg } else { format!("{shown}: {msg}") })
     })?;
     let topo = mesh.topology();
@@ -27,13 +45,8 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
             topo.boundary_edges, topo.non_manifold_edges
         ));
     }
-    let size = match (args.dims, args.resolution) {
-        (Some(d), _) => GridSize::Dims(d),
-        (None, Some(n)) => GridSize::Resolution(n),
-        (None, None) => unreachable!("clap requires --dims or --resolution"),
-    };
     let mut options = VoxelizeOptions::new(size);
-    if args.no_optimize {
+    if no_optimize {
         options.search = None;
     }
     let v = voxelize(&mesh, &options)?;
@@ -46,7 +59,7 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
             shape.shape_components()
         ));
     }
-    let deformation = if args.no_optimize {
+    let deformation = if no_optimize {
         None
     } else {
         Some(
@@ -68,7 +81,6 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
     let centre = g.centre();
     let output_mesh = deformation.as_ref().map_or(&mesh, |d| &d.mesh);
     let placed = output_mesh.clone().map_positions(|p| [0, 1, 2].map(|a| p[a] - centre[a]));
-    let dir = &args.out;
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let write = |name: &str, bytes: &[u8]| {
         let path = dir.join(name);
@@ -78,12 +90,12 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
     write("optimized.obj", write_obj(&[("optimized".to_string(), &placed)]).as_bytes())?;
     let half = [0, 1, 2].map(|a| -(g.dims[a] as f64) * g.voxel_size / 2.0);
     let report = json!({
-        "input": args.mesh.display().to_string(),
+        "input": mesh_path.display().to_string(),
         "dims": g.dims,
         "voxel_size": g.voxel_size,
         "origin": half,
         "transform": { "translation": centre.map(|c| -c), "scale": 1.0 },
-        "optimized_grid": !args.no_optimize,
+        "optimized_grid": !no_optimize,
         "deformed": deformation.is_some(),
         "grids_tried": v.candidates,
         "lattice_points": v.lattice_points,
@@ -96,7 +108,7 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
         "hausdorff_voxels": deformation.as_ref().map(|d| d.hausdorff / g.voxel_size),
         "max_vertex_displacement": deformation.as_ref().map(|d| d.max_displacement),
         "filled_voxels": shape.filled_voxels(),
-        "seed": args.seed,
+        "seed": seed,
         "seconds": start.elapsed().as_secs_f64(),
         "warnings": warnings,
     });
@@ -117,5 +129,5 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
         after.max_empty,
         dir.display()
     );
-    Ok(Outcome::Success)
+    Ok(shape)
 }
