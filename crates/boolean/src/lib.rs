@@ -77,6 +77,13 @@ impl MeshBoolean for ManifoldBoolean {
     }
 }
 
+/// Whether `mesh` intersects itself (an ARAP-deformed mesh can; booleans then need the robust
+/// engine, and the winding-number occupancy stays valid). `None` when the mesh is not a closed
+/// orientable surface at all.
+pub fn has_self_intersections(mesh: &TriMesh) -> Option<bool> {
+    to_manifold(mesh, "the mesh").ok().map(|m| m.has_self_intersections())
+}
+
 /// The smooth pieces of `puzzle` cut from `mesh` (in the frame of the puzzle files: grid
 /// centred at the origin), each the mesh ∩ the piece's voxel cells shrunk by `tolerance`
 /// (a fraction of the voxel size). A piece the mesh misses entirely comes out empty.

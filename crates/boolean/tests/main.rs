@@ -36,3 +36,47 @@ fn cow_pieces_add_up_to_the_mesh_and_match_the_authors() {
         assert_eq!(c.outside_vertices, 0, "{c:?}");
     }
 }
+
+#[test]
+fn self_intersections_are_detected() {
+    use interlock_boolean::has_self_intersections;
+    let meshes = reference_dir().join("meshes");
+    let bird = read_mesh(&meshes.join("AngryBird_after_optimization.obj")).expect("bird");
+    assert_eq!(has_self_intersections(&bird), Some(true), "rust-crates.md: AngryBird self-intersects");
+    let cow = read_mesh(&meshes.join("Cow_after_optimization.obj")).expect("cow");
+    assert_eq!(has_self_intersections(&cow), Some(false));
+}
+
+#[test]
+fn every_reference_smooth_result_matches_the_authors_pieces() {
+    let cases = [
+        (
+            "fig_13_results_smooth/Angry_bird_7x6x8_E1_K5_L10/Angry_bird_7x6x8_E1_K5_L10.puz",
+            "AngryBird_after_optimization.obj",
+        ),
+        ("fig_13_results_smooth/Pumpkin_9x9x9_E1_K5_L9/Pumpkin_9x9x9_E1_K5_L9.puz", "Pumpkin_after_optimization.obj"),
+        (
+            "fig_13_results_smooth/Squirrel_6x9x8_E1_K3_L10/Squirrel_6x9x8_E1_K3_L10.puz",
+            "Squirrel_after_optimization.obj",
+        ),
+    ];
+    let mut report = Vec::new();
+    for (puz, mesh) in cases {
+        let path = reference_dir().join("puzzles").join(puz);
+        let puzzle = read_puzzle(&path).expect("puzzle");
+        let mesh = read_mesh(&reference_dir().join("meshes").join(mesh)).expect("mesh");
+        let pieces = smooth_pieces(&puzzle, &mesh, 0.0, &ManifoldBoolean).expect("boolean");
+        let checks = mechanical_check(&puzzle, &pieces, 4, 0.02);
+        for (i, p) in pieces.iter().enumerate() {
+            assert!(p.topology().is_closed_manifold(), "{puz} piece {}", i + 1);
+            assert_eq!(checks[i].outside_vertices, 0, "{puz} piece {}", i + 1);
+            let theirs = path.with_file_name(format!("smooth_piece{}.obj", i + 1));
+            if let Ok(t) = read_mesh(&theirs) {
+                let rel = (p.volume() - t.volume()).abs() / t.volume().abs();
+                report.push(format!("{puz} piece {}: relative volume difference {rel:.1e}", i + 1));
+                assert!(rel < 1e-3, "{puz} piece {}: {} vs authors' {}", i + 1, p.volume(), t.volume());
+            }
+        }
+    }
+    assert_eq!(report.len(), 13, "5 + 5 + 3 pieces: {report:?}");
+}

@@ -45,6 +45,10 @@ pub fn voxelize_into(
             topo.boundary_edges, topo.non_manifold_edges
         ));
     }
+    let input_self_intersects = interlock_boolean::has_self_intersections(&mesh);
+    if input_self_intersects == Some(true) {
+        warnings.push("the mesh intersects itself; winding numbers still decide inside and outside".to_string());
+    }
     let mut options = VoxelizeOptions::new(size);
     if no_optimize {
         options.search = None;
@@ -78,6 +82,13 @@ pub fn voxelize_into(
             d.hausdorff / g.voxel_size
         ));
     }
+    let output_self_intersects = deformation.as_ref().and_then(|d| interlock_boolean::has_self_intersections(&d.mesh));
+    if output_self_intersects == Some(true) && input_self_intersects != Some(true) {
+        warnings.push(
+            "the deformed mesh intersects itself; smooth pieces then need the robust boolean (used automatically)"
+                .to_string(),
+        );
+    }
     let centre = g.centre();
     let output_mesh = deformation.as_ref().map_or(&mesh, |d| &d.mesh);
     let placed = output_mesh.clone().map_positions(|p| [0, 1, 2].map(|a| p[a] - centre[a]));
@@ -97,6 +108,7 @@ pub fn voxelize_into(
         "transform": { "translation": centre.map(|c| -c), "scale": 1.0 },
         "optimized_grid": !no_optimize,
         "deformed": deformation.is_some(),
+        "self_intersecting": { "input": input_self_intersects, "output": output_self_intersects },
         "grids_tried": v.candidates,
         "lattice_points": v.lattice_points,
         "energy": { "naive_grid": v.naive_energy, "chosen_grid": v.energy, "sampled": v.stats.energy },
