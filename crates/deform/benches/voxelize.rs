@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use interlock_deform::{DeformOptions, GridSize, VoxelizeOptions, deform_to_shell, voxelize};
+use interlock_deform::{DeformOptions, GridSize, VoxelizeOptions, deform_best, voxelize};
 use interlock_mesh::read_mesh;
 use interlock_testkit::reference_dir;
 
@@ -23,7 +23,7 @@ fn main() {
         let mesh = read_mesh(&reference_dir().join("meshes").join(name)).expect("mesh");
         let t = Instant::now();
         let v = voxelize(&mesh, &VoxelizeOptions::new(GridSize::Dims(dims))).expect("voxelises");
-        let d = deform_to_shell(&mesh, &v, &DeformOptions::default(), 6).expect("deforms");
+        let d = deform_best(&mesh, &v, &DeformOptions::default(), &[0.05, 0.15], 6).expect("deforms");
         let s = d.stats;
         println!(
             "{name:<36} {:>8} {:>8.2} {:>8} {:>10.3} {:>10.3} {:>9} {:>11.2}",

@@ -157,7 +157,7 @@ pub struct DeformOptions {
 
 impl Default for DeformOptions {
     fn default() -> Self {
-        DeformOptions { beta: 0.5, stiffness: 20.0, arap_iterations: 30, lbfgs_iterations: 60, margin: 0.05 }
+        DeformOptions { beta: 0.5, stiffness: 5.0, arap_iterations: 30, lbfgs_iterations: 150, margin: 0.1 }
     }
 }
 
@@ -232,6 +232,32 @@ pub fn deform_to_shell(
         stats,
         iterations,
     })
+}
+
+/// [`deform_to_shell`] with the outer margin of `options` and, while voxels still miss the
+/// targets, with the other margins of `margins` in turn; keeps the result with the fewest such
+/// voxels (then the smallest Hausdorff distance). A larger margin keeps triangles out of empty
+/// voxels, a smaller one leaves more material in thin filled voxels; which one a mesh needs
+/// depends on it (Moai and AngryBird want 0.1, the Cow 0.05).
+pub fn deform_best(
+    mesh: &TriMesh,
+    voxels: &Voxelization,
+    options: &DeformOptions,
+    margins: &[f64],
+    report_samples: usize,
+) -> Option<Deformation> {
+    let mut best: Option<Deformation> = None;
+    for margin in std::iter::once(options.margin).chain(margins.iter().copied()) {
+        let d = deform_to_shell(mesh, voxels, &DeformOptions { margin, ..*options }, report_samples)?;
+        let better = best.as_ref().is_none_or(|b| (d.stats.ambiguous, d.hausdorff) < (b.stats.ambiguous, b.hausdorff));
+        if better {
+            best = Some(d);
+        }
+        if best.as_ref().is_some_and(|b| b.stats.ambiguous == 0) {
+            break;
+        }
+    }
+    best
 }
 
 /// Largest distance from a point of `from` to its nearest point of `to` (hashed into cells of

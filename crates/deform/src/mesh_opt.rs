@@ -7,6 +7,8 @@ use argmin::core::{CostFunction, Error, Executor, Gradient, State};
 use argmin::solver::linesearch::MoreThuenteLineSearch;
 use argmin::solver::quasinewton::LBFGS;
 
+use rayon::prelude::*;
+
 use crate::arap::{ArapSolver, Rotation};
 use crate::shell::Shell;
 
@@ -27,9 +29,10 @@ impl CostFunction for Problem<'_> {
     fn cost(&self, x: &Vec<f64>) -> Result<f64, Error> {
         let v = unpack(x);
         let (shape, _) = self.arap.shape_energy(&v, self.rotations);
-        let voxel: f64 =
-            v.iter().zip(&self.arap.weights.areas).map(|(p, a)| a * self.shell.distance(*p).0.powi(2)).sum();
-        Ok(shape + self.arap.lambda * voxel)
+        // Summed in a fixed order after a parallel map, so the result does not depend on threads.
+        let terms: Vec<f64> =
+            v.par_iter().zip(&self.arap.weights.areas).map(|(p, a)| a * self.shell.distance(*p).0.powi(2)).collect();
+        Ok(shape + self.arap.lambda * terms.iter().sum::<f64>())
     }
 }
 
@@ -39,24 +42,28 @@ impl Gradient for Problem<'_> {
 
     fn gradient(&self, x: &Vec<f64>) -> Result<Vec<f64>, Error> {
         let v = unpack(x);
-        let mut g = vec![0.0; x.len()];
         let rest = &self.arap.rest;
-        for i in 0..v.len() {
-            for &(j, w) in &self.arap.weights.neighbours[i] {
-                let j = j as usize;
-                let e0 = [0, 1, 2].map(|a| rest[i][a] - rest[j][a]);
-                let (ri, rj) = (&self.rotations[i], &self.rotations[j]);
-                for a in 0..3 {
-                    let rot = (0..3).map(|b| (ri[a][b] + rj[a][b]) * e0[b]).sum::<f64>();
-                    g[3 * i + a] += 2.0 * w * (2.0 * (v[i][a] - v[j][a]) - rot);
+        let per_vertex: Vec<[f64; 3]> = (0..v.len())
+            .into_par_iter()
+            .map(|i| {
+                let mut g = [0.0; 3];
+                for &(j, w) in &self.arap.weights.neighbours[i] {
+                    let j = j as usize;
+                    let e0 = [0, 1, 2].map(|a| rest[i][a] - rest[j][a]);
+                    let (ri, rj) = (&self.rotations[i], &self.rotations[j]);
+                    for a in 0..3 {
+                        let rot = (0..3).map(|b| (ri[a][b] + rj[a][b]) * e0[b]).sum::<f64>();
+                        g[a] += 2.0 * w * (2.0 * (v[i][a] - v[j][a]) - rot);
+                    }
                 }
-            }
-            let (d, grad) = self.shell.distance(v[i]);
-            for a in 0..3 {
-                g[3 * i + a] += self.arap.lambda * 2.0 * self.arap.weights.areas[i] * d * grad[a];
-            }
-        }
-        Ok(g)
+                let (d, grad) = self.shell.distance(v[i]);
+                for a in 0..3 {
+                    g[a] += self.arap.lambda * 2.0 * self.arap.weights.areas[i] * d * grad[a];
+                }
+                g
+            })
+            .collect();
+        Ok(per_vertex.into_iter().flatten().collect())
     }
 }
 

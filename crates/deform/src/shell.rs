@@ -40,23 +40,33 @@ impl Shell {
         let inside = self.is_filled(cell);
         let mut best = f64::INFINITY;
         let mut nearest = x;
-        for dz in -2..=2 {
-            for dy in -2..=2 {
-                for dx in -2..=2 {
-                    let c = [cell[0] + dx, cell[1] + dy, cell[2] + dz];
-                    if self.is_filled(c) == inside {
-                        continue;
-                    }
-                    let q = [0, 1, 2].map(|a| {
-                        let lo = self.grid.origin[a] + c[a] as f64 * w;
-                        x[a].clamp(lo, lo + w)
-                    });
-                    let d2 = (0..3).map(|a| (x[a] - q[a]).powi(2)).sum::<f64>();
-                    if d2 < best {
-                        best = d2;
-                        nearest = q;
+        // Ring 1 first: a box two cells away is at least a voxel away, so a hit within a voxel
+        // is final; otherwise look one ring further.
+        for reach in [1i64, 2] {
+            for dz in -reach..=reach {
+                for dy in -reach..=reach {
+                    for dx in -reach..=reach {
+                        if reach == 2 && dx.abs().max(dy.abs()).max(dz.abs()) < 2 {
+                            continue;
+                        }
+                        let c = [cell[0] + dx, cell[1] + dy, cell[2] + dz];
+                        if self.is_filled(c) == inside {
+                            continue;
+                        }
+                        let q = [0, 1, 2].map(|a| {
+                            let lo = self.grid.origin[a] + c[a] as f64 * w;
+                            x[a].clamp(lo, lo + w)
+                        });
+                        let d2 = (0..3).map(|a| (x[a] - q[a]).powi(2)).sum::<f64>();
+                        if d2 < best {
+                            best = d2;
+                            nearest = q;
+                        }
                     }
                 }
+            }
+            if best <= w * w {
+                break;
             }
         }
         if !best.is_finite() {

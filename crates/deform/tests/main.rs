@@ -44,10 +44,10 @@ fn bad_sizes_are_refused() {
 
 #[test]
 fn deforming_the_cow_empties_empty_voxels_and_keeps_filled_ones() {
-    use interlock_deform::{DeformOptions, deform_to_shell};
+    use interlock_deform::{DeformOptions, deform_best};
     let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
     let v = voxelize(&cow, &VoxelizeOptions::new(GridSize::Dims([4, 7, 8]))).expect("voxelises");
-    let d = deform_to_shell(&cow, &v, &DeformOptions::default(), 6).expect("deforms");
+    let d = deform_best(&cow, &v, &DeformOptions::default(), &[0.05, 0.15], 6).expect("deforms");
     assert!(d.stats.max_empty <= 0.02, "{:?}", d.stats);
     assert!(d.stats.min_filled >= 0.25, "{:?}", d.stats);
     assert!(d.stats.ambiguous < v.stats.ambiguous, "{:?} vs {:?}", d.stats, v.stats);

@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use anyhow::Context;
-use interlock_deform::{DeformOptions, GridSize, VoxelizeOptions, deform_to_shell, voxelize};
+use interlock_deform::{DeformOptions, GridSize, VoxelizeOptions, deform_best, voxelize};
 use interlock_formats::write_atomic;
 use interlock_mesh::{read_mesh, write_obj};
 use interlock_model::{Dims, Puzzle, puzzle_to_string};
