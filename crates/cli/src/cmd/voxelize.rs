@@ -67,7 +67,7 @@ pub fn voxelize_into(
         None
     } else {
         Some(
-            deform_to_shell(&mesh, &v, &DeformOptions::default(), options.report_samples)
+            deform_best(&mesh, &v, &DeformOptions::default(), &[0.05, 0.15], options.report_samples)
                 .context("factoring the ARAP system")?,
         )
     };
