@@ -48,12 +48,20 @@ pub struct VoxelizeOptions {
     pub search: Option<SearchLattice>,
     /// Samples per voxel edge for the final occupancy report.
     pub report_samples: usize,
+    /// A voxel is filled when at least this fraction of it is inside the mesh.
+    pub fill_threshold: f64,
 }
 
 impl VoxelizeOptions {
     /// Defaults for `size`.
     pub fn new(size: GridSize) -> VoxelizeOptions {
-        VoxelizeOptions { size, lattice_per_voxel: 10, search: Some(SearchLattice::default()), report_samples: 6 }
+        VoxelizeOptions {
+            size,
+            lattice_per_voxel: 10,
+            search: Some(SearchLattice::default()),
+            report_samples: 6,
+            fill_threshold: 0.5,
+        }
     }
 }
 
@@ -124,7 +132,7 @@ pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelizatio
     }
     let grid = grids[best];
     let (energy, occ) = voxel_energy(&lattice, &grid);
-    let labels: Vec<u8> = occ.iter().map(|&o| u8::from(o >= 0.5)).collect();
+    let labels: Vec<u8> = occ.iter().map(|&o| u8::from(o >= options.fill_threshold)).collect();
     if labels.iter().all(|&l| l == 0) {
         return Err(VoxelizeError::Empty);
     }
