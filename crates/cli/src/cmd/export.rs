@@ -1,4 +1,4 @@
-//! `interlock export`: voxel piece meshes for printing.
+//! `interlock export`: voxel and smooth piece meshes for printing, with the mechanical check.
 
 use anyhow::{Context, bail};
 use interlock_boolean::{ManifoldBoolean, mechanical_check, smooth_pieces};
@@ -24,18 +24,16 @@ pub fn export_into(
     voxel_mm: Option<f64>,
     dir: &std::path::Path,
 ) -> anyhow::Result<Outcome> {
-    let args = ExportSettings { tolerance, format, voxel_mm, mesh };
-    if !(0.0..0.5).contains(&args.tolerance) {
-        bail!("--tolerance {}: give a fraction of the voxel size from 0 up to (not including) 0.5", args.tolerance);
+    if !(0.0..0.5).contains(&tolerance) {
+        bail!("--tolerance {tolerance}: give a fraction of the voxel size from 0 up to (not including) 0.5");
     }
-    if let Some(mm) = args.voxel_mm.filter(|mm| !(mm.is_finite() && *mm > 0.0)) {
+    if let Some(mm) = voxel_mm.filter(|mm| !(mm.is_finite() && *mm > 0.0)) {
         bail!("--voxel-mm {mm}: give a positive size");
     }
-    let puzzle = puzzle.clone();
-    let scale = args.voxel_mm.map_or(1.0, |mm| mm / puzzle.voxel_size()[0]);
+    let scale = voxel_mm.map_or(1.0, |mm| mm / puzzle.voxel_size()[0]);
     let meshes: Vec<TriMesh> = (0..puzzle.num_pieces())
         .into_par_iter()
-        .map(|p| piece_mesh(&puzzle, p, args.tolerance).map_positions(|v| v.map(|c| c * scale)))
+        .map(|p| piece_mesh(puzzle, p, tolerance).map_positions(|v| v.map(|c| c * scale)))
         .collect();
     let mut outcome = Outcome::Success;
     for (i, m) in meshes.iter().enumerate() {
@@ -46,20 +44,20 @@ pub fn export_into(
         }
     }
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    write_set(dir, args.format, "piece", "pieces", &meshes)?;
+    write_set(dir, format, "piece", "pieces", &meshes)?;
     for (i, m) in meshes.iter().enumerate() {
         println!("piece{}: {} triangles, volume {:.6}", i + 1, m.triangles.len(), m.volume());
     }
-    if let Some(path) = args.mesh {
+    if let Some(path) = mesh {
         let smooth_input = read_mesh(path).map_err(|e| {
             let (msg, shown) = (e.to_string(), path.display().to_string());
             anyhow::anyhow!(if msg.contains(&shown) { msg } else { format!("{shown}: {msg}") })
         })?;
-        let smooth = smooth_pieces(&puzzle, &smooth_input, args.tolerance, &ManifoldBoolean)
+        let smooth = smooth_pieces(puzzle, &smooth_input, tolerance, &ManifoldBoolean)
             .with_context(|| format!("cutting smooth pieces from {}", path.display()))?;
-        let checks = mechanical_check(&puzzle, &smooth, 5, 0.05);
+        let checks = mechanical_check(puzzle, &smooth, 5, 0.05);
         let scaled: Vec<TriMesh> = smooth.iter().map(|m| m.clone().map_positions(|v| v.map(|c| c * scale))).collect();
-        write_set(dir, args.format, "smooth_piece", "smooth_pieces", &scaled)?;
+        write_set(dir, format, "smooth_piece", "smooth_pieces", &scaled)?;
         for (c, m) in checks.iter().zip(&smooth) {
             let verdict = if c.passes() { "ok".to_string() } else { "FAILS the mechanical check".to_string() };
             println!(
@@ -83,13 +81,6 @@ pub fn export_into(
         }
     }
     Ok(outcome)
-}
-
-struct ExportSettings<'a> {
-    tolerance: f64,
-    format: MeshFormat,
-    voxel_mm: Option<f64>,
-    mesh: Option<&'a std::path::Path>,
 }
 
 /// Writes `meshes` as `<stem><i>.<ext>` files, or one `<all>.3mf` / `<all>.obj` as the format
