@@ -47,6 +47,9 @@ pub enum Command {
     /// optimized.obj (the deformed mesh in the frame of the puzzle files: grid centred at the
     /// origin) and report.json.
     Voxelize(VoxelizeArgs),
+    /// PNG pictures of a puzzle: assembled, exploded, and one per step of its disassembly plan
+    /// (moved pieces highlighted, an arrow of the move). The same input gives the same bytes.
+    Render(RenderArgs),
 }
 
 /// Flags of `interlock analyze`.
@@ -202,5 +205,29 @@ fn parse_dims(s: &str) -> Result<[usize; 3], String> {
     match nums {
         Ok(n) if n.len() == 3 && n.iter().all(|&v| v > 0) => Ok([n[0], n[1], n[2]]),
         _ => Err(format!("{s:?} is not W x H x D with three positive integers, e.g. 8x6x9")),
+    }
+}
+
+/// Flags of `interlock render`.
+#[derive(clap::Args, Debug)]
+pub struct RenderArgs {
+    /// A `.puz`, or a folder holding `puzzle.puz` (as `design` writes).
+    pub path: PathBuf,
+    /// Picture size in pixels.
+    #[arg(long, value_name = "WxH", default_value = "800x600", value_parser = parse_size)]
+    pub size: [u32; 2],
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+fn parse_size(s: &str) -> Result<[u32; 2], String> {
+    let parts: Vec<&str> = s.split(['x', 'X']).collect();
+    match parts.as_slice() {
+        [w, h] => match (w.trim().parse::<u32>(), h.trim().parse::<u32>()) {
+            (Ok(w), Ok(h)) if (16..=8192).contains(&w) && (16..=8192).contains(&h) => Ok([w, h]),
+            _ => Err(format!("{s:?}: width and height must be whole numbers from 16 to 8192")),
+        },
+        _ => Err(format!("{s:?} is not WxH, e.g. 800x600")),
     }
 }

@@ -30,6 +30,7 @@ fn main() -> ExitCode {
         args::Command::Modify(a) => cmd::design::run_modify(a),
         args::Command::Export(a) => cmd::export::run(a),
         args::Command::Voxelize(a) => cmd::voxelize::run(a),
+        args::Command::Render(a) => cmd::render::run(a),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

@@ -3,5 +3,6 @@
 mod analyze;
 mod design;
 mod export;
+mod render;
 mod util;
 mod voxelize;

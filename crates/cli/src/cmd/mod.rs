@@ -3,4 +3,5 @@
 pub mod analyze;
 pub mod design;
 pub mod export;
+pub mod render;
 pub mod voxelize;

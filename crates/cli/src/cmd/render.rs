@@ -1,0 +1,38 @@
+//! `interlock render`: PNG pictures of a puzzle and its disassembly.
+
+use anyhow::Context;
+use interlock_formats::write_atomic;
+use interlock_model::read_puzzle;
+use interlock_render::{Frame, Scene, plan_frames, render_png};
+use interlock_solver::{Solver, SolverOptions};
+use rayon::prelude::*;
+
+use crate::Outcome;
+use crate::args::RenderArgs;
+
+pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
+    let path = if args.path.is_dir() { args.path.join("puzzle.puz") } else { args.path.clone() };
+    let puzzle = read_puzzle(&path)?;
+    let analysis = Solver::new(&puzzle, SolverOptions::default())?.analyze()?;
+    let [w, h] = args.size;
+    let mut pictures: Vec<(String, Frame)> = vec![
+        ("assembled.png".into(), Frame::fitted(&puzzle, Scene::assembled(&puzzle))),
+        ("exploded.png".into(), Frame::fitted(&puzzle, Scene::exploded(&puzzle, 2.2))),
+    ];
+    if let Some(d) = &analysis.disassembly {
+        for (i, f) in plan_frames(&puzzle, &d.plan).into_iter().enumerate() {
+            pictures.push((format!("step_{:03}.png", i + 1), f));
+        }
+    }
+    let dir = &args.out;
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let encoded: Vec<(String, Option<Vec<u8>>)> =
+        pictures.par_iter().map(|(name, f)| (name.clone(), render_png(&puzzle, f, w, h))).collect();
+    for (name, png) in &encoded {
+        let png = png.as_ref().with_context(|| format!("rendering {name}"))?;
+        let out = dir.join(name);
+        write_atomic(&out, png).with_context(|| format!("writing {}", out.display()))?;
+    }
+    println!("{} pictures ({}x{}) -> {}", encoded.len(), w, h, dir.display());
+    Ok(Outcome::Success)
+}

@@ -1,0 +1,30 @@
+//! `interlock render`: the pictures a folder or puzzle gets, byte-stable.
+
+use crate::util::{arg, interlock};
+
+#[test]
+fn render_writes_assembled_exploded_and_one_picture_per_step() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let row =
+        interlock_testkit::expected_rows().into_iter().find(|r| r.name() == "Cube_5x5x5_E1_K4_L4.puz").expect("row");
+    let run = interlock(dir.path(), &["render", &arg(&row.path()), "--size", "160x120", "--out", "a"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let names: Vec<String> = std::fs::read_dir(dir.path().join("a"))
+        .expect("ls")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.contains(&"assembled.png".to_string()) && names.contains(&"exploded.png".to_string()));
+    // K4 L4: 3 moves and 3 removals.
+    assert_eq!(names.iter().filter(|n| n.starts_with("step_")).count(), 6, "{names:?}");
+    let again = interlock(dir.path(), &["render", &arg(&row.path()), "--size", "160x120", "--out", "b"]);
+    assert_eq!(again.code, 0);
+    for n in &names {
+        assert_eq!(
+            std::fs::read(dir.path().join("a").join(n)).expect("a"),
+            std::fs::read(dir.path().join("b").join(n)).expect("b"),
+            "{n}"
+        );
+    }
+    let bad = interlock(dir.path(), &["render", &arg(&row.path()), "--size", "10", "--out", "c"]);
+    assert_eq!(bad.code, 2);
+}

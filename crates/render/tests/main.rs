@@ -1,0 +1,41 @@
+//! Pictures: not blank, one per step and all different, the same bytes every time.
+
+use interlock_model::read_puzzle;
+use interlock_render::{Frame, Scene, plan_frames, render, render_png};
+use interlock_solver::{Solver, SolverOptions};
+use interlock_testkit::expected_rows;
+
+fn puzzle(name: &str) -> interlock_model::Puzzle {
+    read_puzzle(&expected_rows().into_iter().find(|r| r.name() == name).expect("row").path()).expect("reads")
+}
+
+#[test]
+fn assembled_and_exploded_pictures_are_not_blank() {
+    let p = puzzle("Cube_5x5x5_E1_K4_L16.puz");
+    for scene in [Scene::assembled(&p), Scene::exploded(&p, 0.8)] {
+        let pix = render(&p, &Frame::fitted(&p, scene), 320, 240).expect("renders");
+        let background = pix.pixels()[0];
+        let painted = pix.pixels().iter().filter(|&&px| px != background).count();
+        assert!(painted > 320 * 240 / 10, "only {painted} pixels painted");
+        let colours: std::collections::HashSet<_> =
+            pix.pixels().iter().map(|p| (p.red(), p.green(), p.blue())).collect();
+        assert!(colours.len() > 8, "several pieces and shades");
+    }
+}
+
+#[test]
+fn every_plan_step_has_its_own_picture_and_bytes_are_stable() {
+    let p = puzzle("Cube_5x5x5_E1_K4_L4.puz");
+    let a = Solver::new(&p, SolverOptions::default()).expect("ok").analyze().expect("fits");
+    let plan = a.disassembly.expect("disassembly").plan;
+    let frames = plan_frames(&p, &plan);
+    assert_eq!(frames.len(), plan.steps.len());
+    let pngs: Vec<Vec<u8>> = frames.iter().map(|f| render_png(&p, f, 200, 160).expect("png")).collect();
+    for w in pngs.windows(2) {
+        assert_ne!(w[0], w[1], "consecutive steps differ");
+    }
+    assert!(frames.windows(2).all(|w| w[0].bounds == w[1].bounds), "one framing for the whole sequence");
+    let again: Vec<Vec<u8>> = frames.iter().map(|f| render_png(&p, f, 200, 160).expect("png")).collect();
+    assert_eq!(pngs, again);
+    assert_eq!(&pngs[0][1..4], b"PNG");
+}
