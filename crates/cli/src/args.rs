@@ -216,6 +216,9 @@ pub struct RenderArgs {
     /// Picture size in pixels.
     #[arg(long, value_name = "WxH", default_value = "800x600", value_parser = parse_size)]
     pub size: [u32; 2],
+    /// Also write disassembly.gif: the assembled puzzle and every step, looping.
+    #[arg(long)]
+    pub gif: bool,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,

@@ -25,6 +25,10 @@ fn render_writes_assembled_exploded_and_one_picture_per_step() {
             "{n}"
         );
     }
+    let gif = interlock(dir.path(), &["render", &arg(&row.path()), "--size", "160x120", "--gif", "--out", "g"]);
+    assert_eq!(gif.code, 0, "{}", gif.stderr);
+    let bytes = std::fs::read(dir.path().join("g/disassembly.gif")).expect("gif written");
+    assert_eq!(&bytes[..6], b"GIF89a");
     let bad = interlock(dir.path(), &["render", &arg(&row.path()), "--size", "10", "--out", "c"]);
     assert_eq!(bad.code, 2);
 }

@@ -8,6 +8,8 @@
 //! step (moved pieces highlighted, an arrow for the move) with one framing for the whole
 //! sequence, so stepping through the pictures does not jump.
 
+mod animation;
 mod scene;
 
+pub use animation::disassembly_gif;
 pub use scene::{Frame, Scene, plan_frames, render, render_png};

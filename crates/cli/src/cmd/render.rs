@@ -3,7 +3,7 @@
 use anyhow::Context;
 use interlock_formats::write_atomic;
 use interlock_model::read_puzzle;
-use interlock_render::{Frame, Scene, plan_frames, render_png};
+use interlock_render::{Frame, Scene, disassembly_gif, plan_frames, render_png};
 use interlock_solver::{Solver, SolverOptions};
 use rayon::prelude::*;
 
@@ -32,6 +32,18 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
         let png = png.as_ref().with_context(|| format!("rendering {name}"))?;
         let out = dir.join(name);
         write_atomic(&out, png).with_context(|| format!("writing {}", out.display()))?;
+    }
+    if args.gif {
+        let mut frames: Vec<Frame> =
+            pictures.iter().filter(|(n, _)| n.starts_with("step_")).map(|(_, f)| f.clone()).collect();
+        if let Some(first) = frames.first() {
+            let start = Frame { scene: Scene::assembled(&puzzle), bounds: first.bounds };
+            frames.insert(0, start);
+        }
+        let gif = disassembly_gif(&puzzle, &frames, w.min(u16::MAX as u32) as u16, h.min(u16::MAX as u32) as u16, 700)
+            .context("encoding disassembly.gif")?;
+        let out = dir.join("disassembly.gif");
+        write_atomic(&out, &gif).with_context(|| format!("writing {}", out.display()))?;
     }
     println!("{} pictures ({}x{}) -> {}", encoded.len(), w, h, dir.display());
     Ok(Outcome::Success)
