@@ -9,7 +9,9 @@
 //! sequence, so stepping through the pictures does not jump.
 
 mod animation;
+mod graph;
 mod scene;
 
 pub use animation::disassembly_gif;
+pub use graph::GraphLayout;
 pub use scene::{Frame, Scene, plan_frames, render, render_png};

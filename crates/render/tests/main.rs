@@ -39,3 +39,19 @@ fn every_plan_step_has_its_own_picture_and_bytes_are_stable() {
     assert_eq!(pngs, again);
     assert_eq!(&pngs[0][1..4], b"PNG");
 }
+
+#[test]
+fn the_kernel_graph_picture_has_a_node_per_configuration_and_target() {
+    use interlock_render::GraphLayout;
+    let p = puzzle("Cube_5x5x5_E1_K4_L16.puz");
+    let a = Solver::new(&p, SolverOptions::default()).expect("ok").analyze().expect("fits");
+    let layout = GraphLayout::new(&a.kernel);
+    let svg = layout.svg(400, 600);
+    let stats = a.kernel.stats();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    assert_eq!(svg.matches("<circle").count(), stats.nodes, "real nodes plus one per target");
+    assert_eq!(svg.matches("<line").count(), stats.edges);
+    assert_eq!(svg.matches("stroke=\"#1e96ff\"").count(), a.level.expect("level"), "the blue path has L edges");
+    let png = layout.png(400, 600).expect("png");
+    assert_eq!(png, layout.png(400, 600).expect("png"), "byte-stable");
+}

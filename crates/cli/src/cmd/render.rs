@@ -3,7 +3,7 @@
 use anyhow::Context;
 use interlock_formats::write_atomic;
 use interlock_model::read_puzzle;
-use interlock_render::{Frame, Scene, disassembly_gif, plan_frames, render_png};
+use interlock_render::{Frame, GraphLayout, Scene, disassembly_gif, plan_frames, render_png};
 use interlock_solver::{Solver, SolverOptions};
 use rayon::prelude::*;
 
@@ -33,6 +33,13 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
         let out = dir.join(name);
         write_atomic(&out, png).with_context(|| format!("writing {}", out.display()))?;
     }
+    let layout = GraphLayout::new(&analysis.kernel);
+    let graph_svg = dir.join("kernel_graph.svg");
+    write_atomic(&graph_svg, layout.svg(w, h).as_bytes())
+        .with_context(|| format!("writing {}", graph_svg.display()))?;
+    let graph_png = dir.join("kernel_graph.png");
+    let png = layout.png(w, h).context("rendering the kernel graph")?;
+    write_atomic(&graph_png, &png).with_context(|| format!("writing {}", graph_png.display()))?;
     if args.gif {
         let mut frames: Vec<Frame> =
             pictures.iter().filter(|(n, _)| n.starts_with("step_")).map(|(_, f)| f.clone()).collect();

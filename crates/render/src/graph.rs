@@ -1,0 +1,199 @@
+//! The kernel disassembly graph as a picture (SVG and PNG), without Graphviz: nodes in rows by
+//! their distance from the assembled state, ordered within a row by the mean position of their
+//! neighbours in the row above (two barycentre sweeps, the core of Sugiyama-style layouts), each
+//! target followed by its "group removed" node. Colours as in the authors' files: the assembled
+//! state green, targets and removals red, the shortest path to the first removal blue.
+
+use std::collections::VecDeque;
+use std::fmt::Write;
+
+use interlock_solver::KernelGraph;
+use tiny_skia::{Color, FillRule, LineCap, Paint, PathBuilder, Pixmap, Stroke, Transform};
+
+const ROOT: (u8, u8, u8) = (0x5f, 0xc8, 0x5f);
+const TARGET: (u8, u8, u8) = (0xe0, 0x5a, 0x5a);
+const NODE: (u8, u8, u8) = (0xb8, 0xb8, 0xb8);
+const PATH: (u8, u8, u8) = (0x1e, 0x96, 0xff);
+
+/// Node positions (x, y in 0..1) and styled edges of a laid-out kernel graph.
+pub struct GraphLayout {
+    nodes: Vec<((f64, f64), (u8, u8, u8))>,
+    edges: Vec<(usize, usize, bool)>,
+}
+
+impl GraphLayout {
+    /// Lays out `kernel`.
+    pub fn new(kernel: &KernelGraph) -> GraphLayout {
+        let g = kernel.graph();
+        let n = g.len();
+        let mut adjacency = vec![Vec::new(); n];
+        for &[a, b] in g.edges() {
+            adjacency[a as usize].push(b as usize);
+            adjacency[b as usize].push(a as usize);
+        }
+        let mut depth = vec![usize::MAX; n];
+        depth[0] = 0;
+        let mut queue = VecDeque::from([0usize]);
+        while let Some(v) = queue.pop_front() {
+            for &w in &adjacency[v] {
+                if depth[w] == usize::MAX {
+                    depth[w] = depth[v] + 1;
+                    queue.push_back(w);
+                }
+            }
+        }
+        // Real nodes, then one pseudo node per target one row below it.
+        let targets: Vec<usize> = g.targets().map(|t| t as usize).collect();
+        let total = n + targets.len();
+        let mut row: Vec<usize> = depth.iter().map(|&d| if d == usize::MAX { 0 } else { d }).collect();
+        let mut edges: Vec<(usize, usize, bool)> = Vec::new();
+        let path: Vec<usize> =
+            kernel.nearest_target().map(|t| g.path_to(t).into_iter().map(|v| v as usize).collect()).unwrap_or_default();
+        let on_path =
+            |a: usize, b: usize| path.windows(2).any(|w| (w[0] == a && w[1] == b) || (w[0] == b && w[1] == a));
+        for &[a, b] in g.edges() {
+            let (a, b) = (a as usize, b as usize);
+            edges.push((a, b, on_path(a, b)));
+        }
+        for (k, &t) in targets.iter().enumerate() {
+            row.push(row[t] + 1);
+            edges.push((t, n + k, Some(t) == kernel.nearest_target().map(|x| x as usize)));
+        }
+        let rows = row.iter().copied().max().unwrap_or(0) + 1;
+        let mut members: Vec<Vec<usize>> = vec![Vec::new(); rows];
+        for v in 0..total {
+            members[row[v]].push(v);
+        }
+        let mut x = vec![0.0; total];
+        let place = |members: &Vec<Vec<usize>>, x: &mut Vec<f64>| {
+            for m in members {
+                for (i, &v) in m.iter().enumerate() {
+                    x[v] = (i as f64 + 0.5) / m.len() as f64;
+                }
+            }
+        };
+        place(&members, &mut x);
+        let mut up: Vec<Vec<usize>> = vec![Vec::new(); total];
+        for &(a, b, _) in &edges {
+            if row[a] + 1 == row[b] {
+                up[b].push(a);
+            } else if row[b] + 1 == row[a] {
+                up[a].push(b);
+            }
+        }
+        for _ in 0..2 {
+            for r in 1..rows {
+                let mut keyed: Vec<(f64, usize)> = members[r]
+                    .iter()
+                    .map(|&v| {
+                        let p = &up[v];
+                        let key =
+                            if p.is_empty() { x[v] } else { p.iter().map(|&u| x[u]).sum::<f64>() / p.len() as f64 };
+                        (key, v)
+                    })
+                    .collect();
+                keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                members[r] = keyed.into_iter().map(|(_, v)| v).collect();
+                for (i, &v) in members[r].iter().enumerate() {
+                    x[v] = (i as f64 + 0.5) / members[r].len() as f64;
+                }
+            }
+        }
+        let nodes = (0..total)
+            .map(|v| {
+                let colour = if v == 0 {
+                    ROOT
+                } else if v >= n || g.removal(v as u32).is_some() {
+                    TARGET
+                } else {
+                    NODE
+                };
+                ((x[v], (row[v] as f64 + 0.5) / rows as f64), colour)
+            })
+            .collect();
+        GraphLayout { nodes, edges }
+    }
+
+    fn radius(&self, width: f64, height: f64) -> f64 {
+        let per_row = self.nodes.len().max(1) as f64;
+        (width.min(height) / per_row.sqrt() / 5.0).clamp(2.5, 14.0)
+    }
+
+    /// The picture as SVG text.
+    pub fn svg(&self, width: u32, height: u32) -> String {
+        let (w, h) = (width as f64, height as f64);
+        let r = self.radius(w, h);
+        let mut s = format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{height}\" viewBox=\"0 0 {width} {height}\">\n<rect width=\"100%\" height=\"100%\" fill=\"#fafaf7\"/>\n"
+        );
+        let at = |i: usize| (self.nodes[i].0.0 * w, self.nodes[i].0.1 * h);
+        for &(a, b, blue) in &self.edges {
+            let ((x1, y1), (x2, y2)) = (at(a), at(b));
+            let (colour, width) = if blue { ("#1e96ff", 3.0) } else { ("#9a9a9a", 1.0) };
+            let _ = writeln!(
+                s,
+                "<line x1=\"{x1:.1}\" y1=\"{y1:.1}\" x2=\"{x2:.1}\" y2=\"{y2:.1}\" stroke=\"{colour}\" stroke-width=\"{width}\"/>"
+            );
+        }
+        for (i, &(_, (cr, cg, cb))) in self.nodes.iter().enumerate() {
+            let (x, y) = at(i);
+            let _ = writeln!(
+                s,
+                "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"{r:.1}\" fill=\"#{cr:02x}{cg:02x}{cb:02x}\" stroke=\"#333\" stroke-width=\"0.8\"/>"
+            );
+        }
+        s.push_str("</svg>\n");
+        s
+    }
+
+    /// The picture as PNG bytes.
+    pub fn png(&self, width: u32, height: u32) -> Option<Vec<u8>> {
+        let (w, h) = (width as f64, height as f64);
+        let r = self.radius(w, h) as f32;
+        let mut pix = Pixmap::new(width, height)?;
+        pix.fill(Color::from_rgba8(250, 250, 247, 255));
+        let at = |i: usize| ((self.nodes[i].0.0 * w) as f32, (self.nodes[i].0.1 * h) as f32);
+        for blue_pass in [false, true] {
+            for &(a, b, blue) in &self.edges {
+                if blue != blue_pass {
+                    continue;
+                }
+                let ((x1, y1), (x2, y2)) = (at(a), at(b));
+                let mut pb = PathBuilder::new();
+                pb.move_to(x1, y1);
+                pb.line_to(x2, y2);
+                let Some(path) = pb.finish() else { continue };
+                let mut paint = Paint::default();
+                let (c, width) = if blue { (PATH, 3.0) } else { ((0x9a, 0x9a, 0x9a), 1.0) };
+                paint.set_color(Color::from_rgba8(c.0, c.1, c.2, 255));
+                paint.anti_alias = true;
+                pix.stroke_path(
+                    &path,
+                    &paint,
+                    &Stroke { width, line_cap: LineCap::Round, ..Stroke::default() },
+                    Transform::identity(),
+                    None,
+                );
+            }
+        }
+        let mut outline = Paint::default();
+        outline.set_color(Color::from_rgba8(51, 51, 51, 255));
+        outline.anti_alias = true;
+        for (i, &(_, (cr, cg, cb))) in self.nodes.iter().enumerate() {
+            let (x, y) = at(i);
+            let Some(circle) = PathBuilder::from_circle(x, y, r) else { continue };
+            let mut paint = Paint::default();
+            paint.set_color(Color::from_rgba8(cr, cg, cb, 255));
+            paint.anti_alias = true;
+            pix.fill_path(&circle, &paint, FillRule::Winding, Transform::identity(), None);
+            pix.stroke_path(
+                &circle,
+                &outline,
+                &Stroke { width: 0.8, ..Stroke::default() },
+                Transform::identity(),
+                None,
+            );
+        }
+        pix.encode_png().ok()
+    }
+}
