@@ -10,14 +10,17 @@ use std::fmt::Write;
 use interlock_solver::KernelGraph;
 use tiny_skia::{Color, FillRule, LineCap, Paint, PathBuilder, Pixmap, Stroke, Transform};
 
-const ROOT: (u8, u8, u8) = (0x5f, 0xc8, 0x5f);
-const TARGET: (u8, u8, u8) = (0xe0, 0x5a, 0x5a);
-const NODE: (u8, u8, u8) = (0xb8, 0xb8, 0xb8);
-const PATH: (u8, u8, u8) = (0x1e, 0x96, 0xff);
+const ROOT: Rgb = (0x5f, 0xc8, 0x5f);
+const TARGET: Rgb = (0xe0, 0x5a, 0x5a);
+const NODE: Rgb = (0xb8, 0xb8, 0xb8);
+const PATH: Rgb = (0x1e, 0x96, 0xff);
+
+/// An RGB colour.
+type Rgb = (u8, u8, u8);
 
 /// Node positions (x, y in 0..1) and styled edges of a laid-out kernel graph.
 pub struct GraphLayout {
-    nodes: Vec<((f64, f64), (u8, u8, u8))>,
+    nodes: Vec<((f64, f64), Rgb)>,
     edges: Vec<(usize, usize, bool)>,
 }
 
@@ -82,8 +85,8 @@ impl GraphLayout {
             }
         }
         for _ in 0..2 {
-            for r in 1..rows {
-                let mut keyed: Vec<(f64, usize)> = members[r]
+            for m in members.iter_mut().skip(1) {
+                let mut keyed: Vec<(f64, usize)> = m
                     .iter()
                     .map(|&v| {
                         let p = &up[v];
@@ -93,9 +96,9 @@ impl GraphLayout {
                     })
                     .collect();
                 keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                members[r] = keyed.into_iter().map(|(_, v)| v).collect();
-                for (i, &v) in members[r].iter().enumerate() {
-                    x[v] = (i as f64 + 0.5) / members[r].len() as f64;
+                *m = keyed.into_iter().map(|(_, v)| v).collect();
+                for (i, &v) in m.iter().enumerate() {
+                    x[v] = (i as f64 + 0.5) / m.len() as f64;
                 }
             }
         }
