@@ -30,7 +30,7 @@ use rayon::prelude::*;
 #[non_exhaustive]
 pub enum VoxelizeError {
     /// A dimension or the resolution is zero or too large.
-    #[error("grid size {0}: each dimension must be between 1 and {max}", max = interlock_model::MAX_DIM)]
+    #[error("grid size {0}: each dimension must be between 1 and 64 (the largest grid the solver takes)")]
     BadSize(String),
     /// No voxel is at least half inside the mesh (is it closed and outward oriented?).
     #[error("no voxel is at least half inside the mesh; is it closed, outward oriented and large enough for the grid?")]
@@ -102,7 +102,9 @@ pub struct Voxelization {
 /// # Errors
 /// [`VoxelizeError`].
 pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelization, VoxelizeError> {
-    let max = interlock_model::MAX_DIM;
+    // Designs need the solver, which takes at most 64 cells per axis; larger grids would also make
+    // the sampling below unreasonably slow.
+    let max = 64;
     match options.size {
         GridSize::Dims(d) if d.iter().any(|&x| x == 0 || x > max) => {
             return Err(VoxelizeError::BadSize(format!("{}x{}x{}", d[0], d[1], d[2])));
@@ -116,13 +118,14 @@ pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelizatio
     let grids = if options.search.is_none() { grids[..1].to_vec() } else { grids };
     let w_max = grids.iter().map(|g| g.voxel_size).fold(0.0, f64::max);
     let w_min = grids.iter().map(|g| g.voxel_size).fold(f64::INFINITY, f64::min);
+    // Keep the sample counts bounded on large grids (about 8 million lattice points and 4
+    // million report samples at most).
+    let cells = grids[0].cells().max(1) as f64;
+    let per_voxel = |budget: f64, wanted: usize| ((budget / cells).cbrt().floor() as usize).clamp(2, wanted.max(2));
+    let lattice_per_voxel = per_voxel(8e6, options.lattice_per_voxel);
+    let report_samples = per_voxel(4e6, options.report_samples);
     let pad = w_max * 1.5;
-    let lattice = InsideLattice::new(
-        mesh,
-        lo.map(|v| v - pad),
-        hi.map(|v| v + pad),
-        w_min / options.lattice_per_voxel.max(2) as f64,
-    );
+    let lattice = InsideLattice::new(mesh, lo.map(|v| v - pad), hi.map(|v| v + pad), w_min / lattice_per_voxel as f64);
     let energies: Vec<f64> = grids.par_iter().map(|g| voxel_energy(&lattice, g).0).collect();
     let mut best = 0;
     for (i, &e) in energies.iter().enumerate() {
@@ -136,7 +139,7 @@ pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelizatio
     if labels.iter().all(|&l| l == 0) {
         return Err(VoxelizeError::Empty);
     }
-    let stats = sampled_stats(mesh, &grid, &labels, options.report_samples);
+    let stats = sampled_stats(mesh, &grid, &labels, report_samples);
     Ok(Voxelization {
         grid,
         labels,
