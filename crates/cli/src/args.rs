@@ -32,12 +32,13 @@ pub enum Command {
     /// Raise the level of an existing puzzle, keeping its shape and pieces connected and
     /// interlocking. Outputs and exit status as for `design`.
     Modify(ModifyArgs),
-    /// Printable meshes of a puzzle's voxel pieces: closed, 2-manifold, with a fabrication gap.
+    /// Printable meshes of a puzzle's voxel pieces (closed, 2-manifold, with a fabrication gap)
+    /// and, with --mesh, its smooth pieces and their mechanical check.
     ///
     /// `--format 3mf` writes pieces.3mf with every piece a separate object (one file a slicer
-    /// opens); `stl` one piece<i>.stl per piece; `obj` one piece<i>.obj per piece and pieces.obj
-    /// with all of them. Coordinates are in the puzzle's frame (grid centred at the origin) and
-    /// units unless --voxel-mm is given.
+    /// opens); `stl` one pieceN.stl per piece; `obj` one pieceN.obj per piece and pieces.obj with
+    /// all of them (smooth pieces: smooth_piece…, smooth_pieces…). Coordinates are in the
+    /// puzzle's frame (grid centred at the origin) and units unless --voxel-mm is given.
     Export(ExportArgs),
     /// Voxelise a smooth mesh (OBJ, STL, PLY, 3MF) into a shape for `design`.
     ///
