@@ -59,3 +59,26 @@ fn deforming_the_cow_empties_empty_voxels_and_keeps_filled_ones() {
     assert!(d.arap_energy < 0.2);
     assert_eq!(d.mesh.triangles, cow.triangles);
 }
+
+#[test]
+fn voxelising_and_deforming_give_the_same_bits_on_one_and_two_threads() {
+    use interlock_deform::{DeformOptions, deform_to_shell};
+    let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+        pool.install(|| {
+            let mut o = VoxelizeOptions::new(GridSize::Dims([4, 7, 8]));
+            o.search = Some(interlock_deform::SearchLattice { sizes: 2, size_range: 0.1, origins: 2 });
+            let v = voxelize(&cow, &o).expect("voxelises");
+            let d = deform_to_shell(
+                &cow,
+                &v,
+                &DeformOptions { arap_iterations: 4, lbfgs_iterations: 8, ..DeformOptions::default() },
+                3,
+            )
+            .expect("deforms");
+            (v.labels, v.grid, d.mesh.positions)
+        })
+    };
+    assert_eq!(run(1), run(2));
+}
