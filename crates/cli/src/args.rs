@@ -30,7 +30,9 @@ pub enum Command {
     /// 2 on bad input.
     Design(DesignArgs),
     /// Raise the level of an existing puzzle, keeping its shape and pieces connected and
-    /// interlocking. Outputs and exit status as for `design`.
+    /// interlocking.
+    ///
+    /// Outputs and exit status as for `design`.
     Modify(ModifyArgs),
     /// Printable meshes of a puzzle's voxel pieces (closed, 2-manifold, with a fabrication gap)
     /// and, with --mesh, its smooth pieces and their mechanical check.
@@ -48,8 +50,11 @@ pub enum Command {
     /// optimized.obj (the deformed mesh in the frame of the puzzle files: grid centred at the
     /// origin) and report.json.
     Voxelize(VoxelizeArgs),
-    /// PNG pictures of a puzzle: assembled, exploded, and one per step of its disassembly plan
-    /// (moved pieces highlighted, an arrow of the move). The same input gives the same bytes.
+    /// PNG pictures of a puzzle: assembled, exploded, every step of its disassembly, its kernel
+    /// graph (also SVG) and, with --gif, the whole disassembly animated.
+    ///
+    /// Moved pieces are highlighted with an arrow of the move; the same input gives the same
+    /// bytes.
     Render(RenderArgs),
 }
 

@@ -53,6 +53,12 @@ pub fn voxelize_into(
     if no_optimize {
         options.search = None;
     }
+    let tell = |what: &str| {
+        if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+            eprintln!("interlock: voxelize: {what} ({:.1} s)", start.elapsed().as_secs_f64());
+        }
+    };
+    tell(&format!("{} triangles read; sampling the inside and searching grid placements", mesh.triangles.len()));
     let v = voxelize(&mesh, &options)?;
     let g = v.grid;
     let dims = Dims::new(g.dims[0], g.dims[1], g.dims[2]);
@@ -62,6 +68,9 @@ pub fn voxelize_into(
             "the voxelised shape falls into {} parts; `design` needs one 6-connected shape (try another size)",
             shape.shape_components()
         ));
+    }
+    if !no_optimize {
+        tell("deforming the mesh into the shell (ARAP, then L-BFGS)");
     }
     let deformation = if no_optimize {
         None
