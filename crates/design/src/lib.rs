@@ -225,6 +225,12 @@ impl Run<'_> {
     }
 }
 
+/// Whether a key piece could start to move in `shape` at all: it needs a hole or a concavity
+/// to slide into (see [`DesignError::NoRoomForKey`]).
+pub fn has_room_for_key(shape: &Puzzle) -> bool {
+    !carve::CarvePlan::new(shape, None).is_empty()
+}
+
 /// The shape with one hidden empty voxel, like the paper's "E1" models: the filled voxel with
 /// all six neighbours filled that is closest to the shape's centre (lowest index on ties), so a
 /// key piece has somewhere to slide. `None` when no voxel is enclosed on all six sides.
@@ -283,7 +289,7 @@ pub fn design(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress) 
         return Err(DesignError::ShapeNotConnected { components });
     }
     interlock_solver::Solver::new(&shape, Default::default())?;
-    if carve::CarvePlan::new(&shape, None).is_empty() {
+    if !has_room_for_key(&shape) {
         return Err(DesignError::NoRoomForKey);
     }
     let mut run = Run::new(options, progress);

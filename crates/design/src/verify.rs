@@ -3,13 +3,15 @@
 //! 6-connected, interlocking (§2.10), fully disassemblable, level at least L.
 
 use interlock_model::Puzzle;
-use interlock_solver::{Completion, Solver, SolverOptions};
+use interlock_solver::{Analysis, Completion, Solver, SolverOptions};
 
 /// What a designed puzzle was checked to be.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug)]
 pub struct Verified {
     /// Its level.
     pub level: usize,
+    /// The solver's full analysis it was checked with (graphs, plan), for writing outputs.
+    pub analysis: Analysis,
 }
 
 /// Checks `puzzle` against `shape`, `pieces` and `target_level`; the error says which check
@@ -33,12 +35,12 @@ pub fn verify_design(shape: &Puzzle, puzzle: &Puzzle, pieces: usize, target_leve
     }
     let analysis = solver.analyze().map_err(|e| e.to_string())?;
     let level = analysis.level.ok_or("no group can ever be removed")?;
-    match analysis.disassembly.map(|d| d.completion) {
+    match analysis.disassembly.as_ref().map(|d| &d.completion) {
         Some(Completion::Complete) => {}
         other => return Err(format!("not fully disassemblable: {other:?}")),
     }
     if level < target_level {
         return Err(format!("level {level} is below the target {target_level}"));
     }
-    Ok(Verified { level })
+    Ok(Verified { level, analysis })
 }

@@ -10,7 +10,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 use interlock_design::{DesignOptions, DesignOutcome, Progress, ProgressReport, design, modify, verify_design};
 use interlock_formats::{complete_graph_dot, kernel_graph_dot, motion_xml, write_atomic};
 use interlock_model::{Puzzle, puzzle_to_string, read_puzzle, read_volume};
-use interlock_solver::{Solver, SolverOptions};
 use serde_json::json;
 
 use crate::Outcome;
@@ -97,10 +96,7 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
         }
         shape
     };
-    let needs_hole = args.e1
-        || (from_mesh
-            && interlock_design::design(&shape, &probe_options(&opts), &interlock_design::NoProgress).err()
-                == Some(interlock_design::DesignError::NoRoomForKey));
+    let needs_hole = args.e1 || (from_mesh && !interlock_design::has_room_for_key(&shape));
     let shape = if needs_hole {
         match interlock_design::with_hidden_hole(&shape) {
             Some((holed, cell)) => {
@@ -142,13 +138,6 @@ pub fn run_modify(args: ModifyArgs) -> anyhow::Result<Outcome> {
         b.finish_and_clear();
     }
     finish(&args.search, &start, &opts, &outcome, &args.puzzle, "modify")
-}
-
-/// Options that make `design` only check the request (its errors come before any search).
-fn probe_options(opts: &DesignOptions) -> DesignOptions {
-    let mut o = opts.clone();
-    o.time_limit = Some(Duration::ZERO);
-    o
 }
 
 /// Verifies the best puzzle from its written text, writes every output, and says how it went.
@@ -196,7 +185,7 @@ fn finish(
     let written = read_puzzle(&dir.join("puzzle.puz")).context("re-reading the designed puzzle")?;
     let verified = verify_design(shape, &written, opts.pieces, 1)
         .map_err(|e| anyhow::anyhow!("the designed puzzle failed verification: {e}"))?;
-    let analysis = Solver::new(&written, SolverOptions::default())?.analyze()?;
+    let analysis = &verified.analysis;
     let reached = verified.level >= opts.target_level;
     let k = analysis.kernel.stats();
     report["reached"] = json!(reached);
@@ -208,8 +197,8 @@ fn finish(
         report["message"] =
             json!(format!("time limit reached; best level {} of {}", verified.level, opts.target_level));
     }
-    write("kernel_graph.dot", &kernel_graph_dot(&analysis))?;
-    write("complete_graph.dot", &complete_graph_dot(&analysis))?;
+    write("kernel_graph.dot", &kernel_graph_dot(analysis))?;
+    write("complete_graph.dot", &complete_graph_dot(analysis))?;
     if let Some(d) = &analysis.disassembly {
         write("animation.motion.xml", &motion_xml(&written, &d.plan))?;
     }
