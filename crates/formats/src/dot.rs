@@ -20,14 +20,19 @@ const END: &str = "#9696FF";
 const BLUE: &str = "[color=\"#1E96FF\", penwidth=4.0]";
 const BLACK: &str = "[color=black]";
 
-/// Node IDs in BFS order from the root over the links in creation order, as the authors number
-/// them: `order[i]` is the node with ID `i`, and `id[node]` its ID.
-fn bfs_numbering(g: &SearchGraph) -> (Vec<NodeId>, Vec<u32>) {
+/// Every node's neighbours, in the order the links were made.
+fn adjacency(g: &SearchGraph) -> Vec<Vec<NodeId>> {
     let mut adjacency = vec![Vec::new(); g.len()];
     for &[a, b] in g.edges() {
         adjacency[a as usize].push(b);
         adjacency[b as usize].push(a);
     }
+    adjacency
+}
+
+/// Node IDs in BFS order from the root over the links in creation order, as the authors number
+/// them: `order[i]` is the node with ID `i`, and `id[node]` its ID.
+fn bfs_numbering(g: &SearchGraph, adjacency: &[Vec<NodeId>]) -> (Vec<NodeId>, Vec<u32>) {
     let mut id = vec![u32::MAX; g.len()];
     let mut order = Vec::with_capacity(g.len());
     let mut queue = VecDeque::from([0 as NodeId]);
@@ -79,7 +84,8 @@ fn path_edges(g: &SearchGraph, node: NodeId) -> HashSet<(NodeId, NodeId)> {
 /// The kernel graph of `analysis` as a Graphviz file.
 pub fn kernel_graph_dot(analysis: &Analysis) -> String {
     let g = analysis.kernel.graph();
-    let (order, id) = bfs_numbering(g);
+    let adjacency = adjacency(g);
+    let (order, id) = bfs_numbering(g, &adjacency);
     let n = g.len() as u64;
     let chosen = analysis.kernel.nearest_target();
     let blue = chosen.map(|t| path_edges(g, t)).unwrap_or_default();
@@ -99,11 +105,6 @@ pub fn kernel_graph_dot(analysis: &Analysis) -> String {
         }
     }
     out.push_str("edge [style=bold];\n");
-    let mut adjacency = vec![Vec::new(); g.len()];
-    for &[a, b] in g.edges() {
-        adjacency[a as usize].push(b);
-        adjacency[b as usize].push(a);
-    }
     for &v in &order {
         let mut any = false;
         for &w in &adjacency[v as usize] {
@@ -129,7 +130,7 @@ pub fn kernel_graph_dot(analysis: &Analysis) -> String {
 /// Graphviz file; just the kernel's real nodes when there is no removal.
 pub fn complete_graph_dot(analysis: &Analysis) -> String {
     let kernel = analysis.kernel.graph();
-    let (order, kid) = bfs_numbering(kernel);
+    let (order, kid) = bfs_numbering(kernel, &adjacency(kernel));
     let empty = Vec::new();
     let (parts, separations) = match &analysis.disassembly {
         Some(d) => (&d.parts, &d.separations),
