@@ -127,7 +127,7 @@ pub struct DesignArgs {
     #[arg(long, value_name = "N")]
     pub resolution: Option<usize>,
     /// Empty one fully enclosed voxel first (like the paper's "E1" models), so that a key piece
-    /// has somewhere to slide; done anyway for a mesh whose shape has no room for a key.
+    /// has somewhere to slide; always done for a mesh when a voxel is enclosed.
     #[arg(long)]
     pub e1: bool,
     /// Level, seed, time limit, threads, output.

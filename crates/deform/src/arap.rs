@@ -17,6 +17,7 @@ use faer::prelude::*;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, Side};
 use interlock_mesh::TriMesh;
+use rayon::prelude::*;
 
 use crate::cotmatrix::CotWeights;
 
@@ -71,6 +72,7 @@ impl ArapSolver {
     /// current ones (SVD of the weighted covariance, reflection removed).
     pub(crate) fn rotations(&self, v: &[[f64; 3]]) -> Vec<Rotation> {
         (0..v.len())
+            .into_par_iter()
             .map(|i| {
                 let mut s = [[0.0; 3]; 3];
                 for &(j, w) in &self.weights.neighbours[i] {
@@ -91,20 +93,21 @@ impl ArapSolver {
     /// rotations and targets.
     pub(crate) fn solve(&self, rotations: &[Rotation], targets: &[[f64; 3]]) -> Vec<[f64; 3]> {
         let n = self.rest.len();
-        let mut rhs = Mat::<f64>::zeros(n, 3);
-        for i in 0..n {
-            let mut b = [0.0; 3];
-            for &(j, w) in &self.weights.neighbours[i] {
-                let e0 = sub(self.rest[i], self.rest[j as usize]);
-                let (ri, rj) = (mul(&rotations[i], e0), mul(&rotations[j as usize], e0));
-                for a in 0..3 {
-                    b[a] += w * (ri[a] + rj[a]);
+        let rows: Vec<[f64; 3]> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let mut b = [0.0; 3];
+                for &(j, w) in &self.weights.neighbours[i] {
+                    let e0 = sub(self.rest[i], self.rest[j as usize]);
+                    let (ri, rj) = (mul(&rotations[i], e0), mul(&rotations[j as usize], e0));
+                    for a in 0..3 {
+                        b[a] += w * (ri[a] + rj[a]);
+                    }
                 }
-            }
-            for a in 0..3 {
-                rhs[(i, a)] = b[a] + self.lambda * self.weights.areas[i] * targets[i][a];
-            }
-        }
+                [0, 1, 2].map(|a| b[a] + self.lambda * self.weights.areas[i] * targets[i][a])
+            })
+            .collect();
+        let mut rhs = Mat::<f64>::from_fn(n, 3, |i, a| rows[i][a]);
         self.factor.solve_in_place(rhs.as_mut());
         (0..n).map(|i| [rhs[(i, 0)], rhs[(i, 1)], rhs[(i, 2)]]).collect()
     }

@@ -16,10 +16,12 @@ mod arap;
 mod cotmatrix;
 mod mesh_opt;
 mod occupancy;
+mod refine;
 mod shell;
 mod transformation_opt;
 
 pub use occupancy::InsideLattice;
+pub use refine::deform_best;
 pub use transformation_opt::{Grid, GridSize, SearchLattice, voxel_energy};
 
 use interlock_mesh::{FastWindingNumber, TriMesh};
@@ -177,6 +179,11 @@ impl Default for DeformOptions {
 pub struct Deformation {
     /// The mesh, same triangles, moved vertices.
     pub mesh: TriMesh,
+    /// The voxels it was fitted to: those of the voxelisation, plus any that [`deform_best`]
+    /// filled to keep thin features where they were.
+    pub labels: Vec<u8>,
+    /// Fraction of material in every voxel under the deformed mesh (x fastest).
+    pub occupancy: Vec<f64>,
     /// E_shape / Σ w_ij |v0_i − v0_j|² (0 for a rigid motion).
     pub arap_energy: f64,
     /// Largest vertex displacement: an upper bound of the Hausdorff distance to the input,
@@ -200,8 +207,20 @@ pub fn deform_to_shell(
     options: &DeformOptions,
     report_samples: usize,
 ) -> Option<Deformation> {
-    let shell = shell::Shell::new(voxels.grid, &voxels.labels, options.beta, options.margin);
     let solver = arap::ArapSolver::new(mesh, options.stiffness)?;
+    Some(fit(mesh, &solver, &voxels.grid, &voxels.labels, options, report_samples))
+}
+
+/// The deformation of `mesh` into the shell of `labels` on `grid`, from the rest positions.
+pub(crate) fn fit(
+    mesh: &TriMesh,
+    solver: &arap::ArapSolver,
+    grid: &Grid,
+    labels: &[u8],
+    options: &DeformOptions,
+    report_samples: usize,
+) -> Deformation {
+    let shell = shell::Shell::new(*grid, labels, options.beta, options.margin);
     let mut v = mesh.positions.clone();
     let mut rotations = solver.rotations(&v);
     let mut iterations = Vec::new();
@@ -218,7 +237,7 @@ pub fn deform_to_shell(
         record(&v, &rotations);
     }
     if options.lbfgs_iterations > 0 {
-        v = mesh_opt::mesh_opt(&solver, &shell, &rotations, v, options.lbfgs_iterations);
+        v = mesh_opt::mesh_opt(solver, &shell, &rotations, v, options.lbfgs_iterations);
         rotations = solver.rotations(&v);
         record(&v, &rotations);
     }
@@ -228,47 +247,21 @@ pub fn deform_to_shell(
         .zip(&mesh.positions)
         .map(|(a, b)| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt())
         .fold(0.0, f64::max);
-    let hausdorff = vertex_hausdorff(&v, &mesh.positions, voxels.grid.voxel_size / 4.0).max(vertex_hausdorff(
-        &mesh.positions,
-        &v,
-        voxels.grid.voxel_size / 4.0,
-    ));
+    let cell = grid.voxel_size / 4.0;
+    let hausdorff = vertex_hausdorff(&v, &mesh.positions, cell).max(vertex_hausdorff(&mesh.positions, &v, cell));
     let deformed = TriMesh { positions: v, triangles: mesh.triangles.clone() };
-    let stats = sampled_stats(&deformed, &voxels.grid, &voxels.labels, report_samples);
-    Some(Deformation {
+    let occupancy = sampled_occupancy(&deformed, grid, report_samples);
+    let stats = occupancy_stats(&occupancy, labels);
+    Deformation {
         mesh: deformed,
+        labels: labels.to_vec(),
+        occupancy,
         arap_energy: if norm > 0.0 { e / norm } else { 0.0 },
         max_displacement,
         hausdorff,
         stats,
         iterations,
-    })
-}
-
-/// [`deform_to_shell`] with the outer margin of `options` and, while voxels still miss the
-/// targets, with the other margins of `margins` in turn; keeps the result with the fewest such
-/// voxels (then the smallest Hausdorff distance). A larger margin keeps triangles out of empty
-/// voxels, a smaller one leaves more material in thin filled voxels; which one a mesh needs
-/// depends on it (Moai and AngryBird want 0.1, the Cow 0.05).
-pub fn deform_best(
-    mesh: &TriMesh,
-    voxels: &Voxelization,
-    options: &DeformOptions,
-    margins: &[f64],
-    report_samples: usize,
-) -> Option<Deformation> {
-    let mut best: Option<Deformation> = None;
-    for margin in std::iter::once(options.margin).chain(margins.iter().copied()) {
-        let d = deform_to_shell(mesh, voxels, &DeformOptions { margin, ..*options }, report_samples)?;
-        let better = best.as_ref().is_none_or(|b| (d.stats.ambiguous, d.hausdorff) < (b.stats.ambiguous, b.hausdorff));
-        if better {
-            best = Some(d);
-        }
-        if best.as_ref().is_some_and(|b| b.stats.ambiguous == 0) {
-            break;
-        }
     }
-    best
 }
 
 /// Largest distance from a point of `from` to its nearest point of `to` (hashed into cells of
@@ -329,7 +322,10 @@ pub fn sampled_occupancy(mesh: &TriMesh, grid: &Grid, samples: usize) -> Vec<f64
 }
 
 fn sampled_stats(mesh: &TriMesh, grid: &Grid, labels: &[u8], samples: usize) -> OccupancyStats {
-    let occ = sampled_occupancy(mesh, grid, samples);
+    occupancy_stats(&sampled_occupancy(mesh, grid, samples), labels)
+}
+
+fn occupancy_stats(occ: &[f64], labels: &[u8]) -> OccupancyStats {
     let mut stats = OccupancyStats { min_filled: 1.0, max_empty: 0.0, ambiguous: 0, energy: 0.0 };
     for (&o, &l) in occ.iter().zip(labels) {
         stats.energy += o.min(1.0 - o);

@@ -48,6 +48,19 @@ impl Grid {
         [i % self.dims[0], (i / self.dims[0]) % self.dims[1], i / (self.dims[0] * self.dims[1])]
     }
 
+    /// The x-fastest index of the voxel holding `p`, if one does.
+    pub fn index_of(&self, p: Point) -> Option<usize> {
+        let mut index = 0;
+        for a in (0..3).rev() {
+            let c = ((p[a] - self.origin[a]) / self.voxel_size).floor();
+            if !(c >= 0.0 && c < self.dims[a] as f64) {
+                return None;
+            }
+            index = index * self.dims[a] + c as usize;
+        }
+        Some(index)
+    }
+
     /// The centre of the grid.
     pub fn centre(&self) -> Point {
         [0, 1, 2].map(|a| self.origin[a] + self.dims[a] as f64 * self.voxel_size / 2.0)

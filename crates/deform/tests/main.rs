@@ -58,6 +58,25 @@ fn deforming_the_cow_empties_empty_voxels_and_keeps_filled_ones() {
     assert!(last.0 < first.0 / 4.0, "{:?}", d.iterations);
     assert!(d.arap_energy < 0.2);
     assert_eq!(d.mesh.triangles, cow.triangles);
+    // Refinement only adds voxels, and keeps the look closer than the first fit (0.83 voxel).
+    assert!(v.labels.iter().zip(&d.labels).all(|(&a, &b)| b >= a));
+    assert!(d.labels.iter().filter(|&&l| l > 0).count() > v.labels.iter().filter(|&&l| l > 0).count());
+    assert!(d.hausdorff < 0.8 * v.grid.voxel_size, "{} voxels", d.hausdorff / v.grid.voxel_size);
+    assert_eq!(d.occupancy.len(), v.grid.cells());
+}
+
+#[test]
+fn grid_index_of_finds_the_voxel_and_rejects_outside_points() {
+    let g = interlock_deform::Grid { origin: [1.0, 2.0, 3.0], voxel_size: 0.5, dims: [2, 3, 4] };
+    assert_eq!(g.index_of([1.1, 2.1, 3.1]), Some(0));
+    assert_eq!(g.index_of([1.6, 3.2, 4.9]), Some(1 + 2 * 2 + 3 * 6));
+    for p in [[0.9, 2.1, 3.1], [2.0, 2.1, 3.1], [1.1, 2.1, 5.0], [f64::NAN, 2.1, 3.1]] {
+        assert_eq!(g.index_of(p), None, "{p:?}");
+    }
+    for i in 0..g.cells() {
+        let (lo, hi) = g.cell_box(g.cell(i));
+        assert_eq!(g.index_of([0, 1, 2].map(|a| (lo[a] + hi[a]) / 2.0)), Some(i));
+    }
 }
 
 #[test]

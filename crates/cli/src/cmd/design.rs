@@ -96,13 +96,15 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
         }
         shape
     };
-    let needs_hole = args.e1 || (from_mesh && !interlock_design::has_room_for_key(&shape));
-    let shape = if needs_hole {
+    // Shapes from meshes get a hidden hole whenever one fits, as all of the paper's smooth models
+    // have: a bulky voxelised body often has no concavity a key can start from.
+    let shape = if args.e1 || from_mesh {
         match interlock_design::with_hidden_hole(&shape) {
             Some((holed, cell)) => {
                 eprintln!("interlock: emptied the enclosed voxel {cell:?} so a key piece can slide (an \"E1\" shape)");
                 holed
             }
+            None if !args.e1 && interlock_design::has_room_for_key(&shape) => shape,
             None => bail!(
                 "{}: no voxel is enclosed on all six sides, so none can be emptied for a key; try a finer grid",
                 args.volume.display()

@@ -61,14 +61,6 @@ pub fn voxelize_into(
     tell(&format!("{} triangles read; sampling the inside and searching grid placements", mesh.triangles.len()));
     let v = voxelize(&mesh, &options)?;
     let g = v.grid;
-    let dims = Dims::new(g.dims[0], g.dims[1], g.dims[2]);
-    let shape = Puzzle::new(dims, [g.voxel_size; 3], v.labels.clone()).context("building the volume")?;
-    if shape.shape_components() > 1 {
-        warnings.push(format!(
-            "the voxelised shape falls into {} parts; `design` needs one 6-connected shape (try another size)",
-            shape.shape_components()
-        ));
-    }
     if !no_optimize {
         tell("deforming the mesh into the shell (ARAP, then L-BFGS)");
     }
@@ -80,6 +72,19 @@ pub fn voxelize_into(
                 .context("factoring the ARAP system")?,
         )
     };
+    let dims = Dims::new(g.dims[0], g.dims[1], g.dims[2]);
+    let shape = Puzzle::new(
+        dims,
+        [g.voxel_size; 3],
+        deformation.as_ref().map_or_else(|| v.labels.clone(), |d| d.labels.clone()),
+    )
+    .context("building the volume")?;
+    if shape.shape_components() > 1 {
+        warnings.push(format!(
+            "the voxelised shape falls into {} parts; `design` needs one 6-connected shape (try another size)",
+            shape.shape_components()
+        ));
+    }
     let after = deformation.as_ref().map_or(v.stats, |d| d.stats);
     if after.ambiguous > 0 {
         warnings.push(format!("{} voxels miss the targets (filled ≥ 0.25, empty ≤ 0.02 of material)", after.ambiguous));
