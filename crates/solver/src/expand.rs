@@ -123,7 +123,7 @@ impl Workspace {
 
     /// Whether `group` is connected by face contact.
     #[inline]
-    fn is_connected(&self, group: u32) -> bool {
+    pub(crate) fn is_connected(&self, group: u32) -> bool {
         let mut reached = group & group.wrapping_neg();
         loop {
             let mut next = reached;
@@ -142,7 +142,7 @@ impl Workspace {
 
     /// Free steps of `group` along `d` before it touches a non-member of the `n` listed pieces.
     #[inline]
-    fn free_distance(&self, group: u32, n: usize, d: usize) -> u16 {
+    pub(crate) fn free_distance(&self, group: u32, n: usize, d: usize) -> u16 {
         let outside = !group & ((1u32 << n) - 1);
         let mut best = FREE;
         let mut members = group;

@@ -41,6 +41,7 @@ mod interlocking;
 mod kernel_graph;
 mod movement_cache;
 mod plan;
+mod play;
 mod search;
 mod shapes;
 
@@ -52,6 +53,7 @@ pub use expand::Removal;
 pub use interlocking::LockState;
 pub use kernel_graph::{KernelGraph, KernelStats};
 pub use plan::{Plan, PlanStep};
+pub use play::{IllegalMove, MAX_DISTANCE, MoveOutcome};
 pub use search::{NodeId, SearchGraph};
 pub use shapes::MAX_SOLVER_DIM;
 

@@ -27,6 +27,11 @@ impl MovementCache {
         self.limits.clear();
     }
 
+    /// The piece shapes.
+    pub(crate) fn shapes(&self) -> &PieceShapes {
+        &self.shapes
+    }
+
     /// How far piece `p` can slide in each direction before meeting piece `q`, where `q`'s
     /// offset minus `p`'s is `rel`.
     #[inline]

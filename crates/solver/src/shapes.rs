@@ -141,6 +141,29 @@ impl PieceShapes {
     }
 }
 
+impl PieceShapes {
+    /// Whether pieces `p` and `q` share a cell when `q` sits at offset `rel` relative to `p`.
+    pub(crate) fn overlap(&self, p: usize, q: usize, rel: [i32; 3]) -> bool {
+        let (u, v) = Axis::X.others();
+        let (ru, rv, ra) = (rel[u.index()], rel[v.index()], rel[0]);
+        let (lp, lq) = (&self.pieces[p][0], &self.pieces[q][0]);
+        lp.lines.iter().any(|&(pu, pv, pmask)| {
+            let (qu, qv) = (pu - ru, pv - rv);
+            if qu < 0 || qv < 0 || qu >= lq.nu || qv >= lq.nv {
+                return false;
+            }
+            // q's cell j lies at j + ra along x in p's frame.
+            let qmask = lq.dense[(qu + qv * lq.nu) as usize];
+            let shifted = match ra {
+                0..64 => qmask << ra,
+                -63..0 => qmask >> -ra,
+                _ => 0,
+            };
+            shifted & pmask != 0
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -162,5 +185,9 @@ mod tests {
         assert_eq!((l[0], l[1]), (1, FREE));
         // q shifted off the line: never meets.
         assert_eq!(s.slide_limits(0, 1, [0, 1, 0]), [FREE; 6]);
+        // Overlap: only when q is moved onto p's cell.
+        assert!(s.overlap(0, 1, [-3, 0, 0]));
+        assert!(!s.overlap(0, 1, [0, 0, 0]) && !s.overlap(0, 1, [-2, 0, 0]) && !s.overlap(0, 1, [-3, 1, 0]));
+        assert!(!s.overlap(0, 1, [-100, 0, 0]) && !s.overlap(0, 1, [100, 0, 0]));
     }
 }

@@ -1,4 +1,5 @@
 //! Integration tests of the solver: the published puzzles and properties on random ones.
 
+mod play;
 mod properties;
 mod reference;
