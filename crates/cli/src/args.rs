@@ -56,6 +56,29 @@ pub enum Command {
     /// Moved pieces are highlighted with an arrow of the move; the same input gives the same
     /// bytes.
     Render(RenderArgs),
+    /// A local web page of a puzzle: 3D view, the disassembly step by step, the kernel graph,
+    /// and a play mode where you take it apart yourself, every move checked by the solver.
+    ///
+    /// Serves on 127.0.0.1 only (a free port unless --port), prints the URL and opens the
+    /// browser unless --no-open; stops with Ctrl-C. Works offline: the page is in the binary.
+    View(ViewArgs),
+}
+
+/// Flags of `interlock view`.
+#[derive(clap::Args, Debug)]
+pub struct ViewArgs {
+    /// A `.puz`, or a folder holding `puzzle.puz` (as `design` writes) or one `.puz`; smooth
+    /// pieces found beside it (smooth_piece1.obj …, or print/smooth_pieces.3mf) are shown too.
+    pub path: PathBuf,
+    /// Port on 127.0.0.1 (0: any free port).
+    #[arg(long, default_value_t = 0)]
+    pub port: u16,
+    /// Do not open a browser; only print the URL.
+    #[arg(long)]
+    pub no_open: bool,
+    /// Most configurations the analysis may create.
+    #[arg(long, value_name = "N", default_value_t = interlock_solver::SolverOptions::default().max_configs)]
+    pub max_configs: usize,
 }
 
 /// Flags of `interlock analyze`.

@@ -31,6 +31,7 @@ fn main() -> ExitCode {
         args::Command::Export(a) => cmd::export::run(a),
         args::Command::Voxelize(a) => cmd::voxelize::run(a),
         args::Command::Render(a) => cmd::render::run(a),
+        args::Command::View(a) => cmd::view::run(a),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

@@ -5,4 +5,5 @@ mod design;
 mod export;
 mod render;
 mod util;
+mod view;
 mod voxelize;

@@ -14,20 +14,46 @@ use crate::{MeshError, Point, TriMesh};
 /// [`MeshError::UnknownFormat`] for another extension, [`MeshError::Format`] when the file does
 /// not parse (the message names the file), or a validation error of [`TriMesh::new`].
 pub fn read_mesh(path: &Path) -> Result<TriMesh, MeshError> {
-    let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
-    let bytes = std::fs::read(path).map_err(|e| MeshError::Format(format!("{}: {e}", path.display())))?;
-    let named = |e: String| MeshError::Format(format!("{}: {e}", path.display()));
-    let (positions, triangles) = match ext.as_str() {
-        "obj" => obj(&bytes).map_err(named)?,
-        "stl" => stl(&bytes).map_err(named)?,
-        "ply" => ply(&bytes).map_err(named)?,
-        "3mf" => three_mf(&bytes).map_err(named)?,
-        other => return Err(MeshError::UnknownFormat(other.to_string())),
-    };
+    let (positions, triangles) = merge(read_soups(path)?);
     TriMesh::new(positions, triangles)
 }
 
+/// Reads the separate objects of the file at `path`: the objects of a 3MF file or the
+/// objects/groups of an OBJ file (one mesh for STL and PLY), each validated as [`read_mesh`]
+/// validates the whole, so a file of several pieces gives one mesh per piece.
+///
+/// # Errors
+/// As [`read_mesh`], for the file or any of its objects.
+pub fn read_mesh_parts(path: &Path) -> Result<Vec<TriMesh>, MeshError> {
+    read_soups(path)?.into_iter().map(|(p, t)| TriMesh::new(p, t)).collect()
+}
+
+fn read_soups(path: &Path) -> Result<Vec<Soup>, MeshError> {
+    let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
+    let bytes = std::fs::read(path).map_err(|e| MeshError::Format(format!("{}: {e}", path.display())))?;
+    let named = |e: String| MeshError::Format(format!("{}: {e}", path.display()));
+    Ok(match ext.as_str() {
+        "obj" => obj(&bytes).map_err(named)?,
+        "stl" => vec![stl(&bytes).map_err(named)?],
+        "ply" => vec![ply(&bytes).map_err(named)?],
+        "3mf" => three_mf(&bytes).map_err(named)?,
+        other => return Err(MeshError::UnknownFormat(other.to_string())),
+    })
+}
+
 type Soup = (Vec<Point>, Vec<[u32; 3]>);
+
+/// One soup of all `parts`, indices shifted.
+fn merge(parts: Vec<Soup>) -> Soup {
+    let mut positions = Vec::new();
+    let mut triangles = Vec::new();
+    for (p, t) in parts {
+        let base = positions.len() as u32;
+        positions.extend(p);
+        triangles.extend(t.into_iter().map(|t| t.map(|i| i + base)));
+    }
+    (positions, triangles)
+}
 
 fn fan(polygon: &[u32], triangles: &mut Vec<[u32; 3]>) {
     for k in 1..polygon.len().saturating_sub(1) {
@@ -35,20 +61,18 @@ fn fan(polygon: &[u32], triangles: &mut Vec<[u32; 3]>) {
     }
 }
 
-fn obj(bytes: &[u8]) -> Result<Soup, String> {
+fn obj(bytes: &[u8]) -> Result<Vec<Soup>, String> {
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
     let (models, _) = tobj::load_obj_buf(&mut Cursor::new(bytes), &options, |_| Ok(Default::default()))
         .map_err(|e| format!("not a readable OBJ file: {e}"))?;
-    let mut positions = Vec::new();
-    let mut triangles = Vec::new();
-    for m in models {
-        let base = positions.len() as u32;
-        positions.extend(m.mesh.positions.chunks_exact(3).map(|c| [c[0] as f64, c[1] as f64, c[2] as f64]));
-        for t in m.mesh.indices.chunks_exact(3) {
-            triangles.push([t[0] + base, t[1] + base, t[2] + base]);
-        }
-    }
-    Ok((positions, triangles))
+    Ok(models
+        .into_iter()
+        .map(|m| {
+            let positions = m.mesh.positions.chunks_exact(3).map(|c| [c[0] as f64, c[1] as f64, c[2] as f64]).collect();
+            let triangles = m.mesh.indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
+            (positions, triangles)
+        })
+        .collect())
 }
 
 fn stl(bytes: &[u8]) -> Result<Soup, String> {
@@ -101,19 +125,16 @@ fn ply(bytes: &[u8]) -> Result<Soup, String> {
     Ok((positions, triangles))
 }
 
-fn three_mf(bytes: &[u8]) -> Result<Soup, String> {
+fn three_mf(bytes: &[u8]) -> Result<Vec<Soup>, String> {
     let models = threemf::read(Cursor::new(bytes)).map_err(|e| format!("not a readable 3MF file: {e}"))?;
-    let mut positions = Vec::new();
-    let mut triangles = Vec::new();
+    let mut parts = Vec::new();
     for model in models {
         for object in model.resources.object {
             let Some(mesh) = object.mesh else { continue };
-            let base = positions.len() as u32;
-            positions.extend(mesh.vertices.vertex.iter().map(|v| [v.x, v.y, v.z]));
-            triangles.extend(
-                mesh.triangles.triangle.iter().map(|t| [t.v1 as u32 + base, t.v2 as u32 + base, t.v3 as u32 + base]),
-            );
+            let positions = mesh.vertices.vertex.iter().map(|v| [v.x, v.y, v.z]).collect();
+            let triangles = mesh.triangles.triangle.iter().map(|t| [t.v1 as u32, t.v2 as u32, t.v3 as u32]).collect();
+            parts.push((positions, triangles));
         }
     }
-    Ok((positions, triangles))
+    Ok(parts)
 }

@@ -129,6 +129,29 @@ mod files {
     }
 
     #[test]
+    fn files_of_several_pieces_read_back_piece_by_piece() {
+        use interlock_mesh::read_mesh_parts;
+        let tmp = tempfile::tempdir().expect("tempdir");
+        let dir = tmp.path().to_path_buf();
+        let p = read_puzzle(&expected_rows()[0].path()).expect("reads");
+        let meshes: Vec<TriMesh> = (0..p.num_pieces()).map(|i| piece_mesh(&p, i, 0.0)).collect();
+        let named: Vec<(String, &TriMesh)> =
+            meshes.iter().enumerate().map(|(i, m)| (format!("piece{}", i + 1), m)).collect();
+        for (name, bytes) in [("all.obj", write_obj(&named).into_bytes()), ("all.3mf", write_3mf(&named).expect("3mf"))]
+        {
+            let path = write(&dir, name, &bytes);
+            let parts = read_mesh_parts(&path).expect(name);
+            assert_eq!(parts.len(), meshes.len(), "{name}");
+            for (a, b) in parts.iter().zip(&meshes) {
+                assert_eq!(a.triangles.len(), b.triangles.len(), "{name}");
+                assert!((a.volume() - b.volume()).abs() < 1e-5 * b.volume(), "{name}");
+            }
+            let whole = read_mesh(&path).expect(name);
+            assert_eq!(whole.triangles.len(), meshes.iter().map(|m| m.triangles.len()).sum::<usize>());
+        }
+    }
+
+    #[test]
     fn bad_mesh_files_are_refused_with_a_message() {
         let tmp = tempfile::tempdir().expect("tempdir");
         let dir = tmp.path().to_path_buf();

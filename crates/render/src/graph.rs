@@ -117,6 +117,18 @@ impl GraphLayout {
         GraphLayout { nodes, edges }
     }
 
+    /// Node positions (x, y in 0..1, y growing downwards): the kernel graph's configurations
+    /// in their node order, then one "group removed" pseudo node per target in target order.
+    pub fn positions(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.nodes.iter().map(|n| n.0)
+    }
+
+    /// Edges as node index pairs, with whether the edge lies on the shortest path to the
+    /// first removal.
+    pub fn edges(&self) -> &[(usize, usize, bool)] {
+        &self.edges
+    }
+
     fn radius(&self, width: f64, height: f64) -> f64 {
         let per_row = self.nodes.len().max(1) as f64;
         (width.min(height) / per_row.sqrt() / 5.0).clamp(2.5, 14.0)

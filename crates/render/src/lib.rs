@@ -14,4 +14,4 @@ mod scene;
 
 pub use animation::disassembly_gif;
 pub use graph::GraphLayout;
-pub use scene::{Frame, Scene, plan_frames, render, render_png};
+pub use scene::{Frame, Scene, piece_rgb, plan_frames, render, render_png};

@@ -8,6 +8,13 @@ use tiny_skia::{Color, FillRule, LineCap, Paint, PathBuilder, Pixmap, Stroke, Tr
 const PALETTE: [(u8, u8, u8); 7] =
     [(230, 159, 0), (86, 180, 233), (0, 158, 115), (240, 228, 66), (0, 114, 178), (213, 94, 0), (204, 121, 167)];
 
+/// The colour of piece `p` (0-based) in every picture, as 8-bit RGB, so other views (the web
+/// viewer) match the PNGs.
+pub fn piece_rgb(p: usize) -> (u8, u8, u8) {
+    let (r, g, b) = piece_colour(p);
+    ((r * 255.0).round() as u8, (g * 255.0).round() as u8, (b * 255.0).round() as u8)
+}
+
 fn piece_colour(p: usize) -> (f32, f32, f32) {
     let (r, g, b) = PALETTE[p % PALETTE.len()];
     let (r, g, b) = (r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0);

@@ -127,9 +127,8 @@ impl Solver {
         };
         let here = free(direction);
         if here == FREE {
-            let directions = DirectionSet(
-                Direction::ALL.iter().filter(|&&d| free(d) == FREE).fold(0, |s, d| s | 1 << d.index()),
-            );
+            let directions =
+                DirectionSet(Direction::ALL.iter().filter(|&&d| free(d) == FREE).fold(0, |s, d| s | 1 << d.index()));
             return Ok(MoveOutcome::Removed { pieces: members, directions });
         }
         if u32::from(here) < distance {

@@ -4,4 +4,5 @@ pub mod analyze;
 pub mod design;
 pub mod export;
 pub mod render;
+pub mod view;
 pub mod voxelize;

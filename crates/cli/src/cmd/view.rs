@@ -1,0 +1,23 @@
+//! `interlock view`: the local web page.
+
+use std::io::Write;
+
+use interlock_viewer::{PuzzleView, ViewOptions, serve};
+
+use crate::Outcome;
+use crate::args::ViewArgs;
+
+pub fn run(args: ViewArgs) -> anyhow::Result<Outcome> {
+    let options = ViewOptions { max_configs: args.max_configs, ..ViewOptions::default() };
+    let view = PuzzleView::load(&args.path, options)?;
+    serve(view, args.port, |addr| {
+        let url = format!("http://{addr}/");
+        println!("interlock: viewing {} at {url} (Ctrl-C to stop)", args.path.display());
+        // Scripts read the URL from the first line, so it must not wait in a buffer.
+        let _ = std::io::stdout().flush();
+        if !args.no_open && open::that_detached(&url).is_err() {
+            eprintln!("interlock: could not open a browser; open {url} yourself");
+        }
+    })?;
+    Ok(Outcome::Success)
+}

@@ -1,0 +1,43 @@
+//! `interlock view`: prints its loopback URL, serves the page and the API, refuses bad input.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::process::{Command, Stdio};
+
+use crate::util::{arg, interlock};
+
+#[test]
+fn view_prints_a_loopback_url_and_serves_the_api() {
+    let row = &interlock_testkit::expected_rows()[0];
+    let mut child = Command::new(env!("CARGO_BIN_EXE_interlock"))
+        .args(["view", &arg(&row.path()), "--no-open"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("starts");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().expect("stdout")).read_line(&mut line).expect("a line");
+    let url = line.split_whitespace().find(|w| w.starts_with("http://")).expect("a URL").to_string();
+    assert!(url.starts_with("http://127.0.0.1:"), "{url}");
+    let host = url.trim_start_matches("http://").trim_end_matches('/');
+    let mut s = TcpStream::connect(host).expect("connects");
+    s.write_all(b"GET /api/puzzle HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n").expect("write");
+    let mut reply = String::new();
+    s.read_to_string(&mut reply).expect("read");
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(reply.starts_with("HTTP/1.1 200"), "{reply}");
+    assert!(reply.contains(&format!("\"level\":{}", row.level)), "{reply}");
+}
+
+#[test]
+fn view_refuses_bad_input_with_exit_2() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = interlock(dir.path(), &["view", "missing.puz", "--no-open"]);
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert!(run.stderr.contains("missing.puz"), "{}", run.stderr);
+    std::fs::write(dir.path().join("bad.puz"), "1 1 1\n1 1 1\n7 ").expect("write");
+    let run = interlock(dir.path(), &["view", "bad.puz", "--no-open"]);
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert!(!run.stderr.contains("panicked"));
+}
