@@ -219,3 +219,19 @@ fn bad_paths_are_clear_errors() {
     let e = PuzzleView::load(tmp.path(), ViewOptions::default()).err().expect("malformed");
     assert!(e.to_string().contains("bad.puz"), "{e}");
 }
+
+#[test]
+fn a_design_folder_shows_its_smooth_pieces_from_the_3mf() {
+    use interlock_mesh::{TriMesh, piece_mesh, write_3mf};
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let puzzle = read_puzzle(&expected_rows()[0].path()).expect("reads");
+    std::fs::write(tmp.path().join("puzzle.puz"), interlock_model::puzzle_to_string(&puzzle)).expect("write");
+    let meshes: Vec<TriMesh> = (0..puzzle.num_pieces()).map(|p| piece_mesh(&puzzle, p, 0.02)).collect();
+    let named: Vec<(String, &TriMesh)> = meshes.iter().enumerate().map(|(i, m)| (format!("p{i}"), m)).collect();
+    std::fs::create_dir_all(tmp.path().join("print")).expect("mkdir");
+    std::fs::write(tmp.path().join("print/smooth_pieces.3mf"), write_3mf(&named).expect("3mf")).expect("write");
+    let addr = start(view_of(tmp.path()));
+    assert_eq!(json(addr, "/api/puzzle")["smooth"], true);
+    let smooth = json(addr, "/api/smooth");
+    assert_eq!(smooth["pieces"].as_array().map(Vec::len), Some(puzzle.num_pieces()));
+}
