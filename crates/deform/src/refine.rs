@@ -66,11 +66,10 @@ pub fn deform_best(
         let mut changed = false;
         for (p0, p) in mesh.positions.iter().zip(&current.mesh.positions) {
             let moved = (0..3).map(|a| (p[a] - p0[a]).powi(2)).sum::<f64>().sqrt();
-            if let Some(c) = grid.index_of(*p0).filter(|_| moved > 0.5 * w) {
-                if labels[c] == 0 && !banned[c] && input_occupancy[c] >= REFILL {
-                    labels[c] = 1;
-                    changed = true;
-                }
+            let refill = |c: &usize| labels[*c] == 0 && !banned[*c] && input_occupancy[*c] >= REFILL;
+            if let Some(c) = grid.index_of(*p0).filter(|c| moved > 0.5 * w && refill(c)) {
+                labels[c] = 1;
+                changed = true;
             }
         }
         for c in 0..labels.len() {

@@ -1,0 +1,196 @@
+//! How many ways the pieces of a puzzle go together: the assemblies of K voxel pieces, each
+//! rotated (the 24 rotations of the cube) and translated, into a target shape, counted up to the
+//! rotations of the whole shape and with identical pieces interchangeable, as BurrTools'
+//! assembler counts them (peers.md §1.9). A designer wants exactly one; the authors' tool never
+//! asks.
+//!
+//! The search is Knuth's Algorithm X with dancing links ([`xcov`], minimum-remaining-values
+//! item choice) over one item per piece and one per target cell (optional cells secondary), one
+//! option per placement. Every exact cover found is reduced to a canonical form (the smallest
+//! of its images under the shape's rotations, pieces replaced by their shape class) and kept
+//! once. [`check_disassembly`] then tells, per assembly, whether the solver can take it apart
+//! (BurrTools' "solutions").
+
+mod placements;
+
+use interlock_model::{Dims, Puzzle};
+use interlock_solver::{Completion, Solver, SolverOptions};
+use rustc_hash::FxHashSet;
+use xcov::{DlxBuilder, ExactCoverProblem, MrvExactCoverSearch};
+
+pub use placements::{ROTATIONS, rotate};
+
+/// A voxel cell.
+pub type Cell = [i32; 3];
+
+/// Pieces and the shape they must fill.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AssemblyProblem {
+    /// The target's box.
+    pub dims: [usize; 3],
+    /// Cells every assembly fills.
+    pub required: Vec<Cell>,
+    /// Cells an assembly may fill (BurrTools' variable cells).
+    pub optional: Vec<Cell>,
+    /// Each piece's cells, anywhere (placements normalise them).
+    pub pieces: Vec<Vec<Cell>>,
+}
+
+/// Limits of [`assemble`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct AssembleOptions {
+    /// Stop after this many distinct assemblies.
+    pub max: Option<usize>,
+    /// Most placements (options of the exact cover) built before giving up: a memory budget.
+    pub max_placements: usize,
+}
+
+impl Default for AssembleOptions {
+    fn default() -> Self {
+        AssembleOptions { max: None, max_placements: 5_000_000 }
+    }
+}
+
+/// One assembly: a label per cell of the target's box (x fastest), 0 empty, k piece k.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Assembly {
+    /// The labels.
+    pub labels: Vec<u8>,
+}
+
+/// What [`assemble`] found.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Assemblies {
+    /// The distinct assemblies, in the order found.
+    pub assemblies: Vec<Assembly>,
+    /// Whether the search ran to the end (false when it stopped at `max`).
+    pub complete: bool,
+    /// Exact covers visited, symmetric copies included.
+    pub covers: u64,
+    /// Rotations that map the target onto itself (1 to 24).
+    pub symmetries: usize,
+    /// Placements the exact cover was built from.
+    pub placements: usize,
+}
+
+impl Assemblies {
+    /// Exactly one assembly, and the search was complete.
+    pub fn is_unique(&self) -> bool {
+        self.complete && self.assemblies.len() == 1
+    }
+}
+
+/// Why the assemblies cannot be counted.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum AssembleError {
+    /// A piece without cells.
+    #[error("piece {0} has no cells")]
+    EmptyPiece(usize),
+    /// More pieces than labels.
+    #[error("{0} pieces (at most 255)")]
+    TooManyPieces(usize),
+    /// The exact cover would need more placements than the budget.
+    #[error("more than {0} placements of the pieces; the problem is too large for the budget")]
+    TooManyPlacements(usize),
+}
+
+impl AssemblyProblem {
+    /// The pieces of `puzzle` into its own filled cells.
+    pub fn from_puzzle(puzzle: &Puzzle) -> AssemblyProblem {
+        let dims = puzzle.dims();
+        let labels = puzzle.labels();
+        let required = (0..labels.len()).filter(|&i| labels[i] != 0).map(|i| dims.cell(i)).collect();
+        AssemblyProblem {
+            dims: dims.as_array(),
+            required,
+            optional: Vec::new(),
+            pieces: (0..puzzle.num_pieces()).map(|p| puzzle.piece_cells(p)).collect(),
+        }
+    }
+}
+
+/// Counts the assemblies of `problem`.
+///
+/// # Errors
+/// [`AssembleError`] for empty or too many pieces, or a placement budget exceeded.
+pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<Assemblies, AssembleError> {
+    let k = problem.pieces.len();
+    if k > usize::from(u8::MAX) {
+        return Err(AssembleError::TooManyPieces(k));
+    }
+    if let Some(p) = problem.pieces.iter().position(Vec::is_empty) {
+        return Err(AssembleError::EmptyPiece(p + 1));
+    }
+    let table = placements::Table::new(problem, options.max_placements)?;
+    let symmetry = placements::Symmetry::of(problem);
+    let classes = placements::shape_classes(&problem.pieces);
+    let mut builder = DlxBuilder::new(k + table.required, table.optional);
+    for items in &table.options {
+        builder.add_option(items);
+    }
+    let mut search = MrvExactCoverSearch::new(builder.build());
+    let mut seen = FxHashSet::default();
+    let mut out = Assemblies {
+        assemblies: Vec::new(),
+        complete: true,
+        covers: 0,
+        symmetries: symmetry.len(),
+        placements: table.options.len(),
+    };
+    let cells = problem.dims.iter().product::<usize>();
+    while search.search() {
+        out.covers += 1;
+        let mut labels = vec![0u8; cells];
+        if let Some(solution) = search.current_solution() {
+            for items in solution {
+                // Items 1..=k are the pieces; the rest are cells.
+                let piece = items[0];
+                for &item in &items[1..] {
+                    labels[table.cell_of_item(item)] = piece as u8;
+                }
+            }
+        }
+        if seen.insert(symmetry.canonical(&labels, &classes, problem.dims)) {
+            out.assemblies.push(Assembly { labels });
+            if options.max.is_some_and(|m| out.assemblies.len() >= m) {
+                out.complete = false;
+                break;
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Whether an assembly comes apart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Disassembly {
+    /// Into single pieces.
+    Yes {
+        /// The puzzle's level of difficulty.
+        level: Option<usize>,
+    },
+    /// It cannot be taken apart (nothing can be removed, or a part gets stuck).
+    No,
+    /// The graphs went over the configuration budget.
+    TooLarge,
+}
+
+/// Asks the solver whether `assembly` of `problem` can be taken apart.
+pub fn check_disassembly(problem: &AssemblyProblem, assembly: &Assembly, max_configs: usize) -> Disassembly {
+    let [w, h, d] = problem.dims;
+    let Ok(puzzle) = Puzzle::new(Dims::new(w, h, d), [1.0; 3], assembly.labels.clone()) else {
+        return Disassembly::No;
+    };
+    let Ok(mut solver) = Solver::new(&puzzle, SolverOptions { max_configs }) else {
+        return Disassembly::TooLarge;
+    };
+    match solver.analyze() {
+        Err(_) => Disassembly::TooLarge,
+        Ok(a) => match a.disassembly.map(|d| d.completion) {
+            Some(Completion::Complete) => Disassembly::Yes { level: a.level },
+            Some(Completion::TooLarge(_)) => Disassembly::TooLarge,
+            Some(Completion::Stuck { .. }) | None => Disassembly::No,
+        },
+    }
+}

@@ -1,0 +1,147 @@
+//! Between `.xmpuzzle` and the authors' `.puz`.
+
+use interlock_model::{Dims, Puzzle};
+
+use crate::rotation::rotate;
+use crate::{CellState, Part, Placement, Problem, Shape, XmError, XmPuzzle};
+
+/// The comment line that carries the voxel size.
+const VOXEL_SIZE_TAG: &str = "interlock: voxel_size";
+
+impl XmPuzzle {
+    /// One shape per piece (cropped to its box, named "Piece k"), the whole as the result shape
+    /// ("Result", the full grid so the dims survive), one problem with each piece once, and
+    /// the assembly that puts every piece where it is.
+    pub fn from_puzzle(puzzle: &Puzzle, name: &str) -> XmPuzzle {
+        let dims = puzzle.dims().as_array();
+        let labels = puzzle.labels();
+        let mut shapes = vec![Shape {
+            name: Some("Result".into()),
+            dims,
+            hotspot: [0; 3],
+            cells: labels.iter().map(|&l| if l > 0 { CellState::Filled } else { CellState::Empty }).collect(),
+        }];
+        let mut placements = Vec::new();
+        for p in 0..puzzle.num_pieces() {
+            let cells = puzzle.piece_cells(p);
+            let lo = [0, 1, 2].map(|a| cells.iter().map(|c| c[a]).min().unwrap_or(0));
+            let hi = [0, 1, 2].map(|a| cells.iter().map(|c| c[a]).max().unwrap_or(0));
+            let box_dims = [0, 1, 2].map(|a| (hi[a] - lo[a] + 1) as usize);
+            let mut box_cells = vec![CellState::Empty; box_dims.iter().product()];
+            for c in &cells {
+                let r = [0, 1, 2].map(|a| (c[a] - lo[a]) as usize);
+                box_cells[r[0] + box_dims[0] * (r[1] + box_dims[1] * r[2])] = CellState::Filled;
+            }
+            shapes.push(Shape {
+                name: Some(format!("Piece {}", p + 1)),
+                dims: box_dims,
+                hotspot: [0; 3],
+                cells: box_cells,
+            });
+            placements.push(Some(Placement { position: lo, transform: 0 }));
+        }
+        let [a, b, c] = puzzle.voxel_size();
+        XmPuzzle {
+            problems: vec![Problem {
+                name: Some(name.to_string()),
+                parts: (1..shapes.len()).map(|shape| Part { shape, min: 1, max: 1 }).collect(),
+                result: 0,
+                assemblies: vec![placements],
+            }],
+            shapes,
+            comment: Some(format!("{VOXEL_SIZE_TAG} {a} {b} {c}\nwritten by interlock")),
+        }
+    }
+
+    /// The voxel size the comment carries, if it does.
+    pub fn voxel_size(&self) -> Option<[f64; 3]> {
+        let line = self.comment.as_deref()?.lines().find_map(|l| l.trim().strip_prefix(VOXEL_SIZE_TAG))?;
+        let v: Vec<f64> = line.split_whitespace().filter_map(|w| w.parse().ok()).collect();
+        (v.len() == 3 && v.iter().all(|x| x.is_finite() && *x > 0.0)).then(|| [v[0], v[1], v[2]])
+    }
+
+    /// Problem `index` (0-based), checked.
+    ///
+    /// # Errors
+    /// [`XmError::NoSuchProblem`].
+    pub fn problem(&self, index: usize) -> Result<&Problem, XmError> {
+        self.problems.get(index).ok_or(XmError::NoSuchProblem { asked: index + 1, count: self.problems.len() })
+    }
+
+    /// The piece shapes of a problem, one per copy (a part with `max` copies gives `max`
+    /// pieces), as their filled cells relative to the hotspot.
+    ///
+    /// # Errors
+    /// [`XmError::Unsupported`] for pieces with variable cells.
+    pub fn pieces(&self, problem: &Problem) -> Result<Vec<Vec<[i32; 3]>>, XmError> {
+        let mut out = Vec::new();
+        for part in &problem.parts {
+            let shape = &self.shapes[part.shape];
+            if shape.cells.contains(&CellState::Variable) {
+                return Err(XmError::Unsupported(format!("piece shape {} has variable cells", part.shape)));
+            }
+            let h = shape.hotspot;
+            let cells: Vec<[i32; 3]> =
+                shape.cells_in(CellState::Filled).into_iter().map(|c| [0, 1, 2].map(|a| c[a] - h[a])).collect();
+            for _ in 0..part.max {
+                out.push(cells.clone());
+            }
+        }
+        Ok(out)
+    }
+
+    /// Problem `index` (0-based) as a `.puz`: its result shape's box as the grid, piece k (in
+    /// part order, unplaced copies left out) labelled k, placed by `assembly` (default: the
+    /// first saved one). The voxel size comes from the comment (1 otherwise).
+    ///
+    /// # Errors
+    /// [`XmError`] when the problem does not exist, has no assembly to use, or the assembly
+    /// does not fit the result shape.
+    pub fn to_puzzle(&self, index: usize, assembly: Option<&[Option<Placement>]>) -> Result<Puzzle, XmError> {
+        let problem = self.problem(index)?;
+        let result = &self.shapes[problem.result];
+        let pieces = self.pieces(problem)?;
+        let assembly = match assembly {
+            Some(a) => a,
+            None => problem.assemblies.first().map(Vec::as_slice).ok_or_else(|| {
+                XmError::Unsupported(format!("problem {} has no saved assembly (run `interlock assemble`)", index + 1))
+            })?,
+        };
+        if assembly.len() != pieces.len() {
+            return Err(XmError::Malformed(format!(
+                "the assembly places {} pieces, the problem has {}",
+                assembly.len(),
+                pieces.len()
+            )));
+        }
+        let placed = assembly.iter().filter(|a| a.is_some()).count();
+        if placed > usize::from(u8::MAX) {
+            return Err(XmError::Unsupported(format!("{placed} pieces (a .puz holds at most 255)")));
+        }
+        let dims = result.dims;
+        let mut labels = vec![0u8; result.cells.len()];
+        let mut label = 0u8;
+        for (cells, at) in pieces.iter().zip(assembly) {
+            let Some(at) = at else { continue };
+            label += 1;
+            for c in cells {
+                let r = rotate(at.transform as usize, *c);
+                let p = [0, 1, 2].map(|a| i64::from(r[a]) + i64::from(at.position[a]));
+                if (0..3).any(|a| p[a] < 0 || p[a] >= dims[a] as i64) {
+                    return Err(XmError::Malformed(format!("piece {label} is placed outside the result shape")));
+                }
+                let i = p[0] as usize + dims[0] * (p[1] as usize + dims[1] * p[2] as usize);
+                if result.cells[i] == CellState::Empty {
+                    return Err(XmError::Malformed(format!("piece {label} covers an empty cell of the result")));
+                }
+                if labels[i] != 0 {
+                    return Err(XmError::Malformed(format!("pieces {} and {label} overlap", labels[i])));
+                }
+                labels[i] = label;
+            }
+        }
+        let grid = Dims::new(dims[0], dims[1], dims[2]);
+        Puzzle::new(grid, self.voxel_size().unwrap_or([1.0; 3]), labels)
+            .map_err(|e| XmError::Unsupported(format!("as a .puz: {e}")))
+    }
+}

@@ -1,0 +1,316 @@
+//! Reading `.xmpuzzle` files (peers.md §2) with quick-xml's event reader.
+
+use std::io::Read;
+
+use quick_xml::Reader;
+use quick_xml::events::{BytesStart, Event};
+
+use interlock_model::{MAX_CELLS, MAX_DIM};
+
+use crate::{CellState, Part, Placement, Problem, Shape, XmError, XmPuzzle};
+
+/// Largest decompressed file accepted (a gzip bomb gets a clear error instead of all memory).
+const MAX_XML_BYTES: u64 = 256 << 20;
+
+/// Reads an `.xmpuzzle` file's bytes: gzip-compressed or plain XML.
+///
+/// # Errors
+/// [`XmError::Malformed`] for anything that is not BurrTools' structure, [`XmError::Unsupported`]
+/// for grids other than cubes.
+pub fn read_xmpuzzle(bytes: &[u8]) -> Result<XmPuzzle, XmError> {
+    let xml = if bytes.starts_with(&[0x1f, 0x8b]) {
+        let mut out = Vec::new();
+        flate2::read::GzDecoder::new(bytes)
+            .take(MAX_XML_BYTES + 1)
+            .read_to_end(&mut out)
+            .map_err(|e| XmError::Malformed(format!("gzip: {e}")))?;
+        if out.len() as u64 > MAX_XML_BYTES {
+            return Err(XmError::Malformed(format!("more than {} MB of XML", MAX_XML_BYTES >> 20)));
+        }
+        out
+    } else {
+        bytes.to_vec()
+    };
+    let text = std::str::from_utf8(&xml).map_err(|e| XmError::Malformed(format!("not UTF-8: {e}")))?;
+    Parser::default().parse(text)
+}
+
+fn bad(what: impl Into<String>) -> XmError {
+    XmError::Malformed(what.into())
+}
+
+/// The attributes of an element as (name, value) pairs.
+fn attributes(e: &BytesStart<'_>) -> Result<Vec<(String, String)>, XmError> {
+    e.attributes()
+        .map(|a| {
+            let a = a.map_err(|e| bad(format!("attribute: {e}")))?;
+            let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
+            let value = a.unescape_value().map_err(|e| bad(format!("attribute {key}: {e}")))?.into_owned();
+            Ok((key, value))
+        })
+        .collect()
+}
+
+fn get<'a>(attrs: &'a [(String, String)], key: &str) -> Option<&'a str> {
+    attrs.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
+}
+
+fn number<T: std::str::FromStr>(attrs: &[(String, String)], key: &str, element: &str) -> Result<Option<T>, XmError> {
+    get(attrs, key)
+        .map(|v| v.trim().parse::<T>().map_err(|_| bad(format!("<{element} {key}=\"{v}\">: not a number in range"))))
+        .transpose()
+}
+
+/// What the element being read is, for its text.
+#[derive(Default)]
+enum TextTarget {
+    #[default]
+    None,
+    Voxel,
+    Assembly,
+    Comment,
+}
+
+#[derive(Default)]
+struct Parser {
+    out: XmPuzzle,
+    stack: Vec<String>,
+    text: String,
+    target: TextTarget,
+    pending_shape: Option<Shape>,
+    problem: Option<Problem>,
+}
+
+impl Parser {
+    fn parse(mut self, text: &str) -> Result<XmPuzzle, XmError> {
+        let mut reader = Reader::from_str(text);
+        let mut saw_root = false;
+        loop {
+            let event =
+                reader.read_event().map_err(|e| bad(format!("XML at byte {}: {e}", reader.buffer_position())))?;
+            match event {
+                Event::Start(e) => {
+                    let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+                    saw_root |= name == "puzzle" && self.stack.is_empty();
+                    self.start(&name, &attributes(&e)?)?;
+                    self.stack.push(name);
+                }
+                Event::Empty(e) => {
+                    let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+                    saw_root |= name == "puzzle" && self.stack.is_empty();
+                    self.start(&name, &attributes(&e)?)?;
+                    self.stack.push(name);
+                    self.end()?;
+                }
+                Event::Text(t) if !matches!(self.target, TextTarget::None) => {
+                    let s = t.decode().map_err(|e| bad(format!("text: {e}")))?;
+                    self.text.push_str(&s);
+                }
+                Event::GeneralRef(r) if !matches!(self.target, TextTarget::None) => {
+                    let name = r.decode().map_err(|e| bad(format!("entity: {e}")))?;
+                    let c = match name.as_ref() {
+                        "amp" => '&',
+                        "lt" => '<',
+                        "gt" => '>',
+                        "quot" => '"',
+                        "apos" => '\'',
+                        other => return Err(bad(format!("unknown entity &{other};"))),
+                    };
+                    self.text.push(c);
+                }
+                Event::End(_) => self.end()?,
+                Event::Eof => break,
+                _ => {}
+            }
+        }
+        if !saw_root {
+            return Err(bad("no <puzzle> element"));
+        }
+        if !self.stack.is_empty() {
+            return Err(bad(format!("<{}> is never closed", self.stack.last().map_or("", String::as_str))));
+        }
+        self.validate()?;
+        Ok(self.out)
+    }
+
+    fn parent(&self) -> Option<&str> {
+        self.stack.last().map(String::as_str)
+    }
+
+    fn start(&mut self, name: &str, attrs: &[(String, String)]) -> Result<(), XmError> {
+        match (self.parent(), name) {
+            (None, "puzzle") => {}
+            (None, other) => return Err(bad(format!("the root element is <{other}>, not <puzzle>"))),
+            (Some("puzzle"), "gridType") => {
+                let t: u32 = number(attrs, "type", name)?.unwrap_or(0);
+                if t != 0 {
+                    return Err(XmError::Unsupported(format!(
+                        "grid type {t} (only cubes, type 0, have voxels like the puzzles here)"
+                    )));
+                }
+            }
+            (Some("shapes"), "voxel") if self.stack.len() == 2 => {
+                let dims = [
+                    number::<usize>(attrs, "x", name)?.ok_or_else(|| bad("<voxel> without x"))?,
+                    number::<usize>(attrs, "y", name)?.ok_or_else(|| bad("<voxel> without y"))?,
+                    number::<usize>(attrs, "z", name)?.ok_or_else(|| bad("<voxel> without z"))?,
+                ];
+                let hotspot = [
+                    number(attrs, "hx", name)?.unwrap_or(0),
+                    number(attrs, "hy", name)?.unwrap_or(0),
+                    number(attrs, "hz", name)?.unwrap_or(0),
+                ];
+                let t: u32 = number(attrs, "type", name)?.unwrap_or(0);
+                if t != 0 {
+                    return Err(XmError::Unsupported(format!("voxel type {t} (only cubes)")));
+                }
+                self.pending_shape =
+                    Some(Shape { name: get(attrs, "name").map(str::to_string), dims, hotspot, cells: Vec::new() });
+                self.begin_text(TextTarget::Voxel);
+            }
+            (Some("problems"), "problem") => {
+                self.problem = Some(Problem {
+                    name: get(attrs, "name").map(str::to_string),
+                    parts: Vec::new(),
+                    result: usize::MAX,
+                    assemblies: Vec::new(),
+                });
+            }
+            (Some("shapes"), "shape") if self.in_problem() => {
+                let shape = number::<usize>(attrs, "id", name)?.ok_or_else(|| bad("<shape> without id"))?;
+                let count: Option<usize> = number(attrs, "count", name)?;
+                let min = number(attrs, "min", name)?.or(count).unwrap_or(1);
+                let max = number(attrs, "max", name)?.or(count).unwrap_or(min);
+                if min > max {
+                    return Err(bad(format!("<shape id=\"{shape}\">: min {min} > max {max}")));
+                }
+                if let Some(p) = self.problem.as_mut() {
+                    p.parts.push(Part { shape, min, max });
+                }
+            }
+            (Some("problem"), "result") => {
+                let id: u64 = number(attrs, "id", name)?.ok_or_else(|| bad("<result> without id"))?;
+                if let Some(p) = self.problem.as_mut() {
+                    p.result = usize::try_from(id).unwrap_or(usize::MAX);
+                }
+            }
+            (Some("solution"), "assembly") => self.begin_text(TextTarget::Assembly),
+            (Some("puzzle"), "comment") => self.begin_text(TextTarget::Comment),
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn in_problem(&self) -> bool {
+        self.stack.iter().any(|s| s == "problem")
+    }
+
+    fn begin_text(&mut self, target: TextTarget) {
+        self.target = target;
+        self.text.clear();
+    }
+
+    fn end(&mut self) -> Result<(), XmError> {
+        let name = self.stack.pop().unwrap_or_default();
+        let text = std::mem::take(&mut self.text);
+        match (name.as_str(), std::mem::take(&mut self.target)) {
+            ("voxel", TextTarget::Voxel) => {
+                let mut shape = self.pending_shape.take().ok_or_else(|| bad("stray </voxel>"))?;
+                shape.cells = voxel_cells(&text, shape.dims)?;
+                self.out.shapes.push(shape);
+            }
+            ("assembly", TextTarget::Assembly) => {
+                let a = assembly(&text)?;
+                if let Some(p) = self.problem.as_mut() {
+                    p.assemblies.push(a);
+                }
+            }
+            ("comment", TextTarget::Comment) => self.out.comment = Some(text),
+            ("problem", _) => {
+                if let Some(p) = self.problem.take() {
+                    self.out.problems.push(p);
+                }
+            }
+            (_, target) => self.target = target,
+        }
+        Ok(())
+    }
+
+    fn validate(&self) -> Result<(), XmError> {
+        let n = self.out.shapes.len();
+        for (i, p) in self.out.problems.iter().enumerate() {
+            if p.result >= n {
+                return Err(bad(format!("problem {} has no result shape among the {n} shapes", i + 1)));
+            }
+            if let Some(part) = p.parts.iter().find(|part| part.shape >= n) {
+                return Err(bad(format!("problem {} uses shape {} of {n}", i + 1, part.shape)));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The cells of a `<voxel>` string: `_`, `#`, `+`, each maybe followed by a colour number.
+fn voxel_cells(text: &str, dims: [usize; 3]) -> Result<Vec<CellState>, XmError> {
+    let expected = dims[0]
+        .checked_mul(dims[1])
+        .and_then(|v| v.checked_mul(dims[2]))
+        .filter(|&n| n <= MAX_CELLS && dims.iter().all(|&d| d <= MAX_DIM))
+        .ok_or_else(|| {
+            XmError::Unsupported(format!(
+                "a {}x{}x{} shape (at most {MAX_DIM} cells per axis and {MAX_CELLS} in all)",
+                dims[0], dims[1], dims[2]
+            ))
+        })?;
+    let mut cells = Vec::with_capacity(expected.min(text.len()));
+    for c in text.chars() {
+        match c {
+            '_' => cells.push(CellState::Empty),
+            '#' => cells.push(CellState::Filled),
+            '+' => cells.push(CellState::Variable),
+            '0'..='9' if !cells.is_empty() => {} // a colour; colours are not used here
+            c if c.is_whitespace() => {}
+            c => return Err(bad(format!("voxel string: unexpected {c:?}"))),
+        }
+    }
+    if cells.len() != expected {
+        return Err(bad(format!(
+            "a {}x{}x{} shape needs {expected} cells, its string has {}",
+            dims[0],
+            dims[1],
+            dims[2],
+            cells.len()
+        )));
+    }
+    Ok(cells)
+}
+
+/// `x y z t` per piece, or `x` for a piece not placed.
+fn assembly(text: &str) -> Result<Vec<Option<Placement>>, XmError> {
+    let mut tokens = text.split_whitespace();
+    let mut out = Vec::new();
+    while let Some(first) = tokens.next() {
+        if first == "x" {
+            out.push(None);
+            continue;
+        }
+        let mut next = |what: &str| -> Result<i32, XmError> {
+            tokens
+                .next()
+                .ok_or_else(|| bad(format!("assembly: missing {what}")))?
+                .parse()
+                .map_err(|_| bad(format!("assembly: bad {what}")))
+        };
+        let x: i32 = first.parse().map_err(|_| bad(format!("assembly: bad x {first:?}")))?;
+        let (y, z, t) = (next("y")?, next("z")?, next("transformation")?);
+        let transform = u8::try_from(t).ok().filter(|&t| t < 24).ok_or_else(|| {
+            if (24..48).contains(&t) {
+                XmError::Unsupported(format!("transformation {t} mirrors a piece"))
+            } else {
+                bad(format!("assembly: transformation {t} out of range"))
+            }
+        })?;
+        out.push(Some(Placement { position: [x, y, z], transform }));
+    }
+    Ok(out)
+}

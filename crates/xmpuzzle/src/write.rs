@@ -1,0 +1,88 @@
+//! Writing `.xmpuzzle` files: gzip-compressed XML, as BurrTools saves them.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+
+use crate::{CellState, XmPuzzle};
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// The file's XML text.
+pub fn xml_text(xm: &XmPuzzle) -> String {
+    let mut s = String::from("<?xml version=\"1.0\"?>\n<puzzle version=\"2\">\n<gridType type=\"0\"/>\n<shapes>\n");
+    for shape in &xm.shapes {
+        let [x, y, z] = shape.dims;
+        let _ = write!(s, "<voxel x=\"{x}\" y=\"{y}\" z=\"{z}\" type=\"0\"");
+        if shape.hotspot != [0; 3] {
+            let [hx, hy, hz] = shape.hotspot;
+            let _ = write!(s, " hx=\"{hx}\" hy=\"{hy}\" hz=\"{hz}\"");
+        }
+        if let Some(name) = &shape.name {
+            let _ = write!(s, " name=\"{}\"", escape(name));
+        }
+        s.push('>');
+        s.extend(shape.cells.iter().map(|c| match c {
+            CellState::Empty => '_',
+            CellState::Filled => '#',
+            CellState::Variable => '+',
+        }));
+        s.push_str("</voxel>\n");
+    }
+    s.push_str("</shapes>\n<problems>\n");
+    for p in &xm.problems {
+        let solved = !p.assemblies.is_empty();
+        s.push_str("<problem");
+        if let Some(name) = &p.name {
+            let _ = write!(s, " name=\"{}\"", escape(name));
+        }
+        let _ = writeln!(
+            s,
+            " state=\"{}\" assemblies=\"{}\" solutions=\"{}\" time=\"0\">",
+            if solved { 2 } else { 0 },
+            p.assemblies.len(),
+            p.assemblies.len()
+        );
+        s.push_str("<shapes>");
+        for part in &p.parts {
+            if part.min == part.max {
+                let _ = write!(s, "<shape id=\"{}\" count=\"{}\"/>", part.shape, part.min);
+            } else {
+                let _ = write!(s, "<shape id=\"{}\" min=\"{}\" max=\"{}\"/>", part.shape, part.min, part.max);
+            }
+        }
+        let _ = writeln!(s, "</shapes>\n<result id=\"{}\"/>\n<bitmap/>", p.result);
+        if solved {
+            s.push_str("<solutions>\n");
+            for (i, a) in p.assemblies.iter().enumerate() {
+                let words: Vec<String> = a
+                    .iter()
+                    .map(|pl| match pl {
+                        Some(pl) => {
+                            format!("{} {} {} {}", pl.position[0], pl.position[1], pl.position[2], pl.transform)
+                        }
+                        None => "x".to_string(),
+                    })
+                    .collect();
+                let _ = writeln!(s, "<solution asmNum=\"{i}\"><assembly>{}</assembly></solution>", words.join(" "));
+            }
+            s.push_str("</solutions>\n");
+        }
+        s.push_str("</problem>\n");
+    }
+    s.push_str("</problems>\n");
+    if let Some(c) = &xm.comment {
+        let _ = writeln!(s, "<comment>{}</comment>", escape(c));
+    }
+    s.push_str("</puzzle>\n");
+    s
+}
+
+/// The file's bytes: [`xml_text`], gzip-compressed.
+pub fn write_xmpuzzle(xm: &XmPuzzle) -> Vec<u8> {
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    // Writing into a Vec cannot fail.
+    let _ = gz.write_all(xml_text(xm).as_bytes());
+    gz.finish().unwrap_or_default()
+}

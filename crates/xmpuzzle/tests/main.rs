@@ -1,0 +1,100 @@
+//! `.xmpuzzle` files: every published puzzle survives .puz → .xmpuzzle → .puz unchanged, files
+//! as BurrTools writes them read (plain XML, several problems, hotspots, rotations, variable
+//! cells, colours), and broken ones are refused with a reason.
+
+use interlock_model::read_puzzle;
+use interlock_testkit::expected_rows;
+use interlock_xmpuzzle::{CellState, XmError, XmPuzzle, read_xmpuzzle, write_xmpuzzle};
+
+#[test]
+fn every_published_puzzle_round_trips() {
+    for row in expected_rows() {
+        let puzzle = read_puzzle(&row.path()).expect("reads");
+        let xm = XmPuzzle::from_puzzle(&puzzle, row.name());
+        let bytes = write_xmpuzzle(&xm);
+        assert_eq!(&bytes[..2], &[0x1f, 0x8b], "gzip, as BurrTools saves");
+        let back = read_xmpuzzle(&bytes).expect("reads back");
+        assert_eq!(back, xm, "{}", row.name());
+        let again = back.to_puzzle(0, None).expect("converts");
+        assert_eq!(again.labels(), puzzle.labels(), "{}", row.name());
+        assert_eq!(again.dims(), puzzle.dims());
+        assert_eq!(again.voxel_size(), puzzle.voxel_size());
+    }
+}
+
+/// A file the way BurrTools writes one: plain XML, a colour list, two problems, a piece with a
+/// hotspot placed rotated, a result with a variable cell and colour numbers.
+const BURRTOOLS: &str = r##"<?xml version="1.0"?>
+<puzzle version="2"><gridType type="0"/><colors><color red="255" green="0" blue="0"/></colors>
+<shapes>
+<voxel x="3" y="1" z="1" type="0" name="result">#1#+1</voxel>
+<voxel x="1" y="2" z="1" hx="0" hy="1" hz="0" type="0">##</voxel>
+<voxel x="1" y="1" z="1" type="0">#</voxel>
+<voxel x="2" y="1" z="1" type="0">##</voxel>
+</shapes>
+<problems>
+<problem name="first" state="2" assemblies="1" solutions="1" time="3"><shapes><shape id="1" count="1"/><shape id="2" count="1"/></shapes>
+<result id="0"/><bitmap><pair piece="1" result="1"/></bitmap>
+<solutions><solution asmNum="0" solNum="0"><assembly>1 0 0 16 0 0 0 0</assembly><separationInfo>2 1 0 0</separationInfo></solution></solutions>
+</problem>
+<problem name="second" state="0"><shapes><shape id="3" min="0" max="1"/><shape id="2" count="2"/></shapes><result id="0"/></problem>
+</problems>
+<comment popup="">made &amp; tested</comment>
+</puzzle>
+"##;
+
+#[test]
+fn files_written_by_burrtools_read() {
+    let xm = read_xmpuzzle(BURRTOOLS.as_bytes()).expect("reads");
+    assert_eq!(xm.shapes.len(), 4);
+    assert_eq!(xm.shapes[0].cells, [CellState::Filled, CellState::Filled, CellState::Variable]);
+    assert_eq!(xm.shapes[1].hotspot, [0, 1, 0]);
+    assert_eq!(xm.problems.len(), 2);
+    assert_eq!(xm.problems[1].parts[0].min, 0);
+    assert_eq!(xm.comment.as_deref(), Some("made & tested"));
+    // Problem 1: the 1×2 piece, hotspot at its far end, turned by rotation 16 (y → -x) so its
+    // cells land at x = 1 and x = 2; the cube at x = 0.
+    let p = xm.to_puzzle(0, None).expect("converts");
+    assert_eq!(p.labels(), [2, 1, 1]);
+    assert_eq!(p.voxel_size(), [1.0; 3], "no size in the comment");
+    // gzip of the same text reads the same.
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    std::io::Write::write_all(&mut gz, BURRTOOLS.as_bytes()).expect("gzip");
+    assert_eq!(read_xmpuzzle(&gz.finish().expect("gzip")).expect("reads"), xm);
+    // Problem 2 has no saved assembly; problem 3 does not exist.
+    assert!(matches!(xm.to_puzzle(1, None), Err(XmError::Unsupported(m)) if m.contains("no saved assembly")));
+    assert!(matches!(xm.to_puzzle(2, None), Err(XmError::NoSuchProblem { asked: 3, count: 2 })));
+}
+
+#[test]
+fn broken_files_get_reasons() {
+    let cases: Vec<(String, &str)> = vec![
+        (String::new(), "no <puzzle>"),
+        ("not xml at all".into(), "no <puzzle>"),
+        ("<other/>".into(), "root element"),
+        ("<puzzle><gridType type=\"2\"/></puzzle>".into(), "grid type 2"),
+        ("<puzzle><shapes><voxel x=\"2\" y=\"1\" z=\"1\">#</voxel></shapes></puzzle>".into(), "needs 2 cells"),
+        ("<puzzle><shapes><voxel x=\"1\" y=\"1\" z=\"1\">?</voxel></shapes></puzzle>".into(), "unexpected"),
+        ("<puzzle><shapes><voxel x=\"-1\" y=\"1\" z=\"1\">#</voxel></shapes></puzzle>".into(), "not a number"),
+        ("<puzzle><shapes><voxel x=\"99999\" y=\"99999\" z=\"99999\">#</voxel></shapes></puzzle>".into(), "at most"),
+        ("<puzzle><shapes><voxel x=\"1\" y=\"1\" z=\"1\">#</voxel></shapes>".into(), "never closed"),
+        ("<puzzle><problems><problem><result id=\"4\"/></problem></problems></puzzle>".into(), "no result shape"),
+        (
+            "<puzzle><shapes><voxel x=\"1\" y=\"1\" z=\"1\">#</voxel></shapes><problems><problem><shapes><shape id=\"0\" count=\"1\"/></shapes><result id=\"0\"/><solutions><solution><assembly>0 0 0 30</assembly></solution></solutions></problem></problems></puzzle>".into(),
+            "mirrors",
+        ),
+        (
+            "<puzzle><shapes><voxel x=\"1\" y=\"1\" z=\"1\">#</voxel></shapes><problems><problem><shapes><shape id=\"0\" count=\"1\"/></shapes><result id=\"0\"/><solutions><solution><assembly>0 0</assembly></solution></solutions></problem></problems></puzzle>".into(),
+            "missing",
+        ),
+    ];
+    for (text, want) in cases {
+        let e = read_xmpuzzle(text.as_bytes()).expect_err(&text);
+        assert!(e.to_string().contains(want), "{text}: {e}");
+    }
+    assert!(read_xmpuzzle(&[0x1f, 0x8b, 8, 0, 0]).expect_err("truncated gzip").to_string().contains("gzip"));
+    // An assembly that leaves the result or overlaps is refused at conversion.
+    let xm = read_xmpuzzle(BURRTOOLS.as_bytes()).expect("reads");
+    let outside = [None, Some(interlock_xmpuzzle::Placement { position: [5, 0, 0], transform: 0 })];
+    assert!(xm.to_puzzle(0, Some(&outside)).expect_err("outside").to_string().contains("outside"));
+}
