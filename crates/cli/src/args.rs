@@ -62,12 +62,59 @@ pub enum Command {
     /// Serves on 127.0.0.1 only (a free port unless --port), prints the URL and opens the
     /// browser unless --no-open; stops with Ctrl-C. Works offline: the page is in the binary.
     View(ViewArgs),
+    /// Convert between the authors' `.puz`/`.vol` and BurrTools' `.xmpuzzle`, by the extensions.
+    ///
+    /// A puzzle becomes one shape per piece, the whole as the result shape, one problem and its
+    /// assembly (the voxel size rides in the comment); back again gives the identical labels,
+    /// dims and voxel size. From a BurrTools file, --problem picks the problem; without a saved
+    /// assembly the first one the assembler finds is used. Exit 2 for what cannot be
+    /// represented.
+    Convert(ConvertArgs),
+    /// Count the assemblies of each puzzle's pieces into its shape: pieces rotated (24
+    /// orientations) and moved, up to the rotations of the whole shape, identical pieces
+    /// interchangeable; and say which of them come apart (BurrTools' "solutions").
+    ///
+    /// Exit status: 0 every file counted, 1 a count stopped at a budget, 2 a file could not be
+    /// read.
+    Assemble(AssembleArgs),
+}
+
+/// Flags of `interlock convert`.
+#[derive(clap::Args, Debug)]
+pub struct ConvertArgs {
+    /// `.puz`, `.vol` or `.xmpuzzle`.
+    pub input: PathBuf,
+    /// `.puz`, `.vol` or `.xmpuzzle` (the other kind).
+    pub output: PathBuf,
+    /// Which problem of an `.xmpuzzle` input (from 1).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub problem: usize,
+}
+
+/// Flags of `interlock assemble`.
+#[derive(clap::Args, Debug)]
+pub struct AssembleArgs {
+    /// Puzzle files (`.puz` or `.xmpuzzle`).
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// One JSON object per file and line.
+    #[arg(long)]
+    pub json: bool,
+    /// Stop after N distinct assemblies.
+    #[arg(long, value_name = "N")]
+    pub max: Option<usize>,
+    /// Which problem of an `.xmpuzzle` file (from 1).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub problem: usize,
+    /// Most configurations each disassembly check may create.
+    #[arg(long, value_name = "N", default_value_t = interlock_solver::SolverOptions::default().max_configs)]
+    pub max_configs: usize,
 }
 
 /// Flags of `interlock view`.
 #[derive(clap::Args, Debug)]
 pub struct ViewArgs {
-    /// A `.puz`, or a folder holding `puzzle.puz` (as `design` writes) or one `.puz`; smooth
+    /// A `.puz` or `.xmpuzzle`, or a folder holding `puzzle.puz` (as `design` writes) or one `.puz`; smooth
     /// pieces found beside it (smooth_piece1.obj …, or print/smooth_pieces.3mf) are shown too.
     pub path: PathBuf,
     /// Port on 127.0.0.1 (0: any free port).
@@ -76,6 +123,9 @@ pub struct ViewArgs {
     /// Do not open a browser; only print the URL.
     #[arg(long)]
     pub no_open: bool,
+    /// Which problem of an `.xmpuzzle` file (from 1).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub problem: usize,
     /// Most configurations the analysis may create.
     #[arg(long, value_name = "N", default_value_t = interlock_solver::SolverOptions::default().max_configs)]
     pub max_configs: usize,
@@ -84,12 +134,15 @@ pub struct ViewArgs {
 /// Flags of `interlock analyze`.
 #[derive(clap::Args, Debug)]
 pub struct AnalyzeArgs {
-    /// Puzzle files (`.puz`, or any file in that format).
+    /// Puzzle files (`.puz`, or any file in that format, or BurrTools `.xmpuzzle`).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
     /// One JSON object per file and line instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Which problem of an `.xmpuzzle` file (from 1).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub problem: usize,
     /// Print the disassembly plan of every file under the table.
     #[arg(long, conflicts_with = "json")]
     pub plan: bool,
@@ -127,6 +180,9 @@ pub struct SearchArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Accept only puzzles whose pieces go together in exactly one way.
+    #[arg(long)]
+    pub unique: bool,
     /// Folder for puzzle.puz, report.json, kernel_graph.dot, complete_graph.dot and
     /// animation.motion.xml (created if missing).
     #[arg(long, value_name = "DIR")]

@@ -32,6 +32,8 @@ fn main() -> ExitCode {
         args::Command::Voxelize(a) => cmd::voxelize::run(a),
         args::Command::Render(a) => cmd::render::run(a),
         args::Command::View(a) => cmd::view::run(a),
+        args::Command::Convert(a) => cmd::convert::run(a),
+        args::Command::Assemble(a) => cmd::assemble::run(a),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

@@ -67,6 +67,9 @@ pub struct DesignOptions {
     pub steps_per_round: usize,
     /// Modify rounds without improvement before a new construction trial.
     pub patience: usize,
+    /// Accept only puzzles whose pieces go together in exactly one way (checked with the
+    /// assembler whenever a puzzle would become the best so far).
+    pub unique: bool,
 }
 
 impl DesignOptions {
@@ -83,6 +86,7 @@ impl DesignOptions {
             chains: 8,
             steps_per_round: 150,
             patience: 100,
+            unique: false,
         }
     }
 }
@@ -167,7 +171,7 @@ impl Run<'_> {
     }
 
     fn offer(&mut self, puzzle: Puzzle, level: usize) {
-        if self.best.as_ref().is_none_or(|b| level > b.1) {
+        if self.best.as_ref().is_none_or(|b| level > b.1) && (!self.options.unique || has_unique_assembly(&puzzle)) {
             self.history.push((self.start.elapsed().as_secs_f64(), level));
             self.best = Some((puzzle, level));
         }
@@ -229,6 +233,14 @@ impl Run<'_> {
 /// to slide into (see [`DesignError::NoRoomForKey`]).
 pub fn has_room_for_key(shape: &Puzzle) -> bool {
     !carve::CarvePlan::new(shape, None).is_empty()
+}
+
+/// Whether the pieces of `puzzle` go together in exactly one way (up to rotations of the whole,
+/// [`interlock_assembler`]); false when the count does not fit the assembler's budget.
+pub fn has_unique_assembly(puzzle: &Puzzle) -> bool {
+    let problem = interlock_assembler::AssemblyProblem::from_puzzle(puzzle);
+    let options = interlock_assembler::AssembleOptions { max: Some(2), ..Default::default() };
+    interlock_assembler::assemble(&problem, &options).is_ok_and(|a| a.assemblies.len() == 1)
 }
 
 /// The shape with one hidden empty voxel, like the paper's "E1" models: the filled voxel with

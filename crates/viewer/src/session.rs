@@ -89,10 +89,19 @@ impl PuzzleView {
     pub fn load(path: &Path, options: ViewOptions) -> Result<PuzzleView, ViewError> {
         let file = puzzle_file(path)?;
         let puzzle = read_puzzle(&file).map_err(|e| ViewError::Puzzle(format!("{}: {e}", file.display())))?;
+        PuzzleView::for_file(&file, &puzzle, options)
+    }
+
+    /// `puzzle`, read from `file` by the caller (any format), with the smooth pieces found
+    /// beside it as [`PuzzleView::load`] finds them.
+    ///
+    /// # Errors
+    /// As [`PuzzleView::new`].
+    pub fn for_file(file: &Path, puzzle: &Puzzle, options: ViewOptions) -> Result<PuzzleView, ViewError> {
         let folder = file.parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf);
         let smooth = smooth_pieces(&folder, puzzle.num_pieces());
         let name = file.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
-        PuzzleView::new(&name, &puzzle, smooth.as_deref(), options)
+        PuzzleView::new(&name, puzzle, smooth.as_deref(), options)
     }
 
     /// Analyses `puzzle` and prepares everything the page asks for.

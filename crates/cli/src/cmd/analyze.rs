@@ -7,7 +7,6 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use interlock_formats::{FileReport, State, complete_graph_dot, kernel_graph_dot, motion_xml, write_atomic};
-use interlock_model::{FileErrorKind, read_puzzle};
 use interlock_solver::{Solver, SolverOptions};
 use rayon::prelude::*;
 
@@ -76,15 +75,9 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
 
 fn analyze_file(file: &Path, name: &str, args: &AnalyzeArgs, options: SolverOptions) -> Outputs {
     let shown = file.display().to_string();
-    let puzzle = match read_puzzle(file) {
+    let puzzle = match super::load::load_puzzle(file, args.problem) {
         Ok(p) => p,
-        Err(e) => {
-            let msg = match &e.kind {
-                FileErrorKind::Io(io) => format!("{shown}: cannot read: {io}"),
-                _ => e.to_string(),
-            };
-            return Outputs { report: FileReport::failed(&shown, None, msg, State::Error), files: Vec::new() };
-        }
+        Err(msg) => return Outputs { report: FileReport::failed(&shown, None, msg, State::Error), files: Vec::new() },
     };
     if puzzle.num_pieces() < 2 {
         let msg = format!("{shown}: one piece only: nothing to take apart (a volume is input for `interlock design`)");

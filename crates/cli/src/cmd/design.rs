@@ -49,6 +49,7 @@ fn options(search: &SearchArgs, pieces: usize) -> anyhow::Result<DesignOptions> 
     }
     let mut o = DesignOptions::new(pieces, search.level);
     o.seed = search.seed;
+    o.unique = search.unique;
     o.time_limit = Some(Duration::from_secs_f64(search.time_limit));
     Ok(o)
 }
@@ -193,6 +194,8 @@ fn finish(
     report["reached"] = json!(reached);
     report["level"] = json!(verified.level);
     report["piece_sizes"] = json!(written.piece_sizes());
+    // Whether the pieces go together only one way (BurrTools' assembler question).
+    report["unique"] = json!(interlock_design::has_unique_assembly(&written));
     report["kernel_graph"] = json!({ "nodes": k.nodes, "edges": k.edges, "targets": k.targets });
     report["complete_graph"] = json!(analysis.complete_stats().map(|c| json!({ "nodes": c.nodes, "edges": c.edges })));
     if !reached {

@@ -1,8 +1,11 @@
 //! One module per subcommand.
 
 pub mod analyze;
+pub mod assemble;
+pub mod convert;
 pub mod design;
 pub mod export;
+pub mod load;
 pub mod render;
 pub mod view;
 pub mod voxelize;

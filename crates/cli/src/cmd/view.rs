@@ -9,7 +9,12 @@ use crate::args::ViewArgs;
 
 pub fn run(args: ViewArgs) -> anyhow::Result<Outcome> {
     let options = ViewOptions { max_configs: args.max_configs, ..ViewOptions::default() };
-    let view = PuzzleView::load(&args.path, options)?;
+    let view = if super::load::is_xmpuzzle(&args.path) {
+        let puzzle = super::load::load_puzzle(&args.path, args.problem).map_err(anyhow::Error::msg)?;
+        PuzzleView::for_file(&args.path, &puzzle, options)?
+    } else {
+        PuzzleView::load(&args.path, options)?
+    };
     serve(view, args.port, |addr| {
         let url = format!("http://{addr}/");
         println!("interlock: viewing {} at {url} (Ctrl-C to stop)", args.path.display());

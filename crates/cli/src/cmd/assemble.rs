@@ -1,0 +1,112 @@
+//! `interlock assemble`: how many ways each puzzle's pieces go together, and which come apart.
+
+use std::io::Write;
+use std::path::Path;
+use std::time::Instant;
+
+use interlock_assembler::{AssembleError, AssembleOptions, AssemblyProblem, Disassembly, assemble, check_disassembly};
+use interlock_xmpuzzle::{CellState, read_xmpuzzle};
+use rayon::prelude::*;
+use serde_json::{Value, json};
+
+use super::load::{is_xmpuzzle, load_puzzle};
+use crate::Outcome;
+use crate::args::AssembleArgs;
+
+/// The assembly problem of a file: an `.xmpuzzle` problem as BurrTools states it (variable cells
+/// optional), or a puzzle's pieces into its own shape.
+fn problem_of(path: &Path, problem: usize) -> Result<AssemblyProblem, String> {
+    if !is_xmpuzzle(path) {
+        return load_puzzle(path, problem).map(|p| AssemblyProblem::from_puzzle(&p));
+    }
+    let shown = path.display();
+    let bytes = std::fs::read(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
+    let xm = read_xmpuzzle(&bytes).map_err(|e| format!("{shown}: {e}"))?;
+    let index = problem.checked_sub(1).ok_or_else(|| format!("{shown}: problems are numbered from 1"))?;
+    let p = xm.problem(index).map_err(|e| format!("{shown}: {e}"))?;
+    let result = &xm.shapes[p.result];
+    Ok(AssemblyProblem {
+        dims: result.dims,
+        required: result.cells_in(CellState::Filled),
+        optional: result.cells_in(CellState::Variable),
+        pieces: xm.pieces(p).map_err(|e| format!("{shown}: {e}"))?,
+    })
+}
+
+/// One file's JSON object and outcome.
+fn count(path: &Path, args: &AssembleArgs) -> (Value, Outcome) {
+    let file = path.display().to_string();
+    let start = Instant::now();
+    let problem = match problem_of(path, args.problem) {
+        Ok(p) => p,
+        Err(e) => return (json!({ "file": file, "error": e }), Outcome::BadInput),
+    };
+    let options = AssembleOptions { max: args.max, ..AssembleOptions::default() };
+    let found = match assemble(&problem, &options) {
+        Ok(f) => f,
+        Err(e @ AssembleError::TooManyPlacements(_)) => {
+            return (json!({ "file": file, "error": e.to_string() }), Outcome::TaskFailed);
+        }
+        Err(e) => return (json!({ "file": file, "error": e.to_string() }), Outcome::BadInput),
+    };
+    let checks: Vec<Disassembly> =
+        found.assemblies.par_iter().map(|a| check_disassembly(&problem, a, args.max_configs)).collect();
+    let solutions = checks.iter().filter(|c| matches!(c, Disassembly::Yes { .. })).count();
+    let per_assembly: Vec<Value> = checks
+        .iter()
+        .map(|c| match c {
+            Disassembly::Yes { level } => json!({ "disassemblable": true, "level": level }),
+            Disassembly::No => json!({ "disassemblable": false, "level": null }),
+            Disassembly::TooLarge => json!({ "disassemblable": null, "level": null }),
+        })
+        .collect();
+    let outcome = if checks.contains(&Disassembly::TooLarge) { Outcome::TaskFailed } else { Outcome::Success };
+    let report = json!({
+        "file": file,
+        "assemblies": found.assemblies.len(),
+        // Unknown when the search stopped early with fewer than two.
+        "unique": if found.complete || found.assemblies.len() > 1 { json!(found.is_unique()) } else { Value::Null },
+        "complete": found.complete,
+        "solutions": solutions,
+        "per_assembly": per_assembly,
+        "symmetries": found.symmetries,
+        "placements": found.placements,
+        "seconds": start.elapsed().as_secs_f64(),
+    });
+    (report, outcome)
+}
+
+pub fn run(args: AssembleArgs) -> anyhow::Result<Outcome> {
+    let results: Vec<(Value, Outcome)> = args.files.par_iter().map(|f| count(f, &args)).collect();
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    if !args.json {
+        writeln!(out, "{:<44} {:>10} {:>7} {:>9} {:>8}", "file", "assemblies", "unique", "solutions", "seconds")?;
+    }
+    let mut outcome = Outcome::Success;
+    for (r, o) in &results {
+        outcome = outcome.max(*o);
+        if args.json {
+            writeln!(out, "{r}")?;
+        } else if let Some(e) = r["error"].as_str() {
+            eprintln!("interlock: {e}");
+        } else {
+            let more = if r["complete"] == true { "" } else { "+" };
+            let count = format!("{}{more}", r["assemblies"].as_u64().unwrap_or(0));
+            let unique = match r["unique"].as_bool() {
+                Some(true) => "yes",
+                Some(false) => "no",
+                None => "?",
+            };
+            writeln!(
+                out,
+                "{:<44} {count:>10} {unique:>7} {:>9} {:>8.3}",
+                r["file"].as_str().unwrap_or(""),
+                r["solutions"].as_u64().unwrap_or(0),
+                r["seconds"].as_f64().unwrap_or(0.0)
+            )?;
+        }
+    }
+    out.flush()?;
+    Ok(outcome)
+}

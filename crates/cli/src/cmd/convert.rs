@@ -1,0 +1,49 @@
+//! `interlock convert`: `.puz`/`.vol` ↔ BurrTools `.xmpuzzle`.
+
+use anyhow::{Context, bail};
+use interlock_formats::write_atomic;
+use interlock_model::{Puzzle, puzzle_to_string, read_puzzle, read_volume};
+use interlock_xmpuzzle::{XmPuzzle, write_xmpuzzle};
+
+use super::load::{is_xmpuzzle, load_puzzle};
+use crate::Outcome;
+use crate::args::ConvertArgs;
+
+fn extension(path: &std::path::Path) -> String {
+    path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default()
+}
+
+pub fn run(args: ConvertArgs) -> anyhow::Result<Outcome> {
+    let (from, to) = (extension(&args.input), extension(&args.output));
+    let bytes = match (from.as_str(), to.as_str()) {
+        ("xmpuzzle", "puz" | "vol") => {
+            let puzzle = load_puzzle(&args.input, args.problem).map_err(anyhow::Error::msg)?;
+            let puzzle = if to == "vol" { shape_of(&puzzle)? } else { puzzle };
+            puzzle_to_string(&puzzle).into_bytes()
+        }
+        ("puz" | "vol", "xmpuzzle") => {
+            let puzzle = if from == "vol" { read_volume(&args.input)?.0 } else { read_puzzle(&args.input)? };
+            let name = args.input.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+            write_xmpuzzle(&XmPuzzle::from_puzzle(&puzzle, &name))
+        }
+        _ if is_xmpuzzle(&args.input) == is_xmpuzzle(&args.output)
+            && ["puz", "vol", "xmpuzzle"].contains(&to.as_str()) =>
+        {
+            bail!("{} → {}: convert goes between .puz/.vol and .xmpuzzle", args.input.display(), args.output.display())
+        }
+        _ => bail!(
+            "{} → {}: the extensions must be .puz, .vol or .xmpuzzle",
+            args.input.display(),
+            args.output.display()
+        ),
+    };
+    write_atomic(&args.output, &bytes).with_context(|| format!("writing {}", args.output.display()))?;
+    println!("{} -> {}", args.input.display(), args.output.display());
+    Ok(Outcome::Success)
+}
+
+/// The shape of a puzzle as a one-label volume.
+fn shape_of(puzzle: &Puzzle) -> anyhow::Result<Puzzle> {
+    let labels = puzzle.labels().iter().map(|&l| u8::from(l > 0)).collect();
+    Ok(Puzzle::new(puzzle.dims(), puzzle.voxel_size(), labels)?)
+}

@@ -1,0 +1,106 @@
+//! `interlock convert` and `interlock assemble`, and `.xmpuzzle` input to `analyze`.
+
+use interlock_model::read_puzzle;
+use interlock_testkit::expected_rows;
+use serde_json::Value;
+
+use crate::util::{arg, file, interlock};
+
+#[test]
+fn puz_to_xmpuzzle_and_back_keeps_the_puzzle_and_its_level() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    for row in expected_rows().iter().step_by(9) {
+        let original = read_puzzle(&row.path()).expect("reads");
+        let run = interlock(d, &["convert", &arg(&row.path()), "p.xmpuzzle"]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let run = interlock(d, &["convert", "p.xmpuzzle", "back.puz"]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let back = read_puzzle(&d.join("back.puz")).expect("reads back");
+        assert_eq!(
+            (back.labels(), back.dims(), back.voxel_size()),
+            (original.labels(), original.dims(), original.voxel_size())
+        );
+        let run = interlock(d, &["analyze", "--json", "p.xmpuzzle"]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let report: Value = serde_json::from_str(run.stdout.trim()).expect("JSON");
+        assert_eq!(report["level"], row.level, "{}", row.name());
+        let run = interlock(d, &["assemble", "--json", "p.xmpuzzle", &arg(&row.path())]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        for line in run.stdout.lines() {
+            let r: Value = serde_json::from_str(line).expect("JSON");
+            assert_eq!(
+                (r["assemblies"].as_u64(), r["unique"].as_bool(), r["solutions"].as_u64()),
+                (Some(1), Some(true), Some(1)),
+                "{line}"
+            );
+            assert_eq!(r["per_assembly"][0]["level"], row.level);
+        }
+    }
+}
+
+#[test]
+fn a_burrtools_file_without_an_assembly_is_assembled_first() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    // An L tromino and a cube in a 2×2×1 square, two problems, no saved solution.
+    let xml = r#"<?xml version="1.0"?><puzzle version="2"><gridType type="0"/><shapes>
+<voxel x="2" y="2" z="1" type="0">####</voxel><voxel x="2" y="2" z="1" type="0">##_#</voxel><voxel x="1" y="1" z="1" type="0">#</voxel>
+</shapes><problems><problem><shapes><shape id="1" count="1"/><shape id="2" count="1"/></shapes><result id="0"/></problem>
+<problem><shapes><shape id="2" count="4"/></shapes><result id="0"/></problem></problems></puzzle>"#;
+    file(d, "l.xmpuzzle", xml.as_bytes());
+    let run = interlock(d, &["convert", "l.xmpuzzle", "l.puz"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let p = read_puzzle(&d.join("l.puz")).expect("reads");
+    assert_eq!(p.piece_sizes(), [3, 1]);
+    let run = interlock(d, &["convert", "l.xmpuzzle", "four.puz", "--problem", "2"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert_eq!(read_puzzle(&d.join("four.puz")).expect("reads").piece_sizes(), [1, 1, 1, 1]);
+    let run = interlock(d, &["assemble", "--json", "--problem", "2", "l.xmpuzzle"]);
+    let r: Value = serde_json::from_str(run.stdout.trim()).expect("JSON");
+    assert_eq!(r["assemblies"], 1, "four identical cubes go in one way");
+    assert_eq!(r["solutions"], 1);
+    let run = interlock(d, &["convert", "l.xmpuzzle", "x.puz", "--problem", "3"]);
+    assert_eq!(run.code, 2);
+    assert!(run.stderr.contains("problem 3 does not exist"), "{}", run.stderr);
+}
+
+#[test]
+fn bad_conversions_are_exit_2_with_a_message() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    let puz = arg(&expected_rows()[0].path());
+    file(d, "bad.xmpuzzle", b"<puzzle><gridType type=\"3\"/></puzzle>");
+    file(d, "junk.xmpuzzle", &[0x1f, 0x8b, 1, 2, 3]);
+    for (args, message) in [
+        (vec!["convert", &puz, "out.txt"], "extensions"),
+        (vec!["convert", &puz, "out.puz"], "between"),
+        (vec!["convert", "bad.xmpuzzle", "o.puz"], "grid type 3"),
+        (vec!["convert", "junk.xmpuzzle", "o.puz"], "gzip"),
+        (vec!["convert", "missing.xmpuzzle", "o.puz"], "missing.xmpuzzle"),
+        (vec!["analyze", "bad.xmpuzzle"], "grid type 3"),
+        (vec!["assemble", "junk.xmpuzzle"], "gzip"),
+    ] {
+        let run = interlock(d, &args);
+        assert_eq!(run.code, 2, "{args:?}: {}", run.stderr);
+        assert!(run.stderr.contains(message), "{args:?}: {}", run.stderr);
+        assert!(!run.stderr.contains("panicked"));
+    }
+    assert!(!d.join("o.puz").exists(), "nothing written on failure");
+    let run = interlock(d, &["assemble", "--json", "junk.xmpuzzle"]);
+    let r: Value = serde_json::from_str(run.stdout.trim()).expect("a JSON error object");
+    assert!(r["error"].as_str().is_some_and(|e| e.contains("gzip")), "{r}");
+}
+
+#[test]
+fn design_reports_uniqueness_and_can_require_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    let cube = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/volumes/cube5_hole.vol");
+    let run =
+        interlock(d, &["design", &arg(&cube), "--pieces", "3", "--level", "5", "--unique", "--quiet", "--out", "u"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("u/report.json")).expect("report")).expect("JSON");
+    assert_eq!(report["unique"], true);
+}
