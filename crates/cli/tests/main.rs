@@ -1,6 +1,7 @@
 //! End-to-end tests of the `interlock` binary.
 
 mod analyze;
+mod atomic;
 mod convert;
 mod design;
 mod export;

@@ -28,15 +28,29 @@ pub fn read_mesh_parts(path: &Path) -> Result<Vec<TriMesh>, MeshError> {
     read_soups(path)?.into_iter().map(|(p, t)| TriMesh::new(p, t)).collect()
 }
 
+/// Parses mesh file contents in `format` (`obj`, `stl`, `ply` or `3mf`), as [`read_mesh`] does
+/// for a file; the messages then name no file.
+///
+/// # Errors
+/// As [`read_mesh`].
+pub fn parse_mesh(bytes: &[u8], format: &str) -> Result<TriMesh, MeshError> {
+    let (positions, triangles) = merge(parse_soups(bytes, format, "")?);
+    TriMesh::new(positions, triangles)
+}
+
 fn read_soups(path: &Path) -> Result<Vec<Soup>, MeshError> {
     let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
     let bytes = std::fs::read(path).map_err(|e| MeshError::Format(format!("{}: {e}", path.display())))?;
-    let named = |e: String| MeshError::Format(format!("{}: {e}", path.display()));
-    Ok(match ext.as_str() {
-        "obj" => obj(&bytes).map_err(named)?,
-        "stl" => vec![stl(&bytes).map_err(named)?],
-        "ply" => vec![ply(&bytes).map_err(named)?],
-        "3mf" => three_mf(&bytes).map_err(named)?,
+    parse_soups(&bytes, &ext, &format!("{}: ", path.display()))
+}
+
+fn parse_soups(bytes: &[u8], format: &str, prefix: &str) -> Result<Vec<Soup>, MeshError> {
+    let named = |e: String| MeshError::Format(format!("{prefix}{e}"));
+    Ok(match format {
+        "obj" => obj(bytes).map_err(named)?,
+        "stl" => vec![stl(bytes).map_err(named)?],
+        "ply" => vec![ply(bytes).map_err(named)?],
+        "3mf" => three_mf(bytes).map_err(named)?,
         other => return Err(MeshError::UnknownFormat(other.to_string())),
     })
 }
