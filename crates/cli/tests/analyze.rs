@@ -133,6 +133,7 @@ fn malformed_files_exit_2_with_a_message_naming_the_file() {
         ("gap.puz", b"3 1 1\n0.1 0.1 0.1\n1 3 3\n", "piece 2 has no voxels"),
         ("volume.vol", b"2 1 1\n0.1 0.1 0.1\n1 1\n", "one piece only"),
         ("huge.puz", b"65 1 1\n0.1 0.1 0.1\n1 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2 2", "at most 64 cells per axis"),
+        ("many.puz", b"21 1 1\n0.1 0.1 0.1\n1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21\n", "at most 20"),
     ];
     for (name, content, message) in cases {
         let path = file(d, name, content);
