@@ -208,16 +208,18 @@ pub fn deform_to_shell(
     report_samples: usize,
 ) -> Option<Deformation> {
     let solver = arap::ArapSolver::new(mesh, options.stiffness)?;
-    Some(fit(mesh, &solver, &voxels.grid, &voxels.labels, options, report_samples))
+    Some(fit(mesh, &solver, &voxels.grid, &voxels.labels, options, &[], report_samples))
 }
 
-/// The deformation of `mesh` into the shell of `labels` on `grid`, from the rest positions.
+/// The deformation of `mesh` into the shell of `labels` on `grid`, from the rest positions;
+/// vertex i with `anchors[i]` (empty: none) is pulled to that point instead of the shell.
 pub(crate) fn fit(
     mesh: &TriMesh,
     solver: &arap::ArapSolver,
     grid: &Grid,
     labels: &[u8],
     options: &DeformOptions,
+    anchors: &[Option<[f64; 3]>],
     report_samples: usize,
 ) -> Deformation {
     let shell = shell::Shell::new(*grid, labels, options.beta, options.margin);
@@ -231,13 +233,17 @@ pub(crate) fn fit(
     };
     record(&v, &rotations);
     for _ in 0..options.arap_iterations {
-        let targets: Vec<[f64; 3]> = v.par_iter().map(|p| shell.project(*p)).collect();
+        let targets: Vec<[f64; 3]> = v
+            .par_iter()
+            .enumerate()
+            .map(|(i, p)| anchors.get(i).copied().flatten().unwrap_or_else(|| shell.project(*p)))
+            .collect();
         v = solver.solve(&rotations, &targets);
         rotations = solver.rotations(&v);
         record(&v, &rotations);
     }
     if options.lbfgs_iterations > 0 {
-        v = mesh_opt::mesh_opt(solver, &shell, &rotations, v, options.lbfgs_iterations);
+        v = mesh_opt::mesh_opt(solver, &shell, &rotations, anchors, v, options.lbfgs_iterations);
         rotations = solver.rotations(&v);
         record(&v, &rotations);
     }

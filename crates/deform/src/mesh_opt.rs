@@ -16,6 +16,22 @@ struct Problem<'a> {
     arap: &'a ArapSolver,
     shell: &'a Shell,
     rotations: &'a [Rotation],
+    /// Vertices held at a point of the shell instead of the nearest one (λ a_i |v_i − t_i|²).
+    anchors: &'a [Option<[f64; 3]>],
+}
+
+impl Problem<'_> {
+    /// The voxel term of vertex i and its gradient: the squared distance to the shell, or to
+    /// its anchor when it has one.
+    fn voxel_term(&self, i: usize, p: [f64; 3]) -> (f64, [f64; 3]) {
+        let a = self.arap.weights.areas[i];
+        if let Some(Some(t)) = self.anchors.get(i) {
+            let d = [0, 1, 2].map(|k| p[k] - t[k]);
+            return (a * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), d.map(|x| 2.0 * a * x));
+        }
+        let (d, grad) = self.shell.distance(p);
+        (a * d * d, grad.map(|x| 2.0 * a * d * x))
+    }
 }
 
 fn unpack(x: &[f64]) -> Vec<[f64; 3]> {
@@ -30,8 +46,7 @@ impl CostFunction for Problem<'_> {
         let v = unpack(x);
         let (shape, _) = self.arap.shape_energy(&v, self.rotations);
         // Summed in a fixed order after a parallel map, so the result does not depend on threads.
-        let terms: Vec<f64> =
-            v.par_iter().zip(&self.arap.weights.areas).map(|(p, a)| a * self.shell.distance(*p).0.powi(2)).collect();
+        let terms: Vec<f64> = v.par_iter().enumerate().map(|(i, p)| self.voxel_term(i, *p).0).collect();
         Ok(shape + self.arap.lambda * terms.iter().sum::<f64>())
     }
 }
@@ -56,9 +71,9 @@ impl Gradient for Problem<'_> {
                         g[a] += 2.0 * w * (2.0 * (v[i][a] - v[j][a]) - rot);
                     }
                 }
-                let (d, grad) = self.shell.distance(v[i]);
+                let (_, grad) = self.voxel_term(i, v[i]);
                 for a in 0..3 {
-                    g[a] += self.arap.lambda * 2.0 * self.arap.weights.areas[i] * d * grad[a];
+                    g[a] += self.arap.lambda * grad[a];
                 }
                 g
             })
@@ -73,11 +88,12 @@ pub(crate) fn mesh_opt(
     arap: &ArapSolver,
     shell: &Shell,
     rotations: &[Rotation],
+    anchors: &[Option<[f64; 3]>],
     v: Vec<[f64; 3]>,
     iterations: u64,
 ) -> Vec<[f64; 3]> {
     let start: Vec<f64> = v.iter().flatten().copied().collect();
-    let problem = Problem { arap, shell, rotations };
+    let problem = Problem { arap, shell, rotations, anchors };
     let solver = LBFGS::new(MoreThuenteLineSearch::new(), 7);
     let result = Executor::new(problem, solver).configure(|s| s.param(start).max_iters(iterations)).run();
     match result {
@@ -111,11 +127,13 @@ mod tests {
         let shell = Shell::new(grid, &[1; 8], 0.5, 0.0);
         let arap = ArapSolver::new(&mesh, 1.0).expect("factors");
         let rotations = arap.rotations(&mesh.positions);
-        let problem = Problem { arap: &arap, shell: &shell, rotations: &rotations };
+        // One anchored vertex, so the anchor term is checked too.
+        let anchors = [Some([1.0, 0.1, 0.0]), None, None, None, None, None];
+        let problem = Problem { arap: &arap, shell: &shell, rotations: &rotations, anchors: &anchors };
         let x0: Vec<f64> = mesh.positions.iter().flatten().copied().collect();
         let before = problem.cost(&x0).expect("cost");
         assert!(before > 0.0);
-        let after_v = mesh_opt(&arap, &shell, &rotations, mesh.positions.clone(), 50);
+        let after_v = mesh_opt(&arap, &shell, &rotations, &anchors, mesh.positions.clone(), 50);
         let x1: Vec<f64> = after_v.iter().flatten().copied().collect();
         let after = problem.cost(&x1).expect("cost");
         assert!(after < 0.9 * before, "{before} -> {after}");

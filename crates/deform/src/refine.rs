@@ -2,31 +2,43 @@
 //!
 //! At coarse grids an ear or a leg often fills less than half of a voxel, so the 0.5 rule
 //! leaves that voxel empty and the shell then pushes the whole feature out of it, by most of a
-//! voxel: the look changes. After a first fit, [`deform_best`] fills the empty voxels that hold
-//! real material (≥ [`REFILL`] of the input mesh) under the vertices that moved more than half a
-//! voxel and fits again; a refilled voxel that then keeps less than the 0.25 target (a feature
-//! too thin to fill it) is emptied again for good. It keeps the fit with the fewest voxels
-//! missing the targets, then the smallest Hausdorff distance. On the reference meshes this takes
-//! the Hausdorff distance from 0.83–0.88 to 0.71–0.77 voxel with every voxel on target (our
-//! addition to Algorithm 1, which fixes the voxels after TransformationOpt).
+//! voxel: the look changes (Hausdorff distance 0.83–0.88 voxel on the reference meshes). After
+//! a first fit, [`deform_best`] *refills* the empty voxels that hold some material of the input
+//! (≥ [`REFILLS`]) under the vertices that moved more than half a voxel, and then *thickens*
+//! filled voxels that keep too little material (< [`THIN`]): the vertices in them are anchored a
+//! little outward ([`PUSH`] voxel along their normal, inside the shell) from where the last fit
+//! put them, and the mesh is fitted again, round after round. A refilled voxel that still holds
+//! less than 0.25 after [`MAX_PUSHES`] rounds is emptied again for good. It keeps the fit with the
+//! fewest voxels off target, then the smallest Hausdorff distance; if the first threshold leaves
+//! voxels off target, the next one is tried. On the reference meshes this brings the Hausdorff
+//! distance to about half a voxel with every voxel on target (our addition to Algorithm 1, which
+//! fixes the voxels after TransformationOpt).
+
+use rayon::prelude::*;
 
 use interlock_mesh::TriMesh;
 
 use crate::arap::ArapSolver;
-use crate::{DeformOptions, Deformation, Voxelization, fit, sampled_occupancy};
+use crate::{DeformOptions, Deformation, Grid, Voxelization, fit, sampled_occupancy, shell};
 
-/// Material (of the input mesh) an empty voxel needs before it is filled to keep a feature.
-pub const REFILL: f64 = 0.2;
-/// Least material a refilled voxel must keep (the target).
+/// Material (of the input mesh) an empty voxel needs before it is refilled, tried in turn.
+pub const REFILLS: [f64; 2] = [0.1, 0.2];
+/// A filled voxel with less material than this is thickened.
+pub const THIN: f64 = 0.28;
+/// Outward pull per thickening round, in voxels.
+pub const PUSH: f64 = 0.08;
+/// Thickening rounds a voxel gets before a refilled one is given up.
+pub const MAX_PUSHES: usize = 4;
+/// Least material of a filled voxel (the target).
 const MIN_FILLED: f64 = 0.25;
-/// Refinement rounds after the first fit (each is a full fit; two or three suffice).
-const ROUNDS: usize = 3;
+/// Fits after the first, per threshold.
+const ROUNDS: usize = 6;
 
 /// [`crate::deform_to_shell`] with the outer margin of `options` and, while voxels still miss
 /// the targets, with the other margins of `margins` in turn (a larger margin keeps triangles
 /// out of empty voxels, a smaller one leaves more material in thin filled voxels: Moai and
-/// AngryBird want 0.1, the Cow 0.05); then refined as the module says, with half the
-/// iterations per round. `None` if the ARAP system cannot be factored.
+/// AngryBird want 0.1, the Cow 0.05); then refined as the module says. `None` if the ARAP
+/// system cannot be factored.
 pub fn deform_best(
     mesh: &TriMesh,
     voxels: &Voxelization,
@@ -36,15 +48,12 @@ pub fn deform_best(
 ) -> Option<Deformation> {
     let solver = ArapSolver::new(mesh, options.stiffness)?;
     let grid = &voxels.grid;
-    let better = |d: &Deformation, b: &Option<Deformation>| {
-        b.as_ref().is_none_or(|b| (d.stats.ambiguous, d.hausdorff) < (b.stats.ambiguous, b.hausdorff))
-    };
     let mut best: Option<Deformation> = None;
     let mut chosen = *options;
     for margin in std::iter::once(options.margin).chain(margins.iter().copied()) {
         let opts = DeformOptions { margin, ..*options };
-        let d = fit(mesh, &solver, grid, &voxels.labels, &opts, report_samples);
-        if better(&d, &best) {
+        let d = fit(mesh, &solver, grid, &voxels.labels, &opts, &[], report_samples);
+        if better(&d, best.as_ref()) {
             best = Some(d);
             chosen = opts;
         }
@@ -52,41 +61,124 @@ pub fn deform_best(
             break;
         }
     }
-    let rounds = DeformOptions {
-        arap_iterations: chosen.arap_iterations.div_ceil(2),
-        lbfgs_iterations: chosen.lbfgs_iterations.div_ceil(2),
-        ..chosen
-    };
-    let mut current = best.clone()?;
-    let w = grid.voxel_size;
+    let first = best.clone()?;
     let input_occupancy = sampled_occupancy(mesh, grid, report_samples);
-    let mut labels = current.labels.clone();
-    let mut banned = vec![false; labels.len()];
-    for _ in 0..ROUNDS {
-        let mut changed = false;
-        for (p0, p) in mesh.positions.iter().zip(&current.mesh.positions) {
-            let moved = (0..3).map(|a| (p[a] - p0[a]).powi(2)).sum::<f64>().sqrt();
-            let refill = |c: &usize| labels[*c] == 0 && !banned[*c] && input_occupancy[*c] >= REFILL;
-            if let Some(c) = grid.index_of(*p0).filter(|c| moved > 0.5 * w && refill(c)) {
-                labels[c] = 1;
-                changed = true;
-            }
+    let refine = Refine { mesh, solver: &solver, grid, voxels, input_occupancy, report_samples, options: chosen };
+    for refill in REFILLS {
+        let d = refine.run(&first, refill);
+        let done = d.as_ref().is_some_and(|d| d.stats.ambiguous == 0);
+        if let Some(d) = d.filter(|d| better(d, best.as_ref())) {
+            best = Some(d);
         }
-        for c in 0..labels.len() {
-            let refilled = voxels.labels[c] == 0 && current.labels[c] > 0;
-            if refilled && labels[c] > 0 && current.occupancy[c] < MIN_FILLED {
-                labels[c] = 0;
-                banned[c] = true;
-                changed = true;
-            }
-        }
-        if !changed {
+        if done {
             break;
-        }
-        current = fit(mesh, &solver, grid, &labels, &rounds, report_samples);
-        if better(&current, &best) {
-            best = Some(current.clone());
         }
     }
     best
+}
+
+/// Fewer voxels off target, then a smaller Hausdorff distance.
+fn better(d: &Deformation, than: Option<&Deformation>) -> bool {
+    than.is_none_or(|b| (d.stats.ambiguous, d.hausdorff) < (b.stats.ambiguous, b.hausdorff))
+}
+
+struct Refine<'a> {
+    mesh: &'a TriMesh,
+    solver: &'a ArapSolver,
+    grid: &'a Grid,
+    voxels: &'a Voxelization,
+    input_occupancy: Vec<f64>,
+    report_samples: usize,
+    options: DeformOptions,
+}
+
+impl Refine<'_> {
+    /// Refill and thicken rounds from `first` with the refill threshold `refill`; the best fit
+    /// they made, if any.
+    fn run(&self, first: &Deformation, refill: f64) -> Option<Deformation> {
+        let (mesh, grid) = (self.mesh, self.grid);
+        let w = grid.voxel_size;
+        // Later fits run half the iterations: they start from the rest shape all the same, but
+        // the anchors already say where most of it goes.
+        let options = DeformOptions {
+            arap_iterations: self.options.arap_iterations.div_ceil(2),
+            lbfgs_iterations: self.options.lbfgs_iterations.div_ceil(2),
+            ..self.options
+        };
+        let mut current = first.clone();
+        let mut best: Option<Deformation> = None;
+        let mut labels = first.labels.clone();
+        let mut banned = vec![false; labels.len()];
+        let mut pushes = vec![0usize; labels.len()];
+        let mut anchors: Vec<Option<[f64; 3]>> = vec![None; mesh.positions.len()];
+        for _ in 0..ROUNDS {
+            let mut changed = false;
+            for (p0, p) in mesh.positions.iter().zip(&current.mesh.positions) {
+                let moved = (0..3).map(|a| (p[a] - p0[a]).powi(2)).sum::<f64>().sqrt();
+                let wanted = |c: &usize| labels[*c] == 0 && !banned[*c] && self.input_occupancy[*c] >= refill;
+                if let Some(c) = grid.index_of(*p0).filter(|c| moved > 0.5 * w && wanted(c)) {
+                    labels[c] = 1;
+                    changed = true;
+                }
+            }
+            let mut thicken = vec![false; labels.len()];
+            for c in 0..labels.len() {
+                if labels[c] == 0 || current.labels[c] == 0 || current.occupancy[c] >= THIN {
+                    continue;
+                }
+                if pushes[c] < MAX_PUSHES {
+                    pushes[c] += 1;
+                    thicken[c] = true;
+                    changed = true;
+                } else if self.voxels.labels[c] == 0 && current.occupancy[c] < MIN_FILLED {
+                    labels[c] = 0;
+                    banned[c] = true;
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+            let shell = shell::Shell::new(*grid, &labels, options.beta, options.margin);
+            let normals = vertex_normals(&mesh.triangles, &current.mesh.positions);
+            for (i, p) in current.mesh.positions.iter().enumerate() {
+                anchors[i] = match grid.index_of(*p) {
+                    Some(c) if thicken[c] => Some(shell.project([0, 1, 2].map(|a| p[a] + PUSH * w * normals[i][a]))),
+                    Some(c) if labels[c] == 0 => None,
+                    // Already thickened: stay where the last fit put it.
+                    _ => anchors[i].map(|_| shell.project(*p)),
+                };
+            }
+            current = fit(mesh, self.solver, grid, &labels, &options, &anchors, self.report_samples);
+            if better(&current, best.as_ref()) {
+                best = Some(current.clone());
+            }
+            if current.stats.ambiguous == 0 && current.stats.min_filled >= MIN_FILLED + 0.01 {
+                break;
+            }
+        }
+        best
+    }
+}
+
+/// Area-weighted vertex normals of `positions` (unit length, zero for isolated vertices).
+fn vertex_normals(triangles: &[[u32; 3]], positions: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    let mut n = vec![[0.0; 3]; positions.len()];
+    for t in triangles {
+        let [a, b, c] = t.map(|i| positions[i as usize]);
+        let (u, v) = ([0, 1, 2].map(|k| b[k] - a[k]), [0, 1, 2].map(|k| c[k] - a[k]));
+        let cross = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+        for &i in t {
+            for k in 0..3 {
+                n[i as usize][k] += cross[k];
+            }
+        }
+    }
+    n.par_iter_mut().for_each(|v| {
+        let len = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        if len > 0.0 {
+            *v = v.map(|x| x / len);
+        }
+    });
+    n
 }

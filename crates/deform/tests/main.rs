@@ -58,10 +58,11 @@ fn deforming_the_cow_empties_empty_voxels_and_keeps_filled_ones() {
     assert!(last.0 < first.0 / 4.0, "{:?}", d.iterations);
     assert!(d.arap_energy < 0.2);
     assert_eq!(d.mesh.triangles, cow.triangles);
-    // Refinement only adds voxels, and keeps the look closer than the first fit (0.83 voxel).
+    // Refinement only adds voxels, and keeps the look within about half a voxel (the first fit:
+    // 0.83 voxel).
     assert!(v.labels.iter().zip(&d.labels).all(|(&a, &b)| b >= a));
     assert!(d.labels.iter().filter(|&&l| l > 0).count() > v.labels.iter().filter(|&&l| l > 0).count());
-    assert!(d.hausdorff < 0.8 * v.grid.voxel_size, "{} voxels", d.hausdorff / v.grid.voxel_size);
+    assert!(d.hausdorff < 0.55 * v.grid.voxel_size, "{} voxels", d.hausdorff / v.grid.voxel_size);
     assert_eq!(d.occupancy.len(), v.grid.cells());
 }
 
