@@ -114,16 +114,21 @@ impl ArapSolver {
 
     /// E_shape of `v` with `rotations`, and its normalisation Σ w_ij |v0_i − v0_j|².
     pub(crate) fn shape_energy(&self, v: &[[f64; 3]], rotations: &[Rotation]) -> (f64, f64) {
-        let (mut e, mut norm) = (0.0, 0.0);
-        for i in 0..v.len() {
-            for &(j, w) in &self.weights.neighbours[i] {
-                let e0 = sub(self.rest[i], self.rest[j as usize]);
-                let d = sub(sub(v[i], v[j as usize]), mul(&rotations[i], e0));
-                e += w * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-                norm += w * (e0[0] * e0[0] + e0[1] * e0[1] + e0[2] * e0[2]);
-            }
-        }
-        (e, norm)
+        // Per-vertex sums in parallel, added in vertex order: the same bits on any thread count.
+        let terms: Vec<(f64, f64)> = (0..v.len())
+            .into_par_iter()
+            .map(|i| {
+                let (mut e, mut norm) = (0.0, 0.0);
+                for &(j, w) in &self.weights.neighbours[i] {
+                    let e0 = sub(self.rest[i], self.rest[j as usize]);
+                    let d = sub(sub(v[i], v[j as usize]), mul(&rotations[i], e0));
+                    e += w * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                    norm += w * (e0[0] * e0[0] + e0[1] * e0[1] + e0[2] * e0[2]);
+                }
+                (e, norm)
+            })
+            .collect();
+        terms.iter().fold((0.0, 0.0), |(a, b), (e, n)| (a + e, b + n))
     }
 }
 

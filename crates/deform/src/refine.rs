@@ -33,6 +33,8 @@ pub const MAX_PUSHES: usize = 4;
 const MIN_FILLED: f64 = 0.25;
 /// Fits after the first, per threshold.
 const ROUNDS: usize = 6;
+/// Later fits run this fraction (1/n) of the iterations of the first.
+const ROUND_SHARE: usize = 3;
 
 /// [`crate::deform_to_shell`] with the outer margin of `options` and, while voxels still miss
 /// the targets, with the other margins of `margins` in turn (a larger margin keeps triangles
@@ -98,11 +100,11 @@ impl Refine<'_> {
     fn run(&self, first: &Deformation, refill: f64) -> Option<Deformation> {
         let (mesh, grid) = (self.mesh, self.grid);
         let w = grid.voxel_size;
-        // Later fits run half the iterations: they start from the rest shape all the same, but
-        // the anchors already say where most of it goes.
+        // Later fits run a third of the iterations: they start from the rest shape all the
+        // same, but the anchors already say where most of it goes.
         let options = DeformOptions {
-            arap_iterations: self.options.arap_iterations.div_ceil(2),
-            lbfgs_iterations: self.options.lbfgs_iterations.div_ceil(2),
+            arap_iterations: self.options.arap_iterations.div_ceil(ROUND_SHARE),
+            lbfgs_iterations: self.options.lbfgs_iterations.div_ceil(ROUND_SHARE as u64),
             ..self.options
         };
         let mut current = first.clone();
