@@ -7,6 +7,8 @@ use argmin::core::{CostFunction, Error, Executor, Gradient, State};
 use argmin::solver::linesearch::MoreThuenteLineSearch;
 use argmin::solver::quasinewton::LBFGS;
 
+use std::sync::{Arc, Mutex};
+
 use rayon::prelude::*;
 
 use crate::arap::{ArapSolver, Rotation};
@@ -18,7 +20,13 @@ struct Problem<'a> {
     rotations: &'a [Rotation],
     /// Vertices held at a point of the shell instead of the nearest one (λ a_i |v_i − t_i|²).
     anchors: &'a [Option<[f64; 3]>],
+    /// The voxel terms of the last parameter asked for: the line search asks for the cost and
+    /// the gradient at the same point, and the shell distances are most of the work.
+    cache: Mutex<Option<(Vec<f64>, VoxelTerms)>>,
 }
+
+/// Each vertex's voxel term and its gradient.
+type VoxelTerms = Arc<Vec<(f64, [f64; 3])>>;
 
 impl Problem<'_> {
     /// The voxel term of vertex i and its gradient: the squared distance to the shell, or to
@@ -34,6 +42,19 @@ impl Problem<'_> {
     }
 }
 
+impl Problem<'_> {
+    /// Every vertex's voxel term and gradient at `x` (positions `v`).
+    fn voxel_terms(&self, x: &[f64], v: &[[f64; 3]]) -> VoxelTerms {
+        let mut cache = self.cache.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((_, terms)) = cache.as_ref().filter(|(cx, _)| cx.as_slice() == x) {
+            return Arc::clone(terms);
+        }
+        let terms: VoxelTerms = Arc::new(v.par_iter().enumerate().map(|(i, p)| self.voxel_term(i, *p)).collect());
+        *cache = Some((x.to_vec(), Arc::clone(&terms)));
+        terms
+    }
+}
+
 fn unpack(x: &[f64]) -> Vec<[f64; 3]> {
     x.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
 }
@@ -46,8 +67,8 @@ impl CostFunction for Problem<'_> {
         let v = unpack(x);
         let (shape, _) = self.arap.shape_energy(&v, self.rotations);
         // Summed in a fixed order after a parallel map, so the result does not depend on threads.
-        let terms: Vec<f64> = v.par_iter().enumerate().map(|(i, p)| self.voxel_term(i, *p).0).collect();
-        Ok(shape + self.arap.lambda * terms.iter().sum::<f64>())
+        let terms = self.voxel_terms(x, &v);
+        Ok(shape + self.arap.lambda * terms.iter().map(|t| t.0).sum::<f64>())
     }
 }
 
@@ -58,6 +79,7 @@ impl Gradient for Problem<'_> {
     fn gradient(&self, x: &Vec<f64>) -> Result<Vec<f64>, Error> {
         let v = unpack(x);
         let rest = &self.arap.rest;
+        let terms = self.voxel_terms(x, &v);
         let per_vertex: Vec<[f64; 3]> = (0..v.len())
             .into_par_iter()
             .map(|i| {
@@ -71,7 +93,7 @@ impl Gradient for Problem<'_> {
                         g[a] += 2.0 * w * (2.0 * (v[i][a] - v[j][a]) - rot);
                     }
                 }
-                let (_, grad) = self.voxel_term(i, v[i]);
+                let grad = terms[i].1;
                 for a in 0..3 {
                     g[a] += self.arap.lambda * grad[a];
                 }
@@ -93,7 +115,7 @@ pub(crate) fn mesh_opt(
     iterations: u64,
 ) -> Vec<[f64; 3]> {
     let start: Vec<f64> = v.iter().flatten().copied().collect();
-    let problem = Problem { arap, shell, rotations, anchors };
+    let problem = Problem { arap, shell, rotations, anchors, cache: Mutex::new(None) };
     let solver = LBFGS::new(MoreThuenteLineSearch::new(), 7);
     let result = Executor::new(problem, solver).configure(|s| s.param(start).max_iters(iterations)).run();
     match result {
@@ -129,7 +151,8 @@ mod tests {
         let rotations = arap.rotations(&mesh.positions);
         // One anchored vertex, so the anchor term is checked too.
         let anchors = [Some([1.0, 0.1, 0.0]), None, None, None, None, None];
-        let problem = Problem { arap: &arap, shell: &shell, rotations: &rotations, anchors: &anchors };
+        let problem =
+            Problem { arap: &arap, shell: &shell, rotations: &rotations, anchors: &anchors, cache: Mutex::new(None) };
         let x0: Vec<f64> = mesh.positions.iter().flatten().copied().collect();
         let before = problem.cost(&x0).expect("cost");
         assert!(before > 0.0);

@@ -25,7 +25,7 @@ use crate::{DeformOptions, Deformation, Grid, Voxelization, fit, sampled_occupan
 pub const REFILLS: [f64; 2] = [0.1, 0.2];
 /// A filled voxel with less material than this is thickened.
 pub const THIN: f64 = 0.28;
-/// Outward pull per thickening round, in voxels.
+/// Outward pull per thickening round, in voxels (up to twice that where much is missing).
 pub const PUSH: f64 = 0.08;
 /// Thickening rounds a voxel gets before a refilled one is given up.
 pub const MAX_PUSHES: usize = 4;
@@ -123,14 +123,15 @@ impl Refine<'_> {
                     changed = true;
                 }
             }
-            let mut thicken = vec![false; labels.len()];
+            // How far to pull, per voxel: more where more material is missing.
+            let mut thicken = vec![0.0f64; labels.len()];
             for c in 0..labels.len() {
                 if labels[c] == 0 || current.labels[c] == 0 || current.occupancy[c] >= THIN {
                     continue;
                 }
                 if pushes[c] < MAX_PUSHES {
                     pushes[c] += 1;
-                    thicken[c] = true;
+                    thicken[c] = PUSH * ((THIN - current.occupancy[c]) / 0.09).clamp(1.0, 2.0);
                     changed = true;
                 } else if self.voxels.labels[c] == 0 && current.occupancy[c] < MIN_FILLED {
                     labels[c] = 0;
@@ -145,7 +146,9 @@ impl Refine<'_> {
             let normals = vertex_normals(&mesh.triangles, &current.mesh.positions);
             for (i, p) in current.mesh.positions.iter().enumerate() {
                 anchors[i] = match grid.index_of(*p) {
-                    Some(c) if thicken[c] => Some(shell.project([0, 1, 2].map(|a| p[a] + PUSH * w * normals[i][a]))),
+                    Some(c) if thicken[c] > 0.0 => {
+                        Some(shell.project([0, 1, 2].map(|a| p[a] + thicken[c] * w * normals[i][a])))
+                    }
                     Some(c) if labels[c] == 0 => None,
                     // Already thickened: stay where the last fit put it.
                     _ => anchors[i].map(|_| shell.project(*p)),
