@@ -41,3 +41,29 @@ fn view_refuses_bad_input_with_exit_2() {
     assert_eq!(run.code, 2, "{}", run.stderr);
     assert!(!run.stderr.contains("panicked"));
 }
+
+#[test]
+fn view_reads_a_burrtools_file() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let row = &interlock_testkit::expected_rows()[0];
+    let run = interlock(dir.path(), &["convert", &arg(&row.path()), "p.xmpuzzle"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_interlock"))
+        .args(["view", "p.xmpuzzle", "--no-open"])
+        .current_dir(dir.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("starts");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().expect("stdout")).read_line(&mut line).expect("a line");
+    let url = line.split_whitespace().find(|w| w.starts_with("http://")).expect("a URL").to_string();
+    let host = url.trim_start_matches("http://").trim_end_matches('/');
+    let mut s = TcpStream::connect(host).expect("connects");
+    s.write_all(b"GET /api/puzzle HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n").expect("write");
+    let mut reply = String::new();
+    s.read_to_string(&mut reply).expect("read");
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(reply.contains(&format!("\"level\":{}", row.level)), "{reply}");
+}

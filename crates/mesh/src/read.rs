@@ -139,7 +139,16 @@ fn ply(bytes: &[u8]) -> Result<Soup, String> {
     Ok((positions, triangles))
 }
 
+/// Most bytes a 3MF archive may unpack to (a zip bomb gets an error, not all the memory).
+const MAX_3MF_UNPACKED: u128 = 1 << 30;
+
 fn three_mf(bytes: &[u8]) -> Result<Vec<Soup>, String> {
+    let archive = zip::ZipArchive::new(Cursor::new(bytes)).map_err(|e| format!("not a readable 3MF file: {e}"))?;
+    match archive.decompressed_size() {
+        Some(n) if n <= MAX_3MF_UNPACKED => {}
+        Some(n) => return Err(format!("the 3MF archive unpacks to {n} bytes (at most {MAX_3MF_UNPACKED})")),
+        None => return Err("the 3MF archive does not declare its sizes; refusing to unpack it blind".into()),
+    }
     let models = threemf::read(Cursor::new(bytes)).map_err(|e| format!("not a readable 3MF file: {e}"))?;
     let mut parts = Vec::new();
     for model in models {

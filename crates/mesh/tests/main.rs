@@ -271,3 +271,60 @@ mod winding {
         assert_eq!(disagree, 0, "inside/outside decisions agree");
     }
 }
+
+/// A zip archive whose one entry claims to unpack to `claimed` bytes (a zip bomb's header),
+/// built by hand: local header, 4 bytes of stored data, central directory, end record.
+fn zip_claiming(claimed: u32) -> Vec<u8> {
+    let name = b"3D/3dmodel.model";
+    let data = b"<a/>";
+    let mut z = Vec::new();
+    let le16 = |v: u16| v.to_le_bytes();
+    let le32 = |v: u32| v.to_le_bytes();
+    // Local file header.
+    z.extend(le32(0x0403_4b50));
+    z.extend(le16(20));
+    z.extend(le16(0));
+    z.extend(le16(0)); // stored
+    z.extend(le16(0));
+    z.extend(le16(0));
+    z.extend(le32(0)); // crc (never checked before the size guard)
+    z.extend(le32(data.len() as u32));
+    z.extend(le32(claimed));
+    z.extend(le16(name.len() as u16));
+    z.extend(le16(0));
+    z.extend(name);
+    z.extend(data);
+    let central = z.len() as u32;
+    z.extend(le32(0x0201_4b50));
+    z.extend(le16(20));
+    z.extend(le16(20));
+    z.extend(le16(0));
+    z.extend(le16(0));
+    z.extend(le16(0));
+    z.extend(le16(0));
+    z.extend(le32(0));
+    z.extend(le32(data.len() as u32));
+    z.extend(le32(claimed));
+    z.extend(le16(name.len() as u16));
+    z.extend([0; 12]); // extra, comment, disk, internal and external attributes
+    z.extend(le32(0)); // local header offset
+    z.extend(name);
+    let size = z.len() as u32 - central;
+    z.extend(le32(0x0605_4b50));
+    z.extend([0; 4]);
+    z.extend(le16(1));
+    z.extend(le16(1));
+    z.extend(le32(size));
+    z.extend(le32(central));
+    z.extend(le16(0));
+    z
+}
+
+#[test]
+fn a_3mf_that_would_unpack_to_gigabytes_is_refused_before_unpacking() {
+    let e = interlock_mesh::parse_mesh(&zip_claiming(u32::MAX), "3mf").expect_err("a bomb");
+    assert!(e.to_string().contains("unpacks to"), "{e}");
+    // The same archive with an honest size gets past the guard and fails as a bad model.
+    let e = interlock_mesh::parse_mesh(&zip_claiming(4), "3mf").expect_err("not a model");
+    assert!(!e.to_string().contains("unpacks to"), "{e}");
+}
