@@ -284,8 +284,8 @@ fn vertex_hausdorff(from: &[[f64; 3]], to: &[[f64; 3]], cell: f64) -> f64 {
             let k = key(p);
             let mut best = f64::INFINITY;
             for r in 0..64i64 {
-                // Everything within ring r is at most (r + 1)·cell away along some axis.
-                if best.sqrt() <= r as f64 * cell {
+                // A point in ring r is at least (r − 1)·cell away: stop once that is no closer.
+                if r > 0 && best.sqrt() <= (r - 1) as f64 * cell {
                     break;
                 }
                 for dz in -r..=r {

@@ -62,7 +62,7 @@ fn deforming_the_cow_empties_empty_voxels_and_keeps_filled_ones() {
     // 0.83 voxel).
     assert!(v.labels.iter().zip(&d.labels).all(|(&a, &b)| b >= a));
     assert!(d.labels.iter().filter(|&&l| l > 0).count() > v.labels.iter().filter(|&&l| l > 0).count());
-    assert!(d.hausdorff < 0.55 * v.grid.voxel_size, "{} voxels", d.hausdorff / v.grid.voxel_size);
+    assert!(d.hausdorff <= 0.5 * v.grid.voxel_size, "{} voxels", d.hausdorff / v.grid.voxel_size);
     assert_eq!(d.occupancy.len(), v.grid.cells());
 }
 

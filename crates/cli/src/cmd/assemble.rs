@@ -64,8 +64,8 @@ fn count(path: &Path, args: &AssembleArgs) -> (Value, Outcome) {
     let report = json!({
         "file": file,
         "assemblies": found.assemblies.len(),
-        // Unknown when the search stopped early with fewer than two.
-        "unique": if found.complete || found.assemblies.len() > 1 { json!(found.is_unique()) } else { Value::Null },
+        // Proven unique only by a search that ran to the end ("complete" says whether it did).
+        "unique": found.is_unique(),
         "complete": found.complete,
         "solutions": solutions,
         "per_assembly": per_assembly,
@@ -93,10 +93,10 @@ pub fn run(args: AssembleArgs) -> anyhow::Result<Outcome> {
         } else {
             let more = if r["complete"] == true { "" } else { "+" };
             let count = format!("{}{more}", r["assemblies"].as_u64().unwrap_or(0));
-            let unique = match r["unique"].as_bool() {
-                Some(true) => "yes",
-                Some(false) => "no",
-                None => "?",
+            let unique = match (r["unique"].as_bool(), r["complete"].as_bool()) {
+                (Some(true), _) => "yes",
+                (_, Some(false)) if r["assemblies"].as_u64() == Some(1) => "?",
+                _ => "no",
             };
             writeln!(
                 out,
