@@ -13,10 +13,8 @@ fn main() {
 
 #[divan::bench(sample_count = 10)]
 fn count_all_52(bencher: divan::Bencher) {
-    let problems: Vec<AssemblyProblem> = expected_rows()
-        .iter()
-        .map(|r| AssemblyProblem::from_puzzle(&read_puzzle(&r.path()).expect("reads")))
-        .collect();
+    let problems: Vec<AssemblyProblem> =
+        expected_rows().iter().map(|r| AssemblyProblem::from_puzzle(&read_puzzle(&r.path()).expect("reads"))).collect();
     bencher.bench(|| {
         problems.iter().map(|p| assemble(p, &AssembleOptions::default()).expect("ok").assemblies.len()).sum::<usize>()
     });
