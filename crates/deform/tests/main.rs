@@ -102,3 +102,21 @@ fn voxelising_and_deforming_give_the_same_bits_on_one_and_two_threads() {
     };
     assert_eq!(run(1), run(2));
 }
+
+#[test]
+fn the_refined_fit_is_the_same_on_one_and_two_threads() {
+    use interlock_deform::{DeformOptions, deform_best};
+    let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+        pool.install(|| {
+            let mut o = VoxelizeOptions::new(GridSize::Dims([4, 7, 8]));
+            o.search = Some(interlock_deform::SearchLattice { sizes: 2, size_range: 0.1, origins: 2 });
+            let v = voxelize(&cow, &o).expect("voxelises");
+            let options = DeformOptions { arap_iterations: 6, lbfgs_iterations: 12, ..DeformOptions::default() };
+            let d = deform_best(&cow, &v, &options, &[0.05], 3).expect("deforms");
+            (d.labels, d.mesh.positions, d.hausdorff.to_bits())
+        })
+    };
+    assert_eq!(run(1), run(2));
+}
