@@ -408,17 +408,68 @@ function toggleSelected(p) {
   if (s.has(p)) s.delete(p); else s.add(p);
   select([...s]);
 }
-// Click (not drag) on a piece in 3D selects it.
+// In play mode a click on a piece selects it; a drag that starts on a selected piece moves the
+// selection along the axis whose screen direction best matches the drag, by as many cells as the
+// drag covers (orbiting is paused meanwhile).
 const ray = new THREE.Raycaster();
 let down = null;
-canvas.addEventListener('pointerdown', (e) => { down = [e.clientX, e.clientY]; });
-canvas.addEventListener('pointerup', (e) => {
-  if (!play.active || !down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4) return;
+let drag = null;
+/// The pieces under the pointer, nearest first.
+function piecesAt(e) {
   const rect = canvas.getBoundingClientRect();
   ray.setFromCamera(new THREE.Vector2(((e.clientX - rect.left) / rect.width) * 2 - 1, -((e.clientY - rect.top) / rect.height) * 2 + 1), camera);
   const targets = pieces.filter((p) => p.group.visible).flatMap((p) => [p.voxels, p.smoothPart].filter((m) => m && m.visible));
-  const hit = ray.intersectObjects(targets, false)[0];
-  if (hit) toggleSelected(hit.object.userData.piece);
+  return ray.intersectObjects(targets, false).map((h) => h.object.userData.piece);
+}
+/// Where piece `p`'s centre is on the page, and the page vector of one cell along x, y and z.
+function screenAxes(p) {
+  const rect = canvas.getBoundingClientRect();
+  const cells = puzzle.pieces[p].cells;
+  const c = cells.reduce((a, v) => a.add(new THREE.Vector3(v[0] + 0.5, v[1] + 0.5, v[2] + 0.5)), new THREE.Vector3())
+    .multiplyScalar(1 / cells.length).add(pieces[p].group.position);
+  const page = (v) => {
+    const q = v.clone().project(camera);
+    return [rect.left + ((q.x + 1) / 2) * rect.width, rect.top + ((1 - q.y) / 2) * rect.height];
+  };
+  const o = page(c);
+  const axes = [0, 1, 2].map((a) => {
+    const e = c.clone();
+    e.setComponent(a, e.getComponent(a) + 1);
+    const s = page(e);
+    return [s[0] - o[0], s[1] - o[1]];
+  });
+  return { centre: o, axes };
+}
+canvas.addEventListener('pointerdown', (e) => {
+  down = [e.clientX, e.clientY];
+  if (!play.active || play.solved) return;
+  const grabbed = piecesAt(e).find((p) => play.selected.has(p));
+  if (grabbed !== undefined) {
+    drag = { start: down, axes: screenAxes(grabbed).axes };
+    controls.enabled = false;
+  }
+}, { capture: true });
+canvas.addEventListener('pointerup', (e) => {
+  controls.enabled = true;
+  const moved = down ? Math.hypot(e.clientX - down[0], e.clientY - down[1]) : 0;
+  if (drag && moved > 4) {
+    const d = [e.clientX - drag.start[0], e.clientY - drag.start[1]];
+    let best = { a: 0, k: 0, score: -1 };
+    drag.axes.forEach((s, a) => {
+      const len2 = s[0] * s[0] + s[1] * s[1];
+      if (len2 < 1e-6) return;
+      const along = d[0] * s[0] + d[1] * s[1];
+      const score = Math.abs(along) / Math.sqrt(len2);
+      if (score > best.score) best = { a, k: Math.round(along / len2), score };
+    });
+    drag = null;
+    if (best.k !== 0) move(`${best.k > 0 ? '+' : '-'}${'xyz'[best.a]}`, Math.abs(best.k));
+    return;
+  }
+  drag = null;
+  if (!play.active || !down || moved > 4) return;
+  const hit = piecesAt(e)[0];
+  if (hit !== undefined) toggleSelected(hit);
 });
 window.addEventListener('keydown', (e) => {
   if (e.target.tagName === 'INPUT' && e.target.type === 'number') return;
@@ -434,7 +485,7 @@ window.addEventListener('keydown', (e) => {
 stepTo(0, { instant: true });
 requestAnimationFrame(frame);
 window.interlock = {
-  get step() { return step; }, steps: steps.length, stepTo, chooseNode, select, move,
+  get step() { return step; }, steps: steps.length, stepTo, chooseNode, select, move, screenAxes,
   get chosenNode() { return chosenNode; }, get play() { return play; }, ready: true,
 };
 document.body.dataset.ready = 'true';

@@ -164,17 +164,19 @@ try {
   const removal = await page.evaluate(async () => {
     const play = window.interlock.play;
     const K = play.offsets.length;
-    for (let p = 0; p < K - 1; p++) {
+    // Every group of pieces (the removed one may be several, or contain the last piece).
+    for (let mask = 1; mask < (1 << K) - 1; mask++) {
+      const group = [...Array(K).keys()].filter((i) => mask & (1 << i));
       for (const d of ['+x', '-x', '+y', '-y', '+z', '-z']) {
-        const r = await fetch('/api/move', { method: 'POST', body: JSON.stringify({ offsets: play.offsets, pieces: [p], direction: d, distance: 1 }) });
-        if (r.status === 200 && (await r.json()).outcome === 'removed') return { p, d };
+        const r = await fetch('/api/move', { method: 'POST', body: JSON.stringify({ offsets: play.offsets, pieces: group, direction: d, distance: 1 }) });
+        if (r.status === 200 && (await r.json()).outcome === 'removed') return { group, d };
       }
     }
     return null;
   });
   check(removal !== null, 'a piece can be taken out at the end of the shortest path');
   if (removal) {
-    await page.evaluate(async (m) => { window.interlock.select([m.p]); await window.interlock.move(m.d, 1); }, removal);
+    await page.evaluate(async (m) => { window.interlock.select(m.group); await window.interlock.move(m.d, 1); }, removal);
     await page.waitForSelector('#banner:not([hidden])');
     const banner = await page.textContent('#banner');
     check(banner.includes(`in ${graph.level} moves`), `solving in the fewest moves is announced: ${banner}`);
@@ -187,6 +189,25 @@ try {
   const record = JSON.parse(Buffer.concat(chunks).toString());
   check(record.solved === true && record.moves.length === graph.level + 1, `the attempt downloads as JSON (${record.moves.length} moves recorded, solved: ${record.solved})`);
   check(record.moves[0].legal === false && typeof record.moves[0].reason === 'string' && record.moves[1].legal === true, 'with the rejected move and its reason');
+
+  // Dragging: play again, select the first move's pieces and drag one along the move's axis.
+  await page.click('#play-toggle');
+  await page.click('#play-toggle');
+  await page.waitForTimeout(700);
+  await selectRows(legal.pieces);
+  const geo = await page.evaluate((p) => window.interlock.screenAxes(p), legal.pieces[0]);
+  const axis = 'xyz'.indexOf(legal.direction[1]);
+  const sign = legal.direction[0] === '+' ? 1 : -1;
+  const [cx, cy] = geo.centre;
+  const to = [cx + sign * legal.distance * geo.axes[axis][0], cy + sign * legal.distance * geo.axes[axis][1]];
+  await page.mouse.move(cx, cy);
+  await page.mouse.down();
+  for (let i = 1; i <= 10; i++) await page.mouse.move(cx + ((to[0] - cx) * i) / 10, cy + ((to[1] - cy) * i) / 10);
+  await page.mouse.up();
+  await page.waitForFunction(() => document.getElementById('play-message').textContent.startsWith('moved'), null, { timeout: 5000 });
+  check((await page.textContent('#play-message')) === `moved ${legal.direction} by ${legal.distance}`, `dragging a piece moves it along the axis (${await page.textContent('#play-message')})`);
+  check((await page.textContent('#play-status')).startsWith('1 moves'), 'and counts the move');
+  await shot('drag');
 
   check(problems.length === 0, `no console errors${problems.length ? `: ${problems.join('; ')}` : ''}`);
 } catch (e) {
