@@ -18,8 +18,6 @@ use interlock_solver::{Completion, Solver, SolverOptions};
 use rustc_hash::FxHashSet;
 use xcov::{DlxBuilder, ExactCoverProblem, MrvExactCoverSearch};
 
-pub use placements::{ROTATIONS, rotate};
-
 /// A voxel cell.
 pub type Cell = [i32; 3];
 

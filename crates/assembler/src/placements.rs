@@ -1,47 +1,10 @@
-//! The exact-cover rows (every placement of every piece), the rotations of the cube, the
+//! The exact-cover rows (every placement of every piece, in all 24 rotations), the
 //! target's own symmetries and the canonical form of an assembly under them.
 
+use interlock_model::rotate;
 use rustc_hash::{FxHashMap, FxHashSet};
 
 use crate::{AssembleError, AssemblyProblem, Cell};
-
-/// The 24 rotations of the cube as signed permutation matrices (row-major, `p' = M p`), in a
-/// fixed order: permutations of the axes, then signs, determinant +1 only.
-pub const ROTATIONS: [[i32; 9]; 24] = rotations();
-
-const fn rotations() -> [[i32; 9]; 24] {
-    let perms = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
-    let parity = [1, -1, -1, 1, 1, -1];
-    let mut out = [[0; 9]; 24];
-    let mut n = 0;
-    let mut p = 0;
-    while p < 6 {
-        let mut s = 0;
-        while s < 8 {
-            let signs =
-                [if s & 1 == 0 { 1 } else { -1 }, if s & 2 == 0 { 1 } else { -1 }, if s & 4 == 0 { 1 } else { -1 }];
-            if signs[0] * signs[1] * signs[2] * parity[p] == 1 {
-                let mut m = [0; 9];
-                let mut r = 0;
-                while r < 3 {
-                    m[3 * r + perms[p][r]] = signs[r];
-                    r += 1;
-                }
-                out[n] = m;
-                n += 1;
-            }
-            s += 1;
-        }
-        p += 1;
-    }
-    out
-}
-
-/// `ROTATIONS[t] · p`.
-pub fn rotate(t: usize, p: Cell) -> Cell {
-    let m = &ROTATIONS[t];
-    [0, 1, 2].map(|r| m[3 * r] * p[0] + m[3 * r + 1] * p[1] + m[3 * r + 2] * p[2])
-}
 
 /// `cells` moved so their minimum corner is the origin, sorted.
 fn normalised(mut cells: Vec<Cell>) -> Vec<Cell> {
@@ -197,18 +160,6 @@ impl Symmetry {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_24_rotations_are_distinct_and_proper() {
-        let mut seen = FxHashSet::default();
-        for m in &ROTATIONS {
-            let det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6])
-                + m[2] * (m[3] * m[7] - m[4] * m[6]);
-            assert_eq!(det, 1);
-            assert!(seen.insert(*m));
-        }
-        assert_eq!(ROTATIONS[0], [1, 0, 0, 0, 1, 0, 0, 0, 1], "identity first");
-    }
 
     #[test]
     fn orientations_count_a_shapes_own_symmetry() {

@@ -21,6 +21,7 @@ mod direction;
 mod error;
 mod grid;
 mod puzzle;
+mod rotation;
 mod symmetry;
 mod vol;
 
@@ -28,5 +29,6 @@ pub use direction::{Axis, Direction, DirectionSet};
 pub use error::{FileError, FileErrorKind, ParseError};
 pub use grid::{Cell, Dims};
 pub use puzzle::{MAX_PIECES, Puzzle};
+pub use rotation::{ROTATIONS, rotate};
 pub use symmetry::Symmetry;
 pub use vol::{LabelLayout, MAX_CELLS, MAX_DIM, parse_puzzle, puzzle_to_string, read_puzzle, read_volume};

@@ -1,8 +1,7 @@
 //! Between `.xmpuzzle` and the authors' `.puz`.
 
-use interlock_model::{Dims, Puzzle};
+use interlock_model::{Dims, Puzzle, rotate};
 
-use crate::rotation::rotate;
 use crate::{CellState, Part, Placement, Problem, Shape, XmError, XmPuzzle};
 
 /// The comment line that carries the voxel size.

@@ -10,11 +10,9 @@
 
 mod convert;
 mod read;
-mod rotation;
 mod write;
 
 pub use read::read_xmpuzzle;
-pub use rotation::{ROTATIONS, rotate};
 pub use write::write_xmpuzzle;
 
 /// One cell of a BurrTools shape.
@@ -52,7 +50,7 @@ impl Shape {
     }
 }
 
-/// Where one piece goes: rotation `transform` (BurrTools' numbering, [`ROTATIONS`]) and the
+/// Where one piece goes: rotation `transform` (BurrTools' numbering, [`interlock_model::ROTATIONS`]) and the
 /// point its hotspot lands on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Placement {

@@ -1,9 +1,11 @@
-//! The 24 rotations of the cube grid in BurrTools' numbering, which its files use for the
-//! `t` of a placement (`x y z t`): row-major 3×3 matrices, `p' = M p`. The numbering is
-//! BurrTools' (`rotmatrix.inc`); the matrices are just the 24 proper rotations, checked in the
-//! tests (orthogonal, determinant 1, all distinct).
+//! The 24 rotations of the cube grid, as row-major 3×3 matrices (`p' = M p`), numbered as
+//! BurrTools numbers them (`rotmatrix.inc`), so its files' placements (`x y z t`) read directly;
+//! the assembler tries them in the same order. The matrices are just the 24 proper rotations,
+//! checked in the tests (signed permutations, determinant 1, all distinct).
 
-/// `ROTATIONS[t]` maps a shape's cell `p` to `M p`.
+use crate::Cell;
+
+/// `ROTATIONS[t]` maps a cell `p` to `M p`; `ROTATIONS[0]` is the identity.
 pub const ROTATIONS: [[i32; 9]; 24] = [
     [1, 0, 0, 0, 1, 0, 0, 0, 1],
     [1, 0, 0, 0, 0, -1, 0, 1, 0],
@@ -32,7 +34,7 @@ pub const ROTATIONS: [[i32; 9]; 24] = [
 ];
 
 /// `ROTATIONS[t] · p`.
-pub fn rotate(t: usize, p: [i32; 3]) -> [i32; 3] {
+pub fn rotate(t: usize, p: Cell) -> Cell {
     let m = &ROTATIONS[t];
     [0, 1, 2].map(|r| m[3 * r] * p[0] + m[3 * r + 1] * p[1] + m[3 * r + 2] * p[2])
 }
