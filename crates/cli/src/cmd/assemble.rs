@@ -5,11 +5,10 @@ use std::path::Path;
 use std::time::Instant;
 
 use interlock_assembler::{AssembleError, AssembleOptions, AssemblyProblem, Disassembly, assemble, check_disassembly};
-use interlock_xmpuzzle::{CellState, read_xmpuzzle};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use super::load::{is_xmpuzzle, load_puzzle};
+use super::load::{assembly_problem, is_xmpuzzle, load_puzzle, read_problem};
 use crate::Outcome;
 use crate::args::AssembleArgs;
 
@@ -19,18 +18,8 @@ fn problem_of(path: &Path, problem: usize) -> Result<AssemblyProblem, String> {
     if !is_xmpuzzle(path) {
         return load_puzzle(path, problem).map(|p| AssemblyProblem::from_puzzle(&p));
     }
-    let shown = path.display();
-    let bytes = std::fs::read(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
-    let xm = read_xmpuzzle(&bytes).map_err(|e| format!("{shown}: {e}"))?;
-    let index = problem.checked_sub(1).ok_or_else(|| format!("{shown}: problems are numbered from 1"))?;
-    let p = xm.problem(index).map_err(|e| format!("{shown}: {e}"))?;
-    let result = &xm.shapes[p.result];
-    Ok(AssemblyProblem {
-        dims: result.dims,
-        required: result.cells_in(CellState::Filled),
-        optional: result.cells_in(CellState::Variable),
-        pieces: xm.pieces(p).map_err(|e| format!("{shown}: {e}"))?,
-    })
+    let (xm, index) = read_problem(path, problem)?;
+    assembly_problem(&xm, index).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// One file's JSON object and outcome.

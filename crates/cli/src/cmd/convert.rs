@@ -5,7 +5,7 @@ use interlock_formats::write_atomic;
 use interlock_model::{Puzzle, puzzle_to_string, read_puzzle, read_volume};
 use interlock_xmpuzzle::{XmPuzzle, write_xmpuzzle};
 
-use super::load::{is_xmpuzzle, load_puzzle};
+use super::load::load_puzzle;
 use crate::Outcome;
 use crate::args::ConvertArgs;
 
@@ -26,9 +26,7 @@ pub fn run(args: ConvertArgs) -> anyhow::Result<Outcome> {
             let name = args.input.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
             write_xmpuzzle(&XmPuzzle::from_puzzle(&puzzle, &name))
         }
-        _ if is_xmpuzzle(&args.input) == is_xmpuzzle(&args.output)
-            && ["puz", "vol", "xmpuzzle"].contains(&to.as_str()) =>
-        {
+        ("puz" | "vol", "puz" | "vol") | ("xmpuzzle", "xmpuzzle") => {
             bail!("{} → {}: convert goes between .puz/.vol and .xmpuzzle", args.input.display(), args.output.display())
         }
         _ => bail!(
