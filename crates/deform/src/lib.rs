@@ -95,7 +95,9 @@ pub struct Voxelization {
     pub candidates: usize,
     /// Lattice points sampled.
     pub lattice_points: usize,
-    /// The chosen grid measured by direct sampling.
+    /// Fraction of material in every voxel of the chosen grid by direct sampling (x fastest).
+    pub occupancy: Vec<f64>,
+    /// The same, summed up.
     pub stats: OccupancyStats,
 }
 
@@ -141,7 +143,8 @@ pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelizatio
     if labels.iter().all(|&l| l == 0) {
         return Err(VoxelizeError::Empty);
     }
-    let stats = sampled_stats(mesh, &grid, &labels, report_samples);
+    let occupancy = sampled_occupancy(mesh, &grid, report_samples);
+    let stats = occupancy_stats(&occupancy, &labels);
     Ok(Voxelization {
         grid,
         labels,
@@ -149,6 +152,7 @@ pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelizatio
         naive_energy: energies[0],
         candidates: grids.len(),
         lattice_points: lattice.len(),
+        occupancy,
         stats,
     })
 }
@@ -349,10 +353,6 @@ fn touched_voxels(mesh: &TriMesh, grid: &Grid) -> Vec<bool> {
         }
     }
     touched
-}
-
-fn sampled_stats(mesh: &TriMesh, grid: &Grid, labels: &[u8], samples: usize) -> OccupancyStats {
-    occupancy_stats(&sampled_occupancy(mesh, grid, samples), labels)
 }
 
 fn occupancy_stats(occ: &[f64], labels: &[u8]) -> OccupancyStats {

@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use interlock_mesh::TriMesh;
 
 use crate::arap::ArapSolver;
-use crate::{DeformOptions, Deformation, Grid, Voxelization, fit, sampled_occupancy, shell};
+use crate::{DeformOptions, Deformation, Grid, Voxelization, fit, shell};
 
 /// Material (of the input mesh) an empty voxel needs before it is refilled, tried in turn.
 pub const REFILLS: [f64; 2] = [0.1, 0.2];
@@ -70,8 +70,7 @@ pub fn deform_best(
         }
     }
     let first = best.clone()?;
-    let input_occupancy = sampled_occupancy(mesh, grid, report_samples);
-    let refine = Refine { mesh, solver: &solver, grid, voxels, input_occupancy, report_samples, options: chosen };
+    let refine = Refine { mesh, solver: &solver, grid, voxels, report_samples, options: chosen };
     for refill in REFILLS {
         let d = refine.run(&first, refill);
         let done = d.as_ref().is_some_and(|d| d.stats.ambiguous == 0);
@@ -100,7 +99,6 @@ struct Refine<'a> {
     solver: &'a ArapSolver,
     grid: &'a Grid,
     voxels: &'a Voxelization,
-    input_occupancy: Vec<f64>,
     report_samples: usize,
     options: DeformOptions,
 }
@@ -129,7 +127,7 @@ impl Refine<'_> {
             let mut changed = false;
             for (p0, p) in mesh.positions.iter().zip(&current.mesh.positions) {
                 let moved = (0..3).map(|a| (p[a] - p0[a]).powi(2)).sum::<f64>().sqrt();
-                let wanted = |c: &usize| labels[*c] == 0 && !banned[*c] && self.input_occupancy[*c] >= refill;
+                let wanted = |c: &usize| labels[*c] == 0 && !banned[*c] && self.voxels.occupancy[*c] >= refill;
                 if let Some(c) = grid.index_of(*p0).filter(|c| moved > 0.5 * w && wanted(c)) {
                     labels[c] = 1;
                     changed = true;
