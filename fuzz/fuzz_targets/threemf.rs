@@ -1,11 +1,4 @@
-//! The 3MF reader (a zip of XML): never a panic; a mesh that reads is valid.
+//! The 3MF reader: see [`interlock_fuzz::check_mesh`].
 #![no_main]
 
-use libfuzzer_sys::fuzz_target;
-
-fuzz_target!(|data: &[u8]| {
-    let Ok(m) = interlock_mesh::parse_mesh(data, "3mf") else { return };
-    assert!(m.positions.iter().flatten().all(|c| c.is_finite()));
-    assert!(m.triangles.iter().flatten().all(|&i| (i as usize) < m.positions.len()));
-    let _ = (m.volume(), m.topology());
-});
+libfuzzer_sys::fuzz_target!(|data: &[u8]| interlock_fuzz::check_mesh(data, "3mf"));
