@@ -6,11 +6,12 @@ use std::process::{Command, Stdio};
 
 use crate::util::{arg, interlock};
 
-#[test]
-fn view_prints_a_loopback_url_and_serves_the_api() {
-    let row = &interlock_testkit::expected_rows()[0];
+/// Starts `interlock view PATH --no-open` in `dir`, reads the URL it prints, asks it for
+/// `/api/puzzle` and stops it; the URL and the raw HTTP reply.
+fn view_and_get_puzzle(dir: &std::path::Path, path: &str) -> (String, String) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_interlock"))
-        .args(["view", &arg(&row.path()), "--no-open"])
+        .args(["view", path, "--no-open"])
+        .current_dir(dir)
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()
@@ -18,7 +19,6 @@ fn view_prints_a_loopback_url_and_serves_the_api() {
     let mut line = String::new();
     BufReader::new(child.stdout.take().expect("stdout")).read_line(&mut line).expect("a line");
     let url = line.split_whitespace().find(|w| w.starts_with("http://")).expect("a URL").to_string();
-    assert!(url.starts_with("http://127.0.0.1:"), "{url}");
     let host = url.trim_start_matches("http://").trim_end_matches('/');
     let mut s = TcpStream::connect(host).expect("connects");
     s.write_all(b"GET /api/puzzle HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n").expect("write");
@@ -26,6 +26,15 @@ fn view_prints_a_loopback_url_and_serves_the_api() {
     s.read_to_string(&mut reply).expect("read");
     let _ = child.kill();
     let _ = child.wait();
+    (url, reply)
+}
+
+#[test]
+fn view_prints_a_loopback_url_and_serves_the_api() {
+    let row = &interlock_testkit::expected_rows()[0];
+    let dir = tempfile::tempdir().expect("tempdir");
+    let (url, reply) = view_and_get_puzzle(dir.path(), &arg(&row.path()));
+    assert!(url.starts_with("http://127.0.0.1:"), "{url}");
     assert!(reply.starts_with("HTTP/1.1 200"), "{reply}");
     assert!(reply.contains(&format!("\"level\":{}", row.level)), "{reply}");
 }
@@ -48,22 +57,6 @@ fn view_reads_a_burrtools_file() {
     let row = &interlock_testkit::expected_rows()[0];
     let run = interlock(dir.path(), &["convert", &arg(&row.path()), "p.xmpuzzle"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_interlock"))
-        .args(["view", "p.xmpuzzle", "--no-open"])
-        .current_dir(dir.path())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("starts");
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().expect("stdout")).read_line(&mut line).expect("a line");
-    let url = line.split_whitespace().find(|w| w.starts_with("http://")).expect("a URL").to_string();
-    let host = url.trim_start_matches("http://").trim_end_matches('/');
-    let mut s = TcpStream::connect(host).expect("connects");
-    s.write_all(b"GET /api/puzzle HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n").expect("write");
-    let mut reply = String::new();
-    s.read_to_string(&mut reply).expect("read");
-    let _ = child.kill();
-    let _ = child.wait();
+    let (_, reply) = view_and_get_puzzle(dir.path(), "p.xmpuzzle");
     assert!(reply.contains(&format!("\"level\":{}", row.level)), "{reply}");
 }

@@ -80,24 +80,29 @@ fn grid_index_of_finds_the_voxel_and_rejects_outside_points() {
     }
 }
 
+/// `deform` applied to a quick voxelisation of the Cow, on a pool of `threads` threads.
+fn on_cow_with_threads<T: Send>(
+    threads: usize,
+    deform: impl Fn(&interlock_mesh::TriMesh, &interlock_deform::Voxelization) -> T + Send + Sync,
+) -> T {
+    let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+    pool.install(|| {
+        let mut o = VoxelizeOptions::new(GridSize::Dims([4, 7, 8]));
+        o.search = Some(interlock_deform::SearchLattice { sizes: 2, size_range: 0.1, origins: 2 });
+        let v = voxelize(&cow, &o).expect("voxelises");
+        deform(&cow, &v)
+    })
+}
+
 #[test]
 fn voxelising_and_deforming_give_the_same_bits_on_one_and_two_threads() {
     use interlock_deform::{DeformOptions, deform_to_shell};
-    let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
-    let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
-        pool.install(|| {
-            let mut o = VoxelizeOptions::new(GridSize::Dims([4, 7, 8]));
-            o.search = Some(interlock_deform::SearchLattice { sizes: 2, size_range: 0.1, origins: 2 });
-            let v = voxelize(&cow, &o).expect("voxelises");
-            let d = deform_to_shell(
-                &cow,
-                &v,
-                &DeformOptions { arap_iterations: 4, lbfgs_iterations: 8, ..DeformOptions::default() },
-                3,
-            )
-            .expect("deforms");
-            (v.labels, v.grid, d.mesh.positions)
+    let run = |threads| {
+        on_cow_with_threads(threads, |cow, v| {
+            let options = DeformOptions { arap_iterations: 4, lbfgs_iterations: 8, ..DeformOptions::default() };
+            let d = deform_to_shell(cow, v, &options, 3).expect("deforms");
+            (v.labels.clone(), v.grid, d.mesh.positions)
         })
     };
     assert_eq!(run(1), run(2));
@@ -106,15 +111,10 @@ fn voxelising_and_deforming_give_the_same_bits_on_one_and_two_threads() {
 #[test]
 fn the_refined_fit_is_the_same_on_one_and_two_threads() {
     use interlock_deform::{DeformOptions, deform_best};
-    let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
-    let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
-        pool.install(|| {
-            let mut o = VoxelizeOptions::new(GridSize::Dims([4, 7, 8]));
-            o.search = Some(interlock_deform::SearchLattice { sizes: 2, size_range: 0.1, origins: 2 });
-            let v = voxelize(&cow, &o).expect("voxelises");
+    let run = |threads| {
+        on_cow_with_threads(threads, |cow, v| {
             let options = DeformOptions { arap_iterations: 6, lbfgs_iterations: 12, ..DeformOptions::default() };
-            let d = deform_best(&cow, &v, &options, &[0.05], 3).expect("deforms");
+            let d = deform_best(cow, v, &options, &[0.05], 3).expect("deforms");
             (d.labels, d.mesh.positions, d.hausdorff.to_bits())
         })
     };
