@@ -145,6 +145,13 @@ fn rows_layout(labels: &[u8], dims: Dims) -> String {
     s
 }
 
+/// A voxel size as the authors write it (`%f`: six decimals), or in full when six decimals
+/// would round it to zero, which no reader could take back (found by fuzzing: 5e-7).
+fn voxel_size_text(v: f64) -> String {
+    let fixed = format!("{v:.6}");
+    if fixed.parse::<f64>().is_ok_and(|x| x > 0.0) { fixed } else { format!("{v}") }
+}
+
 /// The file text of `puzzle` in the authors' layout.
 pub fn puzzle_to_string(puzzle: &Puzzle) -> String {
     use std::fmt::Write;
@@ -153,8 +160,8 @@ pub fn puzzle_to_string(puzzle: &Puzzle) -> String {
         let _ = writeln!(s, "# {m:.3}");
     }
     let d = puzzle.dims();
-    let [sx, sy, sz] = puzzle.voxel_size();
-    let _ = write!(s, "{} {} {}\n{sx:.6} {sy:.6} {sz:.6}\n", d.w, d.h, d.d);
+    let [sx, sy, sz] = puzzle.voxel_size().map(voxel_size_text);
+    let _ = write!(s, "{} {} {}\n{sx} {sy} {sz}\n", d.w, d.h, d.d);
     match puzzle.layout() {
         LabelLayout::Flat => {
             for &l in puzzle.labels() {

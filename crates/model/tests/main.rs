@@ -69,3 +69,14 @@ proptest! {
         let _ = parse_puzzle(&bytes);
     }
 }
+
+/// Found by the `puz` fuzz target: a voxel size below 5e-7 was written as `0.000000`, which no
+/// reader takes back.
+#[test]
+fn a_tiny_voxel_size_writes_back_readable() {
+    let text = b"2 1 1\n0.500000 0.5005 00.0000005\n1 2 ";
+    let p = parse_puzzle(text).expect("parses");
+    let again = parse_puzzle(puzzle_to_string(&p).as_bytes()).expect("its own output parses");
+    assert_eq!(again.voxel_size(), p.voxel_size());
+    assert_eq!(again.labels(), p.labels());
+}
