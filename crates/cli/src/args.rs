@@ -164,14 +164,17 @@ pub struct AnalyzeArgs {
 /// Flags shared by `design` and `modify`.
 #[derive(clap::Args, Debug)]
 pub struct SearchArgs {
-    /// Target level of difficulty L: stop at the first puzzle of at least this level.
-    #[arg(long, value_name = "L")]
+    /// Target level of difficulty L: stop at the first puzzle of at least this level. `max`
+    /// hunts: keep raising the level until the time limit (or Ctrl-C), writing the best puzzle
+    /// into --out every time it improves, and exit 0 with the best.
+    #[arg(long, value_name = "L|max", value_parser = parse_level)]
     pub level: usize,
     /// Seed of every random choice: the same input, seed and limits give the same puzzle on any
     /// number of threads (unless the time limit cuts the search at a different point).
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub seed: u64,
-    /// Stop after this many seconds and keep the best valid puzzle found (exit 1).
+    /// Stop after this many seconds and keep the best valid puzzle found (exit 1, or 0 when
+    /// hunting with --level max). Ctrl-C stops the same way.
     #[arg(long, value_name = "SECONDS", default_value_t = 120.0, allow_negative_numbers = true)]
     pub time_limit: f64,
     /// Worker threads (default: all cores).
@@ -282,6 +285,16 @@ pub struct VoxelizeArgs {
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+}
+
+fn parse_level(s: &str) -> Result<usize, String> {
+    if s.eq_ignore_ascii_case("max") {
+        return Ok(interlock_design::HUNT);
+    }
+    match s.trim().parse::<usize>() {
+        Ok(l) if l >= 1 && l < interlock_design::HUNT => Ok(l),
+        _ => Err(format!("{s:?} is not a level: give a whole number of at least 1, or max to hunt")),
+    }
 }
 
 fn parse_dims(s: &str) -> Result<[usize; 3], String> {

@@ -1,69 +1,156 @@
-//! The design targets of the paper's Tables 2 and 3 and Spider, with a fixed seed:
-//! `cargo bench -p interlock-design -- [table3] [spider] [table2] [table2max]` (all but
-//! `table2max` by default; `table2max` asks for level 99 on the Table 2 cubes and reports the best
-//! level found within the time cap, to compare with the paper's "Our" column).
-//! Prints one row per case: shape, K, target level, level reached, seconds, evaluations.
-//! `INTERLOCK_BENCH_SECONDS` caps each case (default 60 for Table 3 and Spider, 600 for Table 2).
+//! The design targets, with a fixed seed, one row per case (shape, K, target, level reached,
+//! seconds, evaluations, verified from scratch):
+//!
+//! `cargo bench -p interlock-design -- [GROUP...]`, groups:
+//! * `table3`: the paper's Table 3 grid on the 5×5×5 E1 cube (60 s each);
+//! * `spider`: Spider 12×13×6 K4 L8 (60 s);
+//! * `table2`: the paper's Table 2 "Our" levels (600 s each);
+//! * `table2max`: level 99 on the Table 2 cubes, the best level found within the cap;
+//! * `figures`: every figure model of the paper at its K and 1.25× its level (60 s each);
+//! * `shapes`: K4 L8 and K6 L12 on 20 shapes of `interlock_testkit::generated_shape` (60 s each);
+//! * `records`: a hunt (`--level max`) on every Table 2 size and K and every figure model; prints
+//!   the README's records table (best level in the cap, the paper's level, the time to reach it).
+//!
+//! All but `table2max` and `records` run by default. `INTERLOCK_BENCH_SECONDS` caps every case
+//! (records: 600 s for Table 2, 60 s for the figures); `INTERLOCK_BENCH_FILTER` keeps the cases
+//! whose label contains it.
 
 use std::time::Duration;
 
-use interlock_design::{DesignOptions, NoProgress, design, verify_design};
-use interlock_model::read_volume;
-use interlock_testkit::reference_dir;
+use interlock_design::{DesignOptions, NoProgress, design, verify_design, without_voxel};
+use interlock_model::{Puzzle, read_volume};
+use interlock_testkit::{generated_shape, reference_dir};
+
+/// One design run of the bench.
+struct Case {
+    label: String,
+    shape: Puzzle,
+    pieces: usize,
+    /// `None`: a hunt for the highest level within the cap.
+    target: Option<usize>,
+    seconds: f64,
+    /// The paper's level for this shape and K, for the records table.
+    paper: Option<usize>,
+}
+
+/// The figure models of the paper: volume, K, the paper's level.
+const FIGURES: [(&str, usize, usize); 13] = [
+    ("fig_13_results_smooth/AngryBird/AngryBird_7x8x6_E1.vol", 5, 10),
+    ("fig_13_results_smooth/Moai/Moai_8x6x9_E1.vol", 3, 7),
+    ("fig_13_results_smooth/Owl/Owl_5x5x5_E1.vol", 3, 7),
+    ("fig_13_results_smooth/Pumpkin/Pumpkin_9x9x9_E1.vol", 5, 9),
+    ("fig_13_results_smooth/Squirrel/Squirrel_6x9x8_E1.vol", 3, 10),
+    ("fig_13_results_voxelized/Bunny/Bunny_11x10x8.vol", 5, 7),
+    ("fig_13_results_voxelized/CubeWeird/CubeWeird_6x6x6.vol", 3, 9),
+    ("fig_13_results_voxelized/Mario/Mario_12x16x4.vol", 4, 8),
+    ("fig_13_results_voxelized/Shelf/Shelf_9x9x4.vol", 3, 15),
+    ("fig_13_results_voxelized/Spider/Spider_12x13x6.vol", 4, 8),
+    ("fig_14_fabrication/Airplane/Airplane_14x6x17.vol", 5, 10),
+    ("fig_14_fabrication/Cow/Cow_4x7x8_E1.vol", 4, 6),
+    ("fig_14_fabrication/Sofa/Sofa_7x8x6.vol", 4, 8),
+];
+
+/// The paper's Table 2 "Our" levels: cube size and the levels for K = 3..6.
+const TABLE2: [(usize, [usize; 4]); 3] = [(4, [8, 6, 8, 5]), (5, [11, 16, 14, 13]), (6, [15, 20, 27, 17])];
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
-    let want = |name: &str| (args.is_empty() && name != "table2max") || args.iter().any(|a| a == name);
+    let want =
+        |name: &str| (args.is_empty() && !matches!(name, "table2max" | "records")) || args.iter().any(|a| a == name);
     let cap = std::env::var("INTERLOCK_BENCH_SECONDS").ok().and_then(|s| s.parse::<f64>().ok());
     let volumes = reference_dir().join("volumes");
-    let mut cases: Vec<(String, usize, usize, f64)> = Vec::new();
+    let load = |path: &str| read_volume(&volumes.join(path)).expect("reference volume").0;
+    let cube = |n: usize| format!("tbl_2_cubes_compare/Cube_{n}x{n}x{n}_E1.vol");
+    let mut cases: Vec<Case> = Vec::new();
+    let mut add = |label: String, shape: Puzzle, pieces, target, seconds: f64, paper| {
+        cases.push(Case { label, shape, pieces, target, seconds: cap.unwrap_or(seconds), paper })
+    };
     if want("table3") {
-        let cube = "tbl_3_cubes_performance/Cube_5x5x5_E1.vol".to_string();
+        let path = "tbl_3_cubes_performance/Cube_5x5x5_E1.vol";
         for (k, l) in [(4, 4), (4, 8), (4, 12), (4, 16), (6, 4), (6, 8), (6, 12), (8, 4), (8, 8), (8, 12)] {
-            cases.push((cube.clone(), k, l, cap.unwrap_or(60.0)));
+            add(path.into(), load(path), k, Some(l), 60.0, None);
         }
     }
     if want("spider") {
-        cases.push(("fig_13_results_voxelized/Spider/Spider_12x13x6.vol".into(), 4, 8, cap.unwrap_or(60.0)));
+        let path = "fig_13_results_voxelized/Spider/Spider_12x13x6.vol";
+        add(path.into(), load(path), 4, Some(8), 60.0, None);
     }
-    if want("table2") {
-        for (n, levels) in [(4, [8, 6, 8, 5]), (5, [11, 16, 14, 13]), (6, [15, 20, 27, 17])] {
+    if want("table2") || want("table2max") {
+        for (n, levels) in TABLE2 {
             for (i, l) in levels.into_iter().enumerate() {
-                cases.push((format!("tbl_2_cubes_compare/Cube_{n}x{n}x{n}_E1.vol"), i + 3, l, cap.unwrap_or(600.0)));
+                let target = if want("table2") { Some(l) } else { Some(99) };
+                add(cube(n), load(&cube(n)), i + 3, target, 600.0, Some(l));
             }
         }
     }
-    if want("table2max") {
-        for n in [4, 5, 6] {
-            for k in 3..=6 {
-                cases.push((format!("tbl_2_cubes_compare/Cube_{n}x{n}x{n}_E1.vol"), k, 99, cap.unwrap_or(600.0)));
+    if want("figures") {
+        for (path, k, l) in FIGURES {
+            add(path.into(), load(path), k, Some((l * 5).div_ceil(4)), 60.0, Some(l));
+        }
+    }
+    if want("shapes") {
+        for (k, l) in [(4, 8), (6, 12)] {
+            for i in 0..20 {
+                let (family, shape) = generated_shape(1, i);
+                let d = shape.dims();
+                add(format!("shape {i:2} {family} {}x{}x{}", d.w, d.h, d.d), shape, k, Some(l), 60.0, None);
             }
         }
     }
-    if args.iter().any(|a| a == "--test") || std::env::args().any(|a| a == "--test") {
-        // `cargo test --benches`: just prove the cases load.
-        for (path, ..) in &cases {
-            read_volume(&volumes.join(path)).expect("reference volume");
+    if want("records") {
+        for (n, levels) in TABLE2 {
+            for (i, l) in levels.into_iter().enumerate() {
+                add(cube(n), load(&cube(n)), i + 3, None, 600.0, Some(l));
+            }
         }
+        for (path, k, l) in FIGURES {
+            add(path.into(), load(path), k, None, 60.0, Some(l));
+        }
+    }
+    if let Ok(filter) = std::env::var("INTERLOCK_BENCH_FILTER") {
+        cases.retain(|c| c.label.contains(&filter));
+    }
+    if std::env::args().any(|a| a == "--test") {
+        // `cargo test --benches`: the cases load; nothing is run.
         return;
     }
     println!(
-        "{:<48} {:>2} {:>6} {:>7} {:>9} {:>12}  verified",
+        "{:<52} {:>2} {:>6} {:>7} {:>9} {:>12}  verified",
         "shape", "K", "target", "reached", "seconds", "evaluations"
     );
-    for (path, k, l, seconds) in cases {
-        let (shape, _) = read_volume(&volumes.join(&path)).expect("reference volume");
-        let mut o = DesignOptions::new(k, l);
+    let mut records = Vec::new();
+    for case in cases {
+        let mut o = DesignOptions::new(case.pieces, case.target.unwrap_or(usize::MAX));
         o.seed = 1;
-        o.time_limit = Some(Duration::from_secs_f64(seconds));
-        let out = design(&shape, &o, &NoProgress).expect("valid request");
+        o.time_limit = Some(Duration::from_secs_f64(case.seconds));
+        let out = design(&case.shape, &o, &NoProgress).expect("valid request");
+        let shape = out.emptied.map_or(case.shape.clone(), |c| without_voxel(&case.shape, c));
         let verified = match &out.puzzle {
-            Some(p) => match verify_design(&shape, p, k, l) {
+            Some(p) => match verify_design(&shape, p, case.pieces, case.target.unwrap_or(1)) {
                 Ok(v) => format!("ok (level {})", v.level),
                 Err(e) => e,
             },
             None => "no puzzle".into(),
         };
-        println!("{path:<48} {k:>2} {l:>6} {:>7} {:>9.2} {:>12}  {verified}", out.level, out.seconds, out.evaluations);
+        let target = case.target.map_or("max".into(), |t| t.to_string());
+        let seconds = out.history.last().map_or(out.seconds, |h| if case.target.is_some() { out.seconds } else { h.0 });
+        println!(
+            "{:<52} {:>2} {target:>6} {:>7} {seconds:>9.2} {:>12}  {verified}",
+            case.label, case.pieces, out.level, out.evaluations
+        );
+        if case.target.is_none() {
+            let to_paper = case.paper.and_then(|p| out.history.iter().find(|h| h.1 >= p)).map(|h| h.0);
+            records.push((case.label, case.pieces, out.level, seconds, case.paper, to_paper, case.seconds));
+        }
+    }
+    if !records.is_empty() {
+        println!("\n| model | K | best level (s to find it) | paper | s to the paper's level | cap s |");
+        println!("|---|---|---|---|---|---|");
+        for (label, k, level, found, paper, to_paper, cap) in records {
+            let name = label.rsplit('/').next().unwrap_or(&label).trim_end_matches(".vol");
+            let paper = paper.map_or("-".into(), |p| p.to_string());
+            let to_paper = to_paper.map_or("not reached".into(), |s| format!("{s:.1}"));
+            println!("| {name} | {k} | {level} ({found:.1}) | {paper} | {to_paper} | {cap:.0} |");
+        }
     }
 }

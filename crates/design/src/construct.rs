@@ -16,6 +16,7 @@ use rayon::prelude::*;
 
 use crate::carve::CarvePlan;
 use crate::evaluate::{self, Score, SolverSlot};
+use crate::stop::Stop;
 use crate::streams::stream;
 
 /// Tunables of one construction.
@@ -47,6 +48,7 @@ pub(crate) fn construct(
     pieces: usize,
     trial: u64,
     settings: ConstructSettings,
+    stop: &Stop,
     evaluations: &AtomicU64,
 ) -> Vec<(Puzzle, Score)> {
     let sizes = piece_sizes(shape.filled_voxels(), pieces);
@@ -58,6 +60,9 @@ pub(crate) fn construct(
         let candidates: Vec<Option<Puzzle>> = tasks
             .par_iter()
             .map(|&(b, c)| {
+                if stop.now() {
+                    return None;
+                }
                 let state = &beam[b];
                 let mut rng = stream(settings.seed, &[trial, stage as u64, b as u64, c as u64]);
                 let labels = state.plan.carve(&state.puzzle, size, &mut rng)?;
@@ -73,6 +78,9 @@ pub(crate) fn construct(
             let mut done: Vec<(Puzzle, Score)> = unique
                 .into_par_iter()
                 .map_init(SolverSlot::default, |slot, p| {
+                    if stop.now() {
+                        return None;
+                    }
                     evaluate::complete(slot, &p, settings.budget, Score::floor(1)).map(|s| (p, s))
                 })
                 .flatten()
@@ -82,7 +90,12 @@ pub(crate) fn construct(
         }
         let mut scored: Vec<(Puzzle, evaluate::Intermediate)> = unique
             .into_par_iter()
-            .map_init(SolverSlot::default, |slot, p| evaluate::intermediate(slot, &p, settings.budget).map(|i| (p, i)))
+            .map_init(SolverSlot::default, |slot, p| {
+                if stop.now() {
+                    return None;
+                }
+                evaluate::intermediate(slot, &p, settings.budget).map(|i| (p, i))
+            })
             .flatten()
             .collect();
         scored.sort_by_key(|(_, i)| std::cmp::Reverse((i.max_depth, i.kernel.graph().len())));

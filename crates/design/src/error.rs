@@ -26,10 +26,11 @@ pub enum DesignError {
         /// Number of 6-connected parts.
         components: usize,
     },
-    /// No key piece can move in the assembled shape: it has no hole or concavity to slide into
-    /// (a solid box cannot interlock; the paper's cubes carry one empty voxel, "E1").
+    /// No key piece can move in the assembled shape: it has no hole or concavity to slide into,
+    /// and no voxel is enclosed on all six sides that could be emptied for one (a solid box
+    /// cannot interlock; the paper's cubes carry one empty voxel, "E1").
     #[error(
-        "the shape has no hole or concavity for a key piece to slide into; empty at least one voxel (like the paper's E1 cubes)"
+        "the shape has no hole or concavity for a key piece to slide into, and no voxel enclosed on all six sides to empty for one; make it thicker or cut a notch"
     )]
     NoRoomForKey,
     /// The puzzle to modify is not a valid starting point.

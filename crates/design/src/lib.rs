@@ -29,10 +29,12 @@ mod construct;
 mod error;
 mod evaluate;
 mod modify;
+mod stop;
 mod streams;
 mod verify;
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use interlock_model::Puzzle;
@@ -43,18 +45,23 @@ pub use verify::{Verified, verify_design};
 use construct::{ConstructSettings, construct};
 use evaluate::Score;
 use modify::ModifySettings;
+use stop::Stop;
 
 /// Settings of a design or modify run.
 #[derive(Clone, Debug)]
 pub struct DesignOptions {
     /// K.
     pub pieces: usize,
-    /// L: stop as soon as a puzzle of at least this level is found.
+    /// L: stop as soon as a puzzle of at least this level is found. [`HUNT`] (`usize::MAX`)
+    /// never stops before the time limit or the cancel flag: a hunt for the highest level.
     pub target_level: usize,
     /// Seed of every random choice.
     pub seed: u64,
     /// Stop after this long with the best puzzle so far.
     pub time_limit: Option<Duration>,
+    /// Stop, like the time limit, as soon as this flag is set (from another thread: Ctrl-C, a
+    /// Cancel button).
+    pub cancel: Option<Arc<AtomicBool>>,
     /// Most configurations one candidate's solver run may create.
     pub budget: usize,
     /// Partial puzzles kept per construction stage.
@@ -80,6 +87,7 @@ impl DesignOptions {
             target_level,
             seed: 1,
             time_limit: None,
+            cancel: None,
             budget: 50_000,
             beam_width: 8,
             candidates: 48,
@@ -90,6 +98,9 @@ impl DesignOptions {
         }
     }
 }
+
+/// The target level of a hunt: keep raising the level until the time limit or cancellation.
+pub const HUNT: usize = usize::MAX;
 
 /// What a run reports while it works.
 #[derive(Clone, Debug, PartialEq)]
@@ -102,12 +113,18 @@ pub struct ProgressReport {
     pub evaluations: u64,
     /// Best level so far (0 before the first valid puzzle).
     pub best_level: usize,
+    /// Seconds since the start when the best so far was found.
+    pub best_found_at: Option<f64>,
 }
 
 /// Receives progress; the CLI shows it as a progress bar.
 pub trait Progress: Sync {
     /// Called after every construction trial and modify round.
     fn report(&self, report: &ProgressReport);
+
+    /// Called on the thread that called [`design`] or [`modify`] each time a valid puzzle
+    /// becomes the best so far (a hunt writes it out here, so a kill keeps the best).
+    fn improved(&self, _best: &Puzzle, _level: usize) {}
 }
 
 /// Ignores progress.
@@ -134,13 +151,17 @@ pub struct DesignOutcome {
     pub seconds: f64,
     /// (seconds, level) each time the best level went up.
     pub history: Vec<(f64, usize)>,
+    /// The voxel [`design`] emptied because the shape had no hole or concavity for a key but an
+    /// enclosed voxel (see [`with_hidden_hole`]); the puzzle's filled cells are the shape's less
+    /// this one.
+    pub emptied: Option<interlock_model::Cell>,
 }
 
 struct Run<'a> {
     options: &'a DesignOptions,
     progress: &'a dyn Progress,
     start: Instant,
-    deadline: Option<Instant>,
+    stop: Stop,
     evaluations: AtomicU64,
     trials: u64,
     best: Option<(Puzzle, usize)>,
@@ -154,7 +175,7 @@ impl Run<'_> {
             options,
             progress,
             start,
-            deadline: options.time_limit.map(|t| start + t),
+            stop: Stop::new(options.time_limit.and_then(|t| start.checked_add(t)), options.cancel.clone()),
             evaluations: AtomicU64::new(0),
             trials: 0,
             best: None,
@@ -163,7 +184,7 @@ impl Run<'_> {
     }
 
     fn timed_out(&self) -> bool {
-        self.deadline.is_some_and(|d| Instant::now() >= d)
+        self.stop.now()
     }
 
     fn reached(&self) -> bool {
@@ -173,6 +194,7 @@ impl Run<'_> {
     fn offer(&mut self, puzzle: Puzzle, level: usize) {
         if self.best.as_ref().is_none_or(|b| level > b.1) && (!self.options.unique || has_unique_assembly(&puzzle)) {
             self.history.push((self.start.elapsed().as_secs_f64(), level));
+            self.progress.improved(&puzzle, level);
             self.best = Some((puzzle, level));
         }
     }
@@ -183,6 +205,7 @@ impl Run<'_> {
             trials: self.trials,
             evaluations: self.evaluations.load(Ordering::Relaxed),
             best_level: self.best.as_ref().map_or(0, |b| b.1),
+            best_found_at: self.history.last().map(|h| h.0),
         });
     }
 
@@ -201,7 +224,7 @@ impl Run<'_> {
         let mut score = chains[0].1;
         let mut stale = 0;
         while !self.reached() && !self.timed_out() && patience.is_none_or(|p| stale < p) {
-            modify::round(&mut chains, *first_round, self.modify_settings(), self.deadline, &self.evaluations);
+            modify::round(&mut chains, *first_round, self.modify_settings(), &self.stop, &self.evaluations);
             *first_round += 1;
             let (best, s) = modify::best(&chains);
             stale = if *s > score { 0 } else { stale + 1 };
@@ -225,6 +248,7 @@ impl Run<'_> {
             evaluations: self.evaluations.into_inner(),
             seconds: self.start.elapsed().as_secs_f64(),
             history: self.history,
+            emptied: None,
         }
     }
 }
@@ -262,9 +286,16 @@ pub fn with_hidden_hole(shape: &Puzzle) -> Option<(Puzzle, [i32; 3])> {
         let dist = |i: usize| (0..3).map(|k| (dims.cell(i)[k] as f64 - centre[k]).powi(2)).sum::<f64>();
         dist(a).total_cmp(&dist(b)).then(a.cmp(&b))
     })?;
-    let mut next = labels.to_vec();
-    next[best] = 0;
-    Some((Puzzle::new(dims, shape.voxel_size(), next).ok()?, dims.cell(best)))
+    Some((without_voxel(shape, dims.cell(best)), dims.cell(best)))
+}
+
+/// `shape` with the voxel at `cell` empty (the shape itself when `cell` is outside the grid).
+pub fn without_voxel(shape: &Puzzle, cell: interlock_model::Cell) -> Puzzle {
+    let mut labels = shape.labels().to_vec();
+    if let Some(i) = shape.dims().index(cell) {
+        labels[i] = 0;
+    }
+    Puzzle::new(shape.dims(), shape.voxel_size(), labels).unwrap_or_else(|_| shape.clone())
 }
 
 fn check_request(filled: usize, options: &DesignOptions) -> Result<(), DesignError> {
@@ -287,6 +318,10 @@ fn check_request(filled: usize, options: &DesignOptions) -> Result<(), DesignErr
 /// Designs a puzzle of `options.pieces` pieces and level at least `options.target_level` from
 /// the filled cells of `shape` (its labels are ignored).
 ///
+/// A shape with no hole or concavity for a key to slide into, but with a voxel enclosed on all
+/// six sides, gets that voxel emptied first, as the paper's E1 models are (their published
+/// volumes are solid); [`DesignOutcome::emptied`] says which.
+///
 /// Without a time limit it runs until the level is reached.
 ///
 /// # Errors
@@ -301,9 +336,21 @@ pub fn design(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress) 
         return Err(DesignError::ShapeNotConnected { components });
     }
     interlock_solver::Solver::new(&shape, Default::default())?;
-    if !has_room_for_key(&shape) {
-        return Err(DesignError::NoRoomForKey);
-    }
+    let (shape, emptied) = if has_room_for_key(&shape) {
+        (shape, None)
+    } else {
+        let (holed, cell) = with_hidden_hole(&shape).ok_or(DesignError::NoRoomForKey)?;
+        check_request(holed.filled_voxels(), options)?;
+        (holed, Some(cell))
+    };
+    let mut outcome = design_shape(&shape, options, progress);
+    outcome.emptied = emptied;
+    Ok(outcome)
+}
+
+/// [`design`] on a checked shape with room for a key.
+fn design_shape(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress) -> DesignOutcome {
+    let shape = shape.clone();
     let mut run = Run::new(options, progress);
     let mut modify_round = 0;
     while !run.reached() && !run.timed_out() {
@@ -313,7 +360,7 @@ pub fn design(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress) 
             candidates_per_state: options.candidates,
             budget: options.budget,
         };
-        let found = construct(&shape, options.pieces, run.trials, settings, &run.evaluations);
+        let found = construct(&shape, options.pieces, run.trials, settings, &run.stop, &run.evaluations);
         run.trials += 1;
         let Some((p, score)) = found.into_iter().next() else {
             run.report();
@@ -323,7 +370,7 @@ pub fn design(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress) 
         run.report();
         run.improve((p, score), &mut modify_round, Some(options.patience));
     }
-    Ok(run.outcome())
+    run.outcome()
 }
 
 /// Raises the level of `puzzle` (valid: K pieces, connected, interlocking, disassemblable) to

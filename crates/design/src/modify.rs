@@ -9,13 +9,13 @@
 //! number of threads.
 
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::Instant;
 
 use interlock_model::{Dims, Direction, Puzzle};
 use rand::Rng;
 use rayon::prelude::*;
 
 use crate::evaluate::{self, Score, SolverSlot};
+use crate::stop::Stop;
 use crate::streams::stream;
 
 /// Tunables of the local search.
@@ -61,7 +61,7 @@ pub(crate) fn round(
     chains: &mut Vec<(Puzzle, Score)>,
     round: u64,
     settings: ModifySettings,
-    deadline: Option<Instant>,
+    stop: &Stop,
     evaluations: &AtomicU64,
 ) {
     let ends: Vec<(Puzzle, Score)> = std::mem::take(chains)
@@ -71,7 +71,7 @@ pub(crate) fn round(
             let mut rng = stream(settings.seed, &[0x6d6f_6469_6679, round, chain as u64]);
             let mut slot = SolverSlot::default();
             for _ in 0..settings.steps_per_round {
-                if deadline.is_some_and(|d| Instant::now() >= d) {
+                if stop.now() {
                     break;
                 }
                 let Some(cand) = propose(&cur, &mut rng) else { continue };

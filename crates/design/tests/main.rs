@@ -110,10 +110,25 @@ fn impossible_requests_are_refused() {
         design(&two_blobs, &options(2, 1, 1), &NoProgress).err(),
         Some(DesignError::ShapeNotConnected { components: 2 })
     );
-    let solid = Puzzle::new(Dims::new(3, 3, 3), [1.0; 3], vec![1; 27]).expect("valid");
-    assert_eq!(design(&solid, &options(3, 2, 1), &NoProgress).err(), Some(DesignError::NoRoomForKey));
+    let bar = Puzzle::new(Dims::new(2, 2, 6), [1.0; 3], vec![1; 24]).expect("valid");
+    assert_eq!(design(&bar, &options(3, 2, 1), &NoProgress).err(), Some(DesignError::NoRoomForKey));
     let not_interlocking = Puzzle::new(Dims::new(3, 1, 1), [1.0; 3], vec![1, 2, 3]).expect("valid");
     assert!(matches!(modify(&not_interlocking, &options(3, 2, 1), &NoProgress), Err(DesignError::InvalidStart(_))));
+}
+
+#[test]
+fn a_solid_shape_with_an_enclosed_voxel_is_designed_with_that_voxel_emptied() {
+    // The paper's E1 volumes of its free-form models are solid: the hole is not in the file.
+    let shape = volume("fig_13_results_smooth/Owl/Owl_5x5x5_E1.vol");
+    assert!(!interlock_design::has_room_for_key(&shape));
+    let out = design(&shape, &options(3, 5, 1), &NoProgress).expect("designed after emptying a voxel");
+    let cell = out.emptied.expect("a voxel was emptied");
+    let holed = interlock_design::without_voxel(&shape, cell);
+    assert_eq!(holed.filled_voxels() + 1, shape.filled_voxels());
+    assert!(out.reached);
+    check(&holed, out.puzzle.as_ref().expect("puzzle"), 3, 5);
+    let cube = volume("tbl_2_cubes_compare/Cube_4x4x4_E1.vol");
+    assert_eq!(design(&cube, &options(3, 3, 1), &NoProgress).expect("ok").emptied, None, "room already");
 }
 
 #[test]

@@ -4,10 +4,12 @@
 mod expected;
 mod random;
 mod replay;
+mod shapes;
 
 pub use expected::{ExpectedRow, expected_rows};
 pub use random::{perturb_puzzle, random_puzzle};
 pub use replay::{ReplayError, ReplayStep, replay_plan, replay_solver_plan};
+pub use shapes::{SHAPE_FAMILIES, generated_shape};
 
 use std::path::PathBuf;
 

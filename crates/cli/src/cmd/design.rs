@@ -3,11 +3,13 @@
 
 use std::io::IsTerminal;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
-use interlock_design::{DesignOptions, DesignOutcome, Progress, ProgressReport, design, modify, verify_design};
+use interlock_design::{DesignOptions, DesignOutcome, HUNT, Progress, ProgressReport, design, modify, verify_design};
 use interlock_formats::{complete_graph_dot, kernel_graph_dot, motion_xml, write_atomic};
 use interlock_model::{Puzzle, puzzle_to_string, read_puzzle, read_volume};
 use serde_json::json;
@@ -15,30 +17,60 @@ use serde_json::json;
 use crate::Outcome;
 use crate::args::{DesignArgs, ModifyArgs, SearchArgs};
 
-/// The progress bar on stderr.
-struct Bar(Option<ProgressBar>);
+/// The progress bar on stderr, and in a hunt the writer of every new best puzzle.
+struct Bar<'a> {
+    bar: Option<ProgressBar>,
+    /// In a hunt: writes each new best into the output folder.
+    hunt: Option<Hunt<'a>>,
+}
 
-impl Bar {
-    fn new(quiet: bool, target: usize) -> Bar {
+/// A hunt's outputs: the best puzzle so far is written whole whenever it improves.
+struct Hunt<'a> {
+    writer: &'a Writer<'a>,
+    /// The first write error, reported when the hunt ends.
+    error: Mutex<Option<anyhow::Error>>,
+}
+
+impl<'a> Bar<'a> {
+    fn new(quiet: bool, target: usize, hunt: Option<&'a Writer<'a>>) -> Bar<'a> {
+        let hunt = hunt.map(|writer| Hunt { writer, error: Mutex::new(None) });
         if quiet || !std::io::stderr().is_terminal() {
-            return Bar(None);
+            return Bar { bar: None, hunt };
         }
-        let bar = ProgressBar::new(target as u64);
-        bar.set_style(
-            ProgressStyle::with_template("{elapsed_precise} [{bar:30}] level {pos}/{len}  {msg}")
-                .expect("invariant: valid template")
-                .progress_chars("=> "),
-        );
-        Bar(Some(bar))
+        let (bar, template) = if target == HUNT {
+            (ProgressBar::new_spinner(), "{elapsed_precise} {spinner} hunting: best level {pos}  {msg}")
+        } else {
+            (ProgressBar::new(target as u64), "{elapsed_precise} [{bar:30}] level {pos}/{len}  {msg}")
+        };
+        bar.set_style(ProgressStyle::with_template(template).expect("invariant: valid template").progress_chars("=> "));
+        bar.enable_steady_tick(Duration::from_millis(250));
+        Bar { bar: Some(bar), hunt }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
     }
 }
 
-impl Progress for Bar {
+impl Progress for Bar<'_> {
     fn report(&self, r: &ProgressReport) {
-        if let Some(bar) = &self.0 {
+        if let Some(bar) = &self.bar {
             bar.set_position(r.best_level as u64);
             let rate = r.evaluations as f64 / r.seconds.max(1e-9);
-            bar.set_message(format!("trials {}  evaluations {} ({rate:.0}/s)", r.trials, r.evaluations));
+            let found = r.best_found_at.map_or(String::new(), |s| format!("found at {s:.1} s  "));
+            bar.set_message(format!("{found}trials {}  evaluations {} ({rate:.0}/s)", r.trials, r.evaluations));
+        }
+    }
+
+    fn improved(&self, best: &Puzzle, level: usize) {
+        let Some(hunt) = &self.hunt else { return };
+        let mut error = hunt.error.lock().unwrap_or_else(|e| e.into_inner());
+        if error.is_none()
+            && let Err(e) = hunt.writer.write_best(best, level)
+        {
+            *error = Some(e);
         }
     }
 }
@@ -50,8 +82,26 @@ fn options(search: &SearchArgs, pieces: usize) -> anyhow::Result<DesignOptions> 
     let mut o = DesignOptions::new(pieces, search.level);
     o.seed = search.seed;
     o.unique = search.unique;
-    o.time_limit = Some(Duration::from_secs_f64(search.time_limit));
+    o.time_limit = Some(Duration::try_from_secs_f64(search.time_limit).unwrap_or(Duration::MAX));
+    o.cancel = Some(ctrl_c_flag());
     Ok(o)
+}
+
+/// A flag that the first Ctrl-C sets, so the search ends like at its time limit and the best
+/// puzzle is still written; a second Ctrl-C ends the program at once.
+fn ctrl_c_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let set = flag.clone();
+    let installed = ctrlc::set_handler(move || {
+        if set.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!("\ninterlock: interrupted; finishing with the best puzzle so far (Ctrl-C again to quit at once)");
+    });
+    if let Err(e) = installed {
+        eprintln!("interlock: warning: Ctrl-C will end the program without writing the best puzzle ({e})");
+    }
+    flag
 }
 
 fn in_pool<T: Send>(jobs: Option<usize>, f: impl FnOnce() -> T + Send) -> anyhow::Result<T> {
@@ -98,11 +148,14 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
         shape
     };
     // Shapes from meshes get a hidden hole whenever one fits, as all of the paper's smooth models
-    // have: a bulky voxelised body often has no concavity a key can start from.
+    // have: a bulky voxelised body often has no concavity a key can start from. (`design` itself
+    // empties one only when there is no room for a key at all.)
+    let mut emptied = None;
     let shape = if args.e1 || from_mesh {
         match interlock_design::with_hidden_hole(&shape) {
             Some((holed, cell)) => {
                 eprintln!("interlock: emptied the enclosed voxel {cell:?} so a key piece can slide (an \"E1\" shape)");
+                emptied = Some(cell);
                 holed
             }
             None if !args.e1 && interlock_design::has_room_for_key(&shape) => shape,
@@ -115,12 +168,22 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
         shape
     };
     stage(2, "designing the pieces");
-    let bar = Bar::new(args.search.quiet, opts.target_level);
+    let writer = Writer::new(&args.search, &opts, &args.volume, "design")?;
+    let bar = Bar::new(args.search.quiet, opts.target_level, writer.hunting().then_some(&writer));
     let outcome = in_pool(args.search.jobs, || design(&shape, &opts, &bar))??;
-    if let Some(b) = &bar.0 {
-        b.finish_and_clear();
-    }
-    let result = finish(&args.search, &shape, &opts, &outcome, &args.volume, "design")?;
+    bar.finish();
+    hunt_error(&bar)?;
+    let shape = match outcome.emptied {
+        Some(cell) => {
+            eprintln!(
+                "interlock: the shape has no hole or concavity for a key piece, so the enclosed voxel {cell:?} was emptied (an \"E1\" shape, as in the paper)"
+            );
+            emptied = Some(cell);
+            interlock_design::without_voxel(&shape, cell)
+        }
+        None => shape,
+    };
+    let result = writer.finish(&shape, &outcome, emptied)?;
     if let Some(puzzle) = outcome.puzzle.as_ref().filter(|_| from_mesh) {
         stage(3, "exporting voxel and smooth pieces for printing");
         let smooth = args.search.out.join("voxelize/optimized.obj");
@@ -135,93 +198,157 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
 pub fn run_modify(args: ModifyArgs) -> anyhow::Result<Outcome> {
     let start = read_puzzle(&args.puzzle)?;
     let opts = options(&args.search, start.num_pieces())?;
-    let bar = Bar::new(args.search.quiet, opts.target_level);
+    let writer = Writer::new(&args.search, &opts, &args.puzzle, "modify")?;
+    let bar = Bar::new(args.search.quiet, opts.target_level, writer.hunting().then_some(&writer));
     let outcome = in_pool(args.search.jobs, || modify(&start, &opts, &bar))??;
-    if let Some(b) = &bar.0 {
-        b.finish_and_clear();
-    }
-    finish(&args.search, &start, &opts, &outcome, &args.puzzle, "modify")
+    bar.finish();
+    hunt_error(&bar)?;
+    writer.finish(&start, &outcome, None)
 }
 
-/// Verifies the best puzzle from its written text, writes every output, and says how it went.
-fn finish(
-    search: &SearchArgs,
-    shape: &Puzzle,
-    opts: &DesignOptions,
-    outcome: &DesignOutcome,
-    input: &Path,
-    command: &str,
-) -> anyhow::Result<Outcome> {
-    let dir = &search.out;
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let history: Vec<_> = outcome.history.iter().map(|(s, l)| json!({ "seconds": s, "level": l })).collect();
-    let mut report = json!({
-        "command": command,
-        "input": input.display().to_string(),
-        "pieces": opts.pieces,
-        "target_level": opts.target_level,
-        "seed": opts.seed,
-        "time_limit_seconds": search.time_limit,
-        "trials": outcome.trials,
-        "evaluations": outcome.evaluations,
-        "seconds": outcome.seconds,
-        "history": history,
-    });
-    let write = |name: &str, text: &str| {
-        let path = dir.join(name);
+/// Writes the outputs of one design or modify run into `--out`.
+struct Writer<'a> {
+    search: &'a SearchArgs,
+    opts: &'a DesignOptions,
+    input: &'a Path,
+    command: &'static str,
+    start: std::time::Instant,
+}
+
+impl<'a> Writer<'a> {
+    /// Checks that the output folder can be made before any search time is spent.
+    fn new(
+        search: &'a SearchArgs,
+        opts: &'a DesignOptions,
+        input: &'a Path,
+        command: &'static str,
+    ) -> anyhow::Result<Self> {
+        let dir = &search.out;
+        std::fs::create_dir_all(dir).with_context(|| format!("creating the output folder {}", dir.display()))?;
+        Ok(Writer { search, opts, input, command, start: std::time::Instant::now() })
+    }
+
+    fn hunting(&self) -> bool {
+        self.opts.target_level == HUNT
+    }
+
+    fn write(&self, name: &str, text: &str) -> anyhow::Result<()> {
+        let path = self.search.out.join(name);
         write_atomic(&path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))
-    };
-    let Some(puzzle) = &outcome.puzzle else {
-        report["reached"] = json!(false);
-        report["level"] = json!(null);
-        report["message"] = json!("no valid puzzle was found within the time limit");
-        write("report.json", &serde_json::to_string_pretty(&report)?)?;
-        eprintln!(
-            "interlock: no valid puzzle was found within {} s; see {}",
-            search.time_limit,
-            dir.join("report.json").display()
+    }
+
+    fn report(&self) -> serde_json::Value {
+        json!({
+            "command": self.command,
+            "input": self.input.display().to_string(),
+            "pieces": self.opts.pieces,
+            "target_level": if self.hunting() { json!("max") } else { json!(self.opts.target_level) },
+            "seed": self.opts.seed,
+            "time_limit_seconds": self.search.time_limit,
+        })
+    }
+
+    /// Writes `puzzle.puz`, re-reads it and verifies it against `shape`, then writes its graphs
+    /// and motion; returns the verification and the puzzle as read back.
+    fn write_puzzle(&self, shape: &Puzzle, puzzle: &Puzzle, report: &mut serde_json::Value) -> anyhow::Result<usize> {
+        self.write("puzzle.puz", &puzzle_to_string(puzzle))?;
+        let written = read_puzzle(&self.search.out.join("puzzle.puz")).context("re-reading the designed puzzle")?;
+        let verified = verify_design(shape, &written, self.opts.pieces, 1)
+            .map_err(|e| anyhow::anyhow!("the designed puzzle failed verification: {e}"))?;
+        let analysis = &verified.analysis;
+        let k = analysis.kernel.stats();
+        report["level"] = json!(verified.level);
+        report["piece_sizes"] = json!(written.piece_sizes());
+        // Whether the pieces go together only one way (BurrTools' assembler question).
+        report["unique"] = json!(interlock_design::has_unique_assembly(&written));
+        report["kernel_graph"] = json!({ "nodes": k.nodes, "edges": k.edges, "targets": k.targets });
+        report["complete_graph"] =
+            json!(analysis.complete_stats().map(|c| json!({ "nodes": c.nodes, "edges": c.edges })));
+        self.write("kernel_graph.dot", &kernel_graph_dot(analysis))?;
+        self.write("complete_graph.dot", &complete_graph_dot(analysis))?;
+        if let Some(d) = &analysis.disassembly {
+            self.write("animation.motion.xml", &motion_xml(&written, &d.plan))?;
+        }
+        Ok(verified.level)
+    }
+
+    /// A hunt's new best: written whole (puzzle first, then graphs and a report marked as in
+    /// progress), so a kill at any moment leaves a valid puzzle. It is checked against its own
+    /// filled cells here; the final write checks it against the shape.
+    fn write_best(&self, puzzle: &Puzzle, level: usize) -> anyhow::Result<()> {
+        let cells: Vec<u8> = puzzle.labels().iter().map(|&l| u8::from(l > 0)).collect();
+        let shape = Puzzle::new(puzzle.dims(), puzzle.voxel_size(), cells)?;
+        let mut report = self.report();
+        report["in_progress"] = json!(true);
+        report["found_at_seconds"] = json!(self.start.elapsed().as_secs_f64());
+        let written = self.write_puzzle(&shape, puzzle, &mut report)?;
+        anyhow::ensure!(written == level, "the hunt's best has level {written} on file, not {level}");
+        self.write("report.json", &serde_json::to_string_pretty(&report)?)
+    }
+
+    /// Verifies the best puzzle from its written text, writes every output, and says how it went.
+    fn finish(
+        &self,
+        shape: &Puzzle,
+        outcome: &DesignOutcome,
+        emptied: Option<interlock_model::Cell>,
+    ) -> anyhow::Result<Outcome> {
+        let history: Vec<_> = outcome.history.iter().map(|(s, l)| json!({ "seconds": s, "level": l })).collect();
+        let mut report = self.report();
+        report["trials"] = json!(outcome.trials);
+        report["evaluations"] = json!(outcome.evaluations);
+        report["seconds"] = json!(outcome.seconds);
+        report["history"] = json!(history);
+        // The voxel emptied so a key piece could slide (an "E1" shape), if any.
+        report["emptied_voxel"] = json!(emptied);
+        let Some(puzzle) = &outcome.puzzle else {
+            report["reached"] = json!(false);
+            report["level"] = json!(null);
+            report["message"] = json!("no valid puzzle was found within the time limit");
+            self.write("report.json", &serde_json::to_string_pretty(&report)?)?;
+            eprintln!(
+                "interlock: no valid puzzle was found within {} s; see {}",
+                self.search.time_limit,
+                self.search.out.join("report.json").display()
+            );
+            return Ok(Outcome::TaskFailed);
+        };
+        let level = self.write_puzzle(shape, puzzle, &mut report)?;
+        let reached = self.hunting() || level >= self.opts.target_level;
+        report["reached"] = json!(reached);
+        report["found_at_seconds"] = json!(outcome.history.last().map(|h| h.0));
+        if !reached {
+            report["message"] = json!(format!("time limit reached; best level {level} of {}", self.opts.target_level));
+        }
+        self.write("report.json", &serde_json::to_string_pretty(&report)?)?;
+        let target = if self.hunting() { "max".to_string() } else { self.opts.target_level.to_string() };
+        let (k, sizes) = (&report["kernel_graph"], &report["piece_sizes"]);
+        println!(
+            "{}: level {level} (target {target}), {} pieces {sizes}, kernel {}/{}/{}, {:.2} s, {} trials, {} evaluations -> {}",
+            if self.hunting() {
+                "hunt ended"
+            } else if reached {
+                "reached"
+            } else {
+                "time limit"
+            },
+            self.opts.pieces,
+            k["nodes"],
+            k["edges"],
+            k["targets"],
+            outcome.seconds,
+            outcome.trials,
+            outcome.evaluations,
+            self.search.out.display()
         );
-        return Ok(Outcome::TaskFailed);
-    };
-    let text = puzzle_to_string(puzzle);
-    write("puzzle.puz", &text)?;
-    let written = read_puzzle(&dir.join("puzzle.puz")).context("re-reading the designed puzzle")?;
-    let verified = verify_design(shape, &written, opts.pieces, 1)
-        .map_err(|e| anyhow::anyhow!("the designed puzzle failed verification: {e}"))?;
-    let analysis = &verified.analysis;
-    let reached = verified.level >= opts.target_level;
-    let k = analysis.kernel.stats();
-    report["reached"] = json!(reached);
-    report["level"] = json!(verified.level);
-    report["piece_sizes"] = json!(written.piece_sizes());
-    // Whether the pieces go together only one way (BurrTools' assembler question).
-    report["unique"] = json!(interlock_design::has_unique_assembly(&written));
-    report["kernel_graph"] = json!({ "nodes": k.nodes, "edges": k.edges, "targets": k.targets });
-    report["complete_graph"] = json!(analysis.complete_stats().map(|c| json!({ "nodes": c.nodes, "edges": c.edges })));
-    if !reached {
-        report["message"] =
-            json!(format!("time limit reached; best level {} of {}", verified.level, opts.target_level));
+        Ok(if reached { Outcome::Success } else { Outcome::TaskFailed })
     }
-    write("kernel_graph.dot", &kernel_graph_dot(analysis))?;
-    write("complete_graph.dot", &complete_graph_dot(analysis))?;
-    if let Some(d) = &analysis.disassembly {
-        write("animation.motion.xml", &motion_xml(&written, &d.plan))?;
+}
+
+/// A hunt's write error (a full disk, say) ends the command with it.
+fn hunt_error(bar: &Bar) -> anyhow::Result<()> {
+    match bar.hunt.as_ref().and_then(|h| h.error.lock().unwrap_or_else(|e| e.into_inner()).take()) {
+        Some(e) => Err(e.context("writing the best puzzle of the hunt")),
+        None => Ok(()),
     }
-    write("report.json", &serde_json::to_string_pretty(&report)?)?;
-    println!(
-        "{}: level {} (target {}), {} pieces {:?}, kernel {}/{}/{}, {:.2} s, {} trials, {} evaluations -> {}",
-        if reached { "reached" } else { "time limit" },
-        verified.level,
-        opts.target_level,
-        opts.pieces,
-        written.piece_sizes(),
-        k.nodes,
-        k.edges,
-        k.targets,
-        outcome.seconds,
-        outcome.trials,
-        outcome.evaluations,
-        dir.display()
-    );
-    Ok(if reached { Outcome::Success } else { Outcome::TaskFailed })
 }
