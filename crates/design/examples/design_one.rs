@@ -1,4 +1,6 @@
 //! `cargo run --release -p interlock-design --example design_one -- VOLUME K L [SEED] [SECONDS]`
+//!
+//! VOLUME may be `gen:SEED:INDEX`, a shape of `interlock_testkit::generated_shape`.
 
 use std::time::Duration;
 
@@ -7,7 +9,16 @@ use interlock_model::read_volume;
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let (shape, _) = read_volume(a[1].as_ref()).expect("volume");
+    let shape = match a[1].strip_prefix("gen:") {
+        Some(g) => {
+            let (seed, index) = g.split_once(':').expect("gen:SEED:INDEX");
+            interlock_testkit::generated_shape(seed.parse().expect("seed"), index.parse().expect("index")).1
+        }
+        None => read_volume(a[1].as_ref()).expect("volume").0,
+    };
+    if std::env::var_os("PRINT").is_some() {
+        print!("{}", interlock_model::puzzle_to_string(&shape));
+    }
     let k: usize = a[2].parse().expect("K");
     let l: usize = a[3].parse().expect("L");
     let mut o = DesignOptions::new(k, l);
@@ -23,7 +34,8 @@ fn main() {
         o.chains = v.parse().expect("n");
     }
     let out = design(&shape, &o, &NoProgress).expect("design");
-    let verified = out.puzzle.as_ref().map(|p| verify_design(&shape, p, k, 1));
+    let shape = out.emptied.map_or(shape.clone(), |c| interlock_design::without_voxel(&shape, c));
+    let verified = out.puzzle.as_ref().map(|p| verify_design(&shape, p, k, 1).map(|v| v.level));
     println!(
         "K{k} L{l}: level {} reached {} in {:.2}s, {} trials, {} evaluations, history {:?}, verified {:?}",
         out.level, out.reached, out.seconds, out.trials, out.evaluations, out.history, verified

@@ -41,6 +41,26 @@ pub(crate) fn piece_sizes(voxels: usize, pieces: usize) -> Vec<usize> {
     (0..pieces).map(|i| base + usize::from(i >= pieces - extra)).collect()
 }
 
+/// Candidate batches a stage may generate before it gives up: a stage that finds fewer
+/// survivors than the beam is wide tries again with fresh random streams (small or thin shapes,
+/// where most cuts fail, need many more tries than a cube).
+const MAX_BATCHES: u64 = 4;
+
+/// The size of the piece a candidate cuts from a rest of `rest` voxels that must still give
+/// `left` pieces (this one included): the equal share for even candidates; for odd ones a size
+/// drawn from ±50 % of it, so thin shapes, where equal pieces cannot hold each other, get
+/// uneven splits too (the authors' size variance, §3.2). Every later piece keeps at least half
+/// the equal share.
+fn candidate_size(rest: usize, left: usize, candidate: usize, rng: &mut impl rand::Rng) -> usize {
+    let equal = piece_sizes(rest, left)[0];
+    if candidate % 2 == 0 || left < 2 {
+        return equal;
+    }
+    let lo = (equal / 2).max(2);
+    let hi = (equal + equal / 2).min(rest.saturating_sub((left - 1) * lo)).max(lo);
+    rng.random_range(lo..=hi)
+}
+
 /// One construction trial from the single-piece `shape`: the complete puzzles found at the
 /// last stage, best first, or nothing when a stage found no valid cut.
 pub(crate) fn construct(
@@ -51,53 +71,51 @@ pub(crate) fn construct(
     stop: &Stop,
     evaluations: &AtomicU64,
 ) -> Vec<(Puzzle, Score)> {
-    let sizes = piece_sizes(shape.filled_voxels(), pieces);
     let mut beam = vec![Partial { puzzle: shape.clone(), plan: CarvePlan::new(shape, None) }];
-    for (stage, &size) in sizes.iter().enumerate().take(pieces - 1) {
+    for stage in 0..pieces - 1 {
         let final_stage = stage + 2 == pieces;
-        let tasks: Vec<(usize, usize)> =
-            (0..beam.len()).flat_map(|b| (0..settings.candidates_per_state).map(move |c| (b, c))).collect();
-        let candidates: Vec<Option<Puzzle>> = tasks
-            .par_iter()
-            .map(|&(b, c)| {
-                if stop.now() {
-                    return None;
-                }
-                let state = &beam[b];
-                let mut rng = stream(settings.seed, &[trial, stage as u64, b as u64, c as u64]);
-                let labels = state.plan.carve(&state.puzzle, size, &mut rng)?;
-                let p = Puzzle::new(shape.dims(), shape.voxel_size(), labels).ok()?;
-                (p.num_pieces() == stage + 2 && !p.disconnected_pieces().contains(&(stage + 1))).then_some(p)
-            })
-            .collect();
         let mut seen = HashSet::new();
-        let unique: Vec<Puzzle> =
-            candidates.into_iter().flatten().filter(|p| seen.insert(p.labels().to_vec())).collect();
-        evaluations.fetch_add(unique.len() as u64, Ordering::Relaxed);
+        let mut done: Vec<(Puzzle, Score)> = Vec::new();
+        let mut scored: Vec<(Puzzle, evaluate::Intermediate)> = Vec::new();
+        for batch in 0..MAX_BATCHES {
+            if stop.now() || (batch > 0 && scored.len() + done.len() >= settings.beam_width) {
+                break;
+            }
+            let unique = carve_batch(&beam, pieces, [trial, stage as u64, batch], settings, stop, &mut seen);
+            evaluations.fetch_add(unique.len() as u64, Ordering::Relaxed);
+            if final_stage {
+                done.extend(
+                    unique
+                        .into_par_iter()
+                        .map_init(SolverSlot::default, |slot, p| {
+                            if stop.now() {
+                                return None;
+                            }
+                            evaluate::complete(slot, &p, settings.budget, Score::floor(1)).map(|s| (p, s))
+                        })
+                        .flatten()
+                        .collect::<Vec<_>>(),
+                );
+            } else {
+                scored.extend(
+                    unique
+                        .into_par_iter()
+                        .map_init(SolverSlot::default, |slot, p| {
+                            if stop.now() {
+                                return None;
+                            }
+                            evaluate::intermediate(slot, &p, settings.budget).map(|i| (p, i))
+                        })
+                        .flatten()
+                        .collect::<Vec<_>>(),
+                );
+            }
+        }
         if final_stage {
-            let mut done: Vec<(Puzzle, Score)> = unique
-                .into_par_iter()
-                .map_init(SolverSlot::default, |slot, p| {
-                    if stop.now() {
-                        return None;
-                    }
-                    evaluate::complete(slot, &p, settings.budget, Score::floor(1)).map(|s| (p, s))
-                })
-                .flatten()
-                .collect();
+            // Stable sort: ties keep candidate order, so the result does not depend on threads.
             done.sort_by_key(|(_, score)| std::cmp::Reverse(*score));
             return done;
         }
-        let mut scored: Vec<(Puzzle, evaluate::Intermediate)> = unique
-            .into_par_iter()
-            .map_init(SolverSlot::default, |slot, p| {
-                if stop.now() {
-                    return None;
-                }
-                evaluate::intermediate(slot, &p, settings.budget).map(|i| (p, i))
-            })
-            .flatten()
-            .collect();
         scored.sort_by_key(|(_, i)| std::cmp::Reverse((i.max_depth, i.kernel.graph().len())));
         scored.truncate(settings.beam_width);
         beam = scored
@@ -115,9 +133,53 @@ pub(crate) fn construct(
     Vec::new()
 }
 
+/// One batch of candidate cuts of stage `coords[1]`: `candidates_per_state` from every partial
+/// puzzle of the beam, each with its own stream; the new ones (not in `seen`), in order.
+fn carve_batch(
+    beam: &[Partial],
+    pieces: usize,
+    coords: [u64; 3],
+    settings: ConstructSettings,
+    stop: &Stop,
+    seen: &mut HashSet<Vec<u8>>,
+) -> Vec<Puzzle> {
+    let stage = coords[1] as usize;
+    let tasks: Vec<(usize, usize)> =
+        (0..beam.len()).flat_map(|b| (0..settings.candidates_per_state).map(move |c| (b, c))).collect();
+    let candidates: Vec<Option<Puzzle>> = tasks
+        .par_iter()
+        .map(|&(b, c)| {
+            if stop.now() {
+                return None;
+            }
+            let state = &beam[b];
+            let mut rng = stream(settings.seed, &[coords[0], coords[1], coords[2], b as u64, c as u64]);
+            let rest = *state.puzzle.piece_sizes().last()?;
+            let size = candidate_size(rest, pieces - stage, c, &mut rng);
+            let labels = state.plan.carve(&state.puzzle, size, &mut rng)?;
+            let p = Puzzle::new(state.puzzle.dims(), state.puzzle.voxel_size(), labels).ok()?;
+            (p.num_pieces() == stage + 2 && !p.disconnected_pieces().contains(&(stage + 1))).then_some(p)
+        })
+        .collect();
+    candidates.into_iter().flatten().filter(|p| seen.insert(p.labels().to_vec())).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn drawn_sizes_leave_room_for_the_pieces_still_to_cut() {
+        let mut rng = stream(1, &[]);
+        for (rest, left) in [(124, 4), (60, 6), (12, 6), (9, 2), (215, 5)] {
+            for c in 0..50 {
+                let size = candidate_size(rest, left, c, &mut rng);
+                let equal = piece_sizes(rest, left)[0];
+                assert!(size >= (equal / 2).max(2) && size <= equal + equal / 2, "{rest}/{left}: {size}");
+                assert!(rest - size >= (left - 1) * (equal / 2).max(2), "{rest}/{left}: {size} leaves too little");
+            }
+        }
+    }
 
     #[test]
     fn piece_sizes_add_up_and_differ_by_at_most_one() {
