@@ -139,18 +139,27 @@ fn main() {
             case.label, case.pieces, out.level, out.evaluations
         );
         if case.target.is_none() {
-            let to_paper = case.paper.and_then(|p| out.history.iter().find(|h| h.1 >= p)).map(|h| h.0);
-            records.push((case.label, case.pieces, out.level, seconds, case.paper, to_paper, case.seconds));
+            // Seconds until the level reached the paper's, 1.25× and 1.5× it.
+            let to = |f: f64| {
+                let p = (case.paper? as f64 * f).ceil() as usize;
+                Some((p, out.history.iter().find(|h| h.1 >= p).map(|h| h.0)))
+            };
+            records.push((case.label, case.pieces, out.level, seconds, [to(1.0), to(1.25), to(1.5)], case.seconds));
         }
     }
     if !records.is_empty() {
-        println!("\n| model | K | best level (s to find it) | paper | s to the paper's level | cap s |");
-        println!("|---|---|---|---|---|---|");
-        for (label, k, level, found, paper, to_paper, cap) in records {
+        println!("\n| model | K | best level (s to find it) | paper | s to paper | s to +25 % | s to +50 % | cap s |");
+        println!("|---|---|---|---|---|---|---|---|");
+        for (label, k, level, found, to, cap) in records {
             let name = label.rsplit('/').next().unwrap_or(&label).trim_end_matches(".vol");
-            let paper = paper.map_or("-".into(), |p| p.to_string());
-            let to_paper = to_paper.map_or("not reached".into(), |s| format!("{s:.1}"));
-            println!("| {name} | {k} | {level} ({found:.1}) | {paper} | {to_paper} | {cap:.0} |");
+            let cell = |t: Option<(usize, Option<f64>)>| match t {
+                None => "-".to_string(),
+                Some((l, Some(s))) => format!("{l}: {s:.1}"),
+                Some((l, None)) => format!("{l}: not reached"),
+            };
+            let paper = to[0].map_or("-".into(), |t| t.0.to_string());
+            let [a, b, c] = to.map(cell);
+            println!("| {name} | {k} | {level} ({found:.1}) | {paper} | {a} | {b} | {c} | {cap:.0} |");
         }
     }
 }
