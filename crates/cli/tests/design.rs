@@ -148,17 +148,118 @@ fn a_mesh_becomes_a_printable_puzzle_in_one_command() {
 }
 
 #[test]
-fn e1_empties_an_enclosed_voxel_of_a_solid_shape() {
+fn a_solid_shape_gets_an_enclosed_voxel_emptied_and_the_report_says_which() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let mut text = String::from("5 5 5\n1 1 1\n");
-    for _ in 0..125 {
-        text.push_str("1 ");
+    let solid = |name: &str, dims: [usize; 3]| {
+        let mut text = format!("{} {} {}\n1 1 1\n", dims[0], dims[1], dims[2]);
+        text.push_str(&"1 ".repeat(dims.iter().product()));
+        arg(&file(dir.path(), name, text.as_bytes()))
+    };
+    for extra in [None, Some("--e1")] {
+        let mut args = vec!["design", "--pieces", "3", "--level", "3", "--out", "a"];
+        let cube = solid("solid.vol", [5, 5, 5]);
+        args.push(&cube);
+        args.extend(extra);
+        let run = interlock(dir.path(), &args);
+        assert_eq!(run.code, 0, "{extra:?}: {}", run.stderr);
+        assert!(run.stderr.contains("[2, 2, 2]"), "the centre is emptied and said so: {}", run.stderr);
+        assert_eq!(report(&dir.path().join("a"))["emptied_voxel"], serde_json::json!([2, 2, 2]));
+        let a = interlock(dir.path(), &["analyze", "--json", "a/puzzle.puz"]);
+        let v: Value = serde_json::from_str(a.stdout.trim()).expect("JSON");
+        assert_eq!(v["filled_voxels"], 124);
     }
-    let solid = file(dir.path(), "solid.vol", text.as_bytes());
-    let refused = interlock(dir.path(), &["design", &arg(&solid), "--pieces", "3", "--level", "3", "--out", "a"]);
-    assert_eq!(refused.code, 2);
-    assert!(refused.stderr.contains("no hole or concavity"), "{}", refused.stderr);
-    let run = interlock(dir.path(), &["design", &arg(&solid), "--pieces", "3", "--level", "3", "--e1", "--out", "b"]);
+    // A shape with room for a key keeps every voxel.
+    let run = interlock(dir.path(), &["design", &cube(4), "--pieces", "3", "--level", "3", "--out", "c"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
-    assert!(run.stderr.contains("[2, 2, 2]"), "the centre is emptied: {}", run.stderr);
+    assert_eq!(report(&dir.path().join("c"))["emptied_voxel"], Value::Null);
+    // Too thin to enclose a voxel: refused, and the message says what would help.
+    let bar = solid("bar.vol", [2, 2, 6]);
+    let refused = interlock(dir.path(), &["design", &bar, "--pieces", "3", "--level", "3", "--out", "b"]);
+    assert_eq!(refused.code, 2);
+    assert!(
+        refused.stderr.contains("no hole or concavity") && refused.stderr.contains("enclosed"),
+        "{}",
+        refused.stderr
+    );
+}
+
+#[test]
+fn a_hunt_keeps_raising_the_level_and_exits_0_with_the_best() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = interlock(
+        dir.path(),
+        &["design", &cube(5), "--pieces", "4", "--level", "max", "--time-limit", "3", "--quiet", "--out", "h"],
+    );
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let r = report(&dir.path().join("h"));
+    assert_eq!(r["target_level"], "max");
+    assert_eq!(r["reached"], true);
+    assert!(r.get("in_progress").is_none(), "the final report replaces the hunt's: {r}");
+    let history = r["history"].as_array().expect("history");
+    assert!(history.len() >= 2, "the level went up during the hunt: {r}");
+    let level = r["level"].as_u64().expect("level");
+    assert_eq!(history.last().map(|h| h["level"].as_u64()), Some(Some(level)));
+    assert!(level >= 8, "a 3 s hunt on the 5x5x5 cube reaches level 8: {level}");
+    let a = interlock(dir.path(), &["analyze", "--json", "h/puzzle.puz"]);
+    let v: Value = serde_json::from_str(a.stdout.trim()).expect("JSON");
+    assert_eq!(v["level"], level);
+    for bad in ["0", "maximum", "-3"] {
+        let run = interlock(dir.path(), &["design", &cube(4), "--pieces", "3", "--level", bad, "--out", "x"]);
+        assert_eq!(run.code, 2, "--level {bad}");
+        assert!(run.stderr.contains("--level"), "{}", run.stderr);
+    }
+}
+
+/// Starts a hunt in `dir/out` and waits until its first best puzzle is on disk.
+fn start_hunt(dir: &std::path::Path, seconds: &str) -> std::process::Child {
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_interlock"))
+        .args(["design", &cube(5), "--pieces", "4", "--level", "max", "--time-limit", seconds, "--out", "out"])
+        .current_dir(dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("starts");
+    let start = std::time::Instant::now();
+    while !dir.join("out/puzzle.puz").is_file() {
+        assert!(start.elapsed().as_secs() < 60, "a first puzzle within a minute");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child
+}
+
+#[test]
+fn a_hunt_killed_at_any_moment_leaves_a_whole_valid_puzzle() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for (i, wait_ms) in [0u64, 3, 20, 70, 150, 400].into_iter().enumerate() {
+        let sub = dir.path().join(i.to_string());
+        std::fs::create_dir_all(&sub).expect("dir");
+        let mut child = start_hunt(&sub, "60");
+        std::thread::sleep(std::time::Duration::from_millis(wait_ms));
+        child.kill().expect("killed");
+        child.wait().expect("ended");
+        let a = interlock(&sub, &["analyze", "--json", "out/puzzle.puz"]);
+        assert_eq!(a.code, 0, "{}", a.stderr);
+        let v: Value = serde_json::from_str(a.stdout.trim()).expect("JSON");
+        assert_eq!(v["state"], "interlocking", "killed after {wait_ms} ms");
+        assert_eq!(v["pieces"], 4);
+        assert_eq!(v["filled_voxels"], 124);
+        assert_eq!(v["disassemblable"], true);
+    }
+}
+
+#[test]
+fn ctrl_c_ends_a_hunt_like_its_time_limit() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let child = start_hunt(dir.path(), "600");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let sent = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("kill runs");
+    assert!(sent.success());
+    let start = std::time::Instant::now();
+    let out = child.wait_with_output().expect("ends");
+    assert!(start.elapsed().as_secs() < 20, "Ctrl-C ends the hunt promptly");
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted"));
+    let r = report(&dir.path().join("out"));
+    assert_eq!(r["reached"], true);
+    assert!(r["seconds"].as_f64().is_some_and(|s| s < 30.0), "{r}");
 }

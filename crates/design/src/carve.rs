@@ -149,13 +149,25 @@ impl CarvePlan {
         let in_rest = |c: Cell| dims.index(c).is_some_and(|i| puzzle.labels()[i] == rest_label);
         let free = |c: Cell| !in_rest(c) && !occupied_by_other(puzzle, &option.offsets, c);
         let a = option.direction;
-        let mut piece: HashSet<Cell> = option.seeds.iter().copied().collect();
-        let mut order: Vec<Cell> = option.seeds.clone();
+        // The piece as a dense mask over the grid's cells (it only ever holds rest cells): the
+        // growth below tests membership millions of times per stage.
+        let mut piece = vec![false; dims.cells()];
+        let in_piece = |piece: &[bool], c: Cell| dims.index(c).is_some_and(|i| piece[i]);
+        let mut order: Vec<Cell> = Vec::new();
+        let take = |piece: &mut Vec<bool>, order: &mut Vec<Cell>, c: Cell| {
+            if let Some(i) = dims.index(c)
+                && !piece[i]
+            {
+                piece[i] = true;
+                order.push(c);
+            }
+        };
+        for &c in &option.seeds {
+            take(&mut piece, &mut order, c);
+        }
         if option.seeds.len() == 2 {
             for c in shortest_path(option.seeds[0], option.seeds[1], &in_rest, rng)? {
-                if piece.insert(c) {
-                    order.push(c);
-                }
+                take(&mut piece, &mut order, c);
             }
         }
         // Make it slidable: every cell's neighbour along `a` must be in the piece or free.
@@ -164,65 +176,82 @@ impl CarvePlan {
             let mut c = order[i];
             loop {
                 let next = add(c, a);
-                if piece.contains(&next) || free(next) {
+                if in_piece(&piece, next) || free(next) {
                     break;
                 }
                 if !in_rest(next) {
                     return None;
                 }
-                piece.insert(next);
-                order.push(next);
+                take(&mut piece, &mut order, next);
                 c = next;
             }
             i += 1;
         }
-        if piece.len() > size {
+        if order.len() > size {
             return None;
         }
         // Grow by frontier cells together with the run of rest cells ahead of them along `a`
         // (so the piece stays slidable), preferring short runs near the surface of the rest.
-        while piece.len() < size {
-            let mut frontier: Vec<(Vec<Cell>, f64)> = Vec::new();
-            let mut seen = HashSet::new();
-            for &c in &order {
+        // The frontier (rest cells next to the piece, in the order they were met) is kept up to
+        // date as cells join instead of being collected again from every piece cell.
+        let mut in_frontier = vec![false; dims.cells()];
+        let mut frontier: Vec<Cell> = Vec::new();
+        let mut grow_frontier = |piece: &[bool], frontier: &mut Vec<Cell>, from: &[Cell]| {
+            for &c in from {
                 for d in Direction::ALL {
                     let n = add(c, d);
-                    if piece.contains(&n) || !in_rest(n) || !seen.insert(n) {
-                        continue;
+                    if let Some(j) = dims.index(n)
+                        && !piece[j]
+                        && !in_frontier[j]
+                        && in_rest(n)
+                    {
+                        in_frontier[j] = true;
+                        frontier.push(n);
                     }
-                    let mut run = vec![n];
-                    let mut ahead = add(n, a);
-                    while !piece.contains(&ahead) && in_rest(ahead) {
-                        run.push(ahead);
-                        ahead = add(ahead, a);
-                    }
-                    if !(piece.contains(&ahead) || free(ahead)) || piece.len() + run.len() > size {
-                        continue;
-                    }
-                    let same = Direction::ALL.iter().filter(|&&e| in_rest(add(n, e))).count() as f64;
-                    frontier.push((run.clone(), (7.0 - same).powi(2) / run.len() as f64));
                 }
             }
-            if frontier.is_empty() {
+        };
+        grow_frontier(&piece, &mut frontier, &order);
+        // (first cell, run length, weight) of every frontier cell that can join.
+        let mut options: Vec<(Cell, usize, f64)> = Vec::new();
+        while order.len() < size {
+            frontier.retain(|&n| !in_piece(&piece, n));
+            options.clear();
+            for &n in &frontier {
+                let mut len = 1;
+                let mut ahead = add(n, a);
+                while !in_piece(&piece, ahead) && in_rest(ahead) {
+                    len += 1;
+                    ahead = add(ahead, a);
+                }
+                if !(in_piece(&piece, ahead) || free(ahead)) || order.len() + len > size {
+                    continue;
+                }
+                let same = Direction::ALL.iter().filter(|&&e| in_rest(add(n, e))).count() as f64;
+                options.push((n, len, (7.0 - same).powi(2) / len as f64));
+            }
+            if options.is_empty() {
                 return None;
             }
-            let total: f64 = frontier.iter().map(|f| f.1).sum();
+            let total: f64 = options.iter().map(|f| f.2).sum();
             let mut r = rng.random::<f64>() * total;
-            let pick = frontier.iter().position(|f| {
-                r -= f.1;
+            let pick = options.iter().position(|f| {
+                r -= f.2;
                 r <= 0.0
             });
-            let (run, _) = frontier.swap_remove(pick.unwrap_or(frontier.len() - 1));
-            for c in run {
-                if piece.insert(c) {
-                    order.push(c);
-                }
+            let (mut c, len, _) = options[pick.unwrap_or(options.len() - 1)];
+            let before = order.len();
+            for _ in 0..len {
+                take(&mut piece, &mut order, c);
+                c = add(c, a);
             }
+            let added = order[before..].to_vec();
+            grow_frontier(&piece, &mut frontier, &added);
         }
         let mut labels = puzzle.labels().to_vec();
         // The cells of the rest that are not in the piece become the new rest.
-        for (i, l) in labels.iter_mut().enumerate() {
-            if *l == rest_label && !piece.contains(&dims.cell(i)) {
+        for (l, &p) in labels.iter_mut().zip(&piece) {
+            if *l == rest_label && !p {
                 *l = rest_label + 1;
             }
         }

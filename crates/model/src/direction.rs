@@ -70,6 +70,7 @@ impl Direction {
     ///
     /// # Panics
     /// When `i >= 6`; indices come from this module, never from input.
+    #[inline]
     pub fn from_index(i: usize) -> Direction {
         Self::ALL[i]
     }
@@ -100,6 +101,7 @@ impl Direction {
     }
 
     /// The unit step as a vector.
+    #[inline]
     pub fn unit(self) -> [i32; 3] {
         let mut v = [0; 3];
         v[self.axis().index()] = self.sign();

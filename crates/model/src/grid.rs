@@ -29,11 +29,13 @@ impl Dims {
     }
 
     /// Number of cells.
+    #[inline]
     pub fn cells(self) -> usize {
         self.w * self.h * self.d
     }
 
     /// The cell at label index `i` (`i < cells()`).
+    #[inline]
     pub fn cell(self, i: usize) -> Cell {
         let x = i % self.w;
         let y = (i / self.w) % self.h;
@@ -42,6 +44,7 @@ impl Dims {
     }
 
     /// The label index of `c`, or `None` when it lies outside the grid.
+    #[inline]
     pub fn index(self, c: Cell) -> Option<usize> {
         let [x, y, z] = c;
         if x < 0 || y < 0 || z < 0 {
@@ -52,6 +55,7 @@ impl Dims {
     }
 
     /// The face neighbour of `c` in direction `dir` (may lie outside the grid).
+    #[inline]
     pub fn step(c: Cell, dir: Direction) -> Cell {
         let u = dir.unit();
         [c[0] + u[0], c[1] + u[1], c[2] + u[2]]
