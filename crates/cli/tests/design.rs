@@ -210,6 +210,21 @@ fn a_hunt_keeps_raising_the_level_and_exits_0_with_the_best() {
     }
 }
 
+#[test]
+fn a_hunt_that_finds_no_valid_puzzle_exits_1_and_says_why() {
+    // A flat ring: every piece can always lift off along z, so nothing ever interlocks.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let ring = file(dir.path(), "ring.vol", b"3 3 1\n1 1 1\n1 1 1 1 0 1 1 1 1 ");
+    let run = interlock(
+        dir.path(),
+        &["design", &arg(&ring), "--pieces", "2", "--level", "max", "--time-limit", "1", "--quiet", "--out", "r"],
+    );
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    assert!(run.stderr.contains("no valid puzzle"), "{}", run.stderr);
+    assert_eq!(report(&dir.path().join("r"))["level"], Value::Null);
+    assert!(!dir.path().join("r/puzzle.puz").exists());
+}
+
 /// Starts a hunt in `dir/out` and waits until its first best puzzle is on disk.
 fn start_hunt(dir: &std::path::Path, seconds: &str) -> std::process::Child {
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_interlock"))

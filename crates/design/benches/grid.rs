@@ -13,11 +13,11 @@
 //!
 //! All but `table2max` and `records` run by default. `INTERLOCK_BENCH_SECONDS` caps every case
 //! (records: 600 s for Table 2, 60 s for the figures); `INTERLOCK_BENCH_FILTER` keeps the cases
-//! whose label contains it.
+//! whose label contains it; `INTERLOCK_BENCH_PARALLEL=N` runs N cases at once, one thread each.
 
 use std::time::Duration;
 
-use interlock_design::{DesignOptions, NoProgress, design, verify_design, without_voxel};
+use interlock_design::{DesignOptions, DesignOutcome, HUNT, NoProgress, design, verify_design, without_voxel};
 use interlock_model::{Puzzle, read_volume};
 use interlock_testkit::{generated_shape, reference_dir};
 
@@ -118,35 +118,43 @@ fn main() {
         "{:<52} {:>2} {:>6} {:>7} {:>9} {:>12}  verified",
         "shape", "K", "target", "reached", "seconds", "evaluations"
     );
+    // INTERLOCK_BENCH_PARALLEL=N runs N cases at once, each on a one-thread pool (rows still
+    // print in case order, each as soon as it and the ones before it are done).
+    let parallel: usize = std::env::var("INTERLOCK_BENCH_PARALLEL").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
+    let (tx, rx) = std::sync::mpsc::channel();
+    let next = std::sync::atomic::AtomicUsize::new(0);
     let mut records = Vec::new();
-    for case in cases {
-        let mut o = DesignOptions::new(case.pieces, case.target.unwrap_or(usize::MAX));
-        o.seed = 1;
-        o.time_limit = Some(Duration::from_secs_f64(case.seconds));
-        let out = design(&case.shape, &o, &NoProgress).expect("valid request");
-        let shape = out.emptied.map_or(case.shape.clone(), |c| without_voxel(&case.shape, c));
-        let verified = match &out.puzzle {
-            Some(p) => match verify_design(&shape, p, case.pieces, case.target.unwrap_or(1)) {
-                Ok(v) => format!("ok (level {})", v.level),
-                Err(e) => e,
-            },
-            None => "no puzzle".into(),
-        };
-        let target = case.target.map_or("max".into(), |t| t.to_string());
-        let seconds = out.history.last().map_or(out.seconds, |h| if case.target.is_some() { out.seconds } else { h.0 });
-        println!(
-            "{:<52} {:>2} {target:>6} {:>7} {seconds:>9.2} {:>12}  {verified}",
-            case.label, case.pieces, out.level, out.evaluations
-        );
-        if case.target.is_none() {
-            // Seconds until the level reached the paper's, 1.25× and 1.5× it.
-            let to = |f: f64| {
-                let p = (case.paper? as f64 * f).ceil() as usize;
-                Some((p, out.history.iter().find(|h| h.1 >= p).map(|h| h.0)))
-            };
-            records.push((case.label, case.pieces, out.level, seconds, [to(1.0), to(1.25), to(1.5)], case.seconds));
+    std::thread::scope(|scope| {
+        for _ in 0..parallel.max(1) {
+            let (tx, cases, next) = (tx.clone(), &cases, &next);
+            scope.spawn(move || {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                    let Some(case) = cases.get(i) else { break };
+                    let out = if parallel > 1 {
+                        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
+                        pool.install(|| run(case))
+                    } else {
+                        run(case)
+                    };
+                    if tx.send((i, out)).is_err() {
+                        break;
+                    }
+                }
+            });
         }
-    }
+        drop(tx);
+        let mut done = std::collections::BTreeMap::new();
+        let mut printed = 0;
+        for (i, out) in rx {
+            done.insert(i, out);
+            while let Some(out) = done.remove(&printed) {
+                let case = &cases[printed];
+                report(case, &out, &mut records);
+                printed += 1;
+            }
+        }
+    });
     if !records.is_empty() {
         println!("\n| model | K | best level (s to find it) | paper | s to paper | s to +25 % | s to +50 % | cap s |");
         println!("|---|---|---|---|---|---|---|---|");
@@ -161,5 +169,43 @@ fn main() {
             let [a, b, c] = to.map(cell);
             println!("| {name} | {k} | {level} ({found:.1}) | {paper} | {a} | {b} | {c} | {cap:.0} |");
         }
+    }
+}
+
+/// One design run of the bench.
+fn run(case: &Case) -> DesignOutcome {
+    let mut o = DesignOptions::new(case.pieces, case.target.unwrap_or(HUNT));
+    o.seed = 1;
+    o.time_limit = Some(Duration::from_secs_f64(case.seconds));
+    design(&case.shape, &o, &NoProgress).expect("valid request")
+}
+
+/// A record: label, K, best level, seconds to it, (level, seconds to it) at the paper's level,
+/// 1.25× and 1.5× it, and the cap.
+type Record = (String, usize, usize, f64, [Option<(usize, Option<f64>)>; 3], f64);
+
+/// Prints the row of `case`, verified from scratch, and keeps hunts for the records table.
+fn report(case: &Case, out: &DesignOutcome, records: &mut Vec<Record>) {
+    let shape = out.emptied.map_or(case.shape.clone(), |c| without_voxel(&case.shape, c));
+    let verified = match &out.puzzle {
+        Some(p) => match verify_design(&shape, p, case.pieces, case.target.unwrap_or(1)) {
+            Ok(v) => format!("ok (level {})", v.level),
+            Err(e) => e,
+        },
+        None => "no puzzle".into(),
+    };
+    let target = case.target.map_or("max".into(), |t| t.to_string());
+    let seconds = out.history.last().map_or(out.seconds, |h| if case.target.is_some() { out.seconds } else { h.0 });
+    println!(
+        "{:<52} {:>2} {target:>6} {:>7} {seconds:>9.2} {:>12}  {verified}",
+        case.label, case.pieces, out.level, out.evaluations
+    );
+    if case.target.is_none() {
+        // Seconds until the level reached the paper's, 1.25× and 1.5× it.
+        let to = |f: f64| {
+            let p = (case.paper? as f64 * f).ceil() as usize;
+            Some((p, out.history.iter().find(|h| h.1 >= p).map(|h| h.0)))
+        };
+        records.push((case.label.clone(), case.pieces, out.level, seconds, [to(1.0), to(1.25), to(1.5)], case.seconds));
     }
 }

@@ -93,7 +93,7 @@ impl DesignOptions {
             candidates: 48,
             chains: 8,
             steps_per_round: 150,
-            patience: 100,
+            patience: 300,
             unique: false,
         }
     }
