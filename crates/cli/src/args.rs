@@ -292,7 +292,7 @@ fn parse_level(s: &str) -> Result<usize, String> {
         return Ok(interlock_design::HUNT);
     }
     match s.trim().parse::<usize>() {
-        Ok(l) if l >= 1 && l < interlock_design::HUNT => Ok(l),
+        Ok(l) if (1..interlock_design::HUNT).contains(&l) => Ok(l),
         _ => Err(format!("{s:?} is not a level: give a whole number of at least 1, or max to hunt")),
     }
 }

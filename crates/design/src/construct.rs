@@ -53,7 +53,7 @@ const MAX_BATCHES: u64 = 4;
 /// the equal share.
 fn candidate_size(rest: usize, left: usize, candidate: usize, rng: &mut impl rand::Rng) -> usize {
     let equal = piece_sizes(rest, left)[0];
-    if candidate % 2 == 0 || left < 2 {
+    if candidate.is_multiple_of(2) || left < 2 {
         return equal;
     }
     let lo = (equal / 2).max(2);
