@@ -84,31 +84,11 @@ pub(crate) fn construct(
             let unique = carve_batch(&beam, pieces, [trial, stage as u64, batch], settings, stop, &mut seen);
             evaluations.fetch_add(unique.len() as u64, Ordering::Relaxed);
             if final_stage {
-                done.extend(
-                    unique
-                        .into_par_iter()
-                        .map_init(SolverSlot::default, |slot, p| {
-                            if stop.now() {
-                                return None;
-                            }
-                            evaluate::complete(slot, &p, settings.budget, Score::floor(1)).map(|s| (p, s))
-                        })
-                        .flatten()
-                        .collect::<Vec<_>>(),
-                );
+                done.extend(score_all(unique, stop, |slot, p| {
+                    evaluate::complete(slot, p, settings.budget, Score::floor(1))
+                }));
             } else {
-                scored.extend(
-                    unique
-                        .into_par_iter()
-                        .map_init(SolverSlot::default, |slot, p| {
-                            if stop.now() {
-                                return None;
-                            }
-                            evaluate::intermediate(slot, &p, settings.budget).map(|i| (p, i))
-                        })
-                        .flatten()
-                        .collect::<Vec<_>>(),
-                );
+                scored.extend(score_all(unique, stop, |slot, p| evaluate::intermediate(slot, p, settings.budget)));
             }
         }
         if final_stage {
@@ -131,6 +111,20 @@ pub(crate) fn construct(
         }
     }
     Vec::new()
+}
+
+/// The candidates that `score` accepts, with their scores, in candidate order (one solver per
+/// worker; nothing is evaluated once `stop` says so).
+fn score_all<S: Send>(
+    candidates: Vec<Puzzle>,
+    stop: &Stop,
+    score: impl Fn(&mut SolverSlot, &Puzzle) -> Option<S> + Sync,
+) -> Vec<(Puzzle, S)> {
+    candidates
+        .into_par_iter()
+        .map_init(SolverSlot::default, |slot, p| if stop.now() { None } else { score(slot, &p).map(|s| (p, s)) })
+        .flatten()
+        .collect()
 }
 
 /// One batch of candidate cuts of stage `coords[1]`: `candidates_per_state` from every partial
