@@ -132,6 +132,43 @@ fn a_solid_shape_with_an_enclosed_voxel_is_designed_with_that_voxel_emptied() {
 }
 
 #[test]
+fn a_cancelled_hunt_ends_at_once_with_the_best_puzzle_it_reported() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::{Arc, Mutex};
+
+    /// Remembers every puzzle the run called an improvement.
+    struct Seen(Mutex<Vec<(interlock_model::Puzzle, usize)>>);
+    impl interlock_design::Progress for Seen {
+        fn report(&self, _: &interlock_design::ProgressReport) {}
+        fn improved(&self, best: &interlock_model::Puzzle, level: usize) {
+            self.0.lock().expect("lock").push((best.clone(), level));
+        }
+    }
+    let shape = volume("tbl_3_cubes_performance/Cube_5x5x5_E1.vol");
+    let mut o = options(4, interlock_design::HUNT, 1);
+    let cancel = Arc::new(AtomicBool::new(false));
+    o.cancel = Some(cancel.clone());
+    let seen = Seen(Mutex::new(Vec::new()));
+    let start = std::time::Instant::now();
+    let out = std::thread::scope(|s| {
+        s.spawn(|| {
+            std::thread::sleep(std::time::Duration::from_millis(1500));
+            cancel.store(true, Ordering::Relaxed);
+        });
+        design(&shape, &o, &seen)
+    })
+    .expect("valid request");
+    assert!(start.elapsed().as_secs_f64() < 5.0, "the cancel flag ends a hunt promptly (time limit 120 s)");
+    assert!(!out.reached, "a hunt never reaches its target");
+    let seen = seen.0.into_inner().expect("lock");
+    assert!(seen.len() >= 2 && seen.windows(2).all(|w| w[0].1 < w[1].1), "improvements go up");
+    let (last, level) = seen.last().expect("an improvement").clone();
+    assert_eq!(out.puzzle.as_ref(), Some(&last));
+    assert_eq!(out.level, level);
+    assert_eq!(check(&shape, &last, 4, 8), level);
+}
+
+#[test]
 fn a_time_limit_ends_the_search_with_the_best_puzzle() {
     let shape = volume("tbl_2_cubes_compare/Cube_4x4x4_E1.vol");
     let mut o = options(3, 60, 1);
