@@ -72,6 +72,18 @@ fn designs_small_cubes_to_their_level() {
 }
 
 #[test]
+fn designs_on_varied_generated_shapes() {
+    // Away from the paper's cubes: L/T/U shapes, plates, frames, steps, tunnels, blobs.
+    for i in 0..10 {
+        let (family, shape) = interlock_testkit::generated_shape(1, i);
+        let out = design(&shape, &options(4, 6, 1), &NoProgress).expect("valid request");
+        assert!(out.reached, "shape {i} ({family}) K4 L6");
+        let shape = out.emptied.map_or(shape.clone(), |c| interlock_design::without_voxel(&shape, c));
+        check(&shape, out.puzzle.as_ref().expect("puzzle"), 4, 6);
+    }
+}
+
+#[test]
 fn the_same_seed_gives_the_same_puzzle_on_one_and_two_threads() {
     let shape = volume("tbl_3_cubes_performance/Cube_5x5x5_E1.vol");
     let run = |threads: usize| {
