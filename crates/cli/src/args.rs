@@ -44,11 +44,15 @@ pub enum Command {
     Export(ExportArgs),
     /// Voxelise a smooth mesh (OBJ, STL, PLY, 3MF) into a shape for `design`.
     ///
-    /// Finds the grid placement with the least ambiguous voxelisation (the paper's
-    /// TransformationOpt, with fast winding numbers), then deforms the mesh as rigidly as
-    /// possible into the shell of that voxelisation (ARAP and L-BFGS), and writes volume.vol,
-    /// optimized.obj (the deformed mesh in the frame of the puzzle files: grid centred at the
-    /// origin) and report.json.
+    /// The model spans the grid: every outer layer of it holds a filled voxel, as in the paper's
+    /// volumes. Among the voxel sizes and origins at which it does, the search keeps the least
+    /// ambiguous voxelisation (the paper's TransformationOpt, with fast winding numbers); a voxel
+    /// is filled when it holds at least 0.135 of material. Then the mesh is deformed as rigidly as
+    /// possible into the shell of that voxelisation (ARAP and L-BFGS) until every filled voxel
+    /// holds at least 0.25 and every empty one at most 0.02. Writes volume.vol, optimized.obj (the
+    /// deformed mesh in the frame of the puzzle files: grid centred at the origin) and
+    /// report.json (filled voxels, voxel size, empty outer layers, occupancy, Hausdorff distance).
+    /// A mesh whose proportions cannot span the grid is refused (exit 2) with dims that fit.
     Voxelize(VoxelizeArgs),
     /// PNG pictures of a puzzle: assembled, exploded, every step of its disassembly, its kernel
     /// graph (also SVG) and, with --gif, the whole disassembly animated.
@@ -202,10 +206,11 @@ pub struct DesignArgs {
     /// Number of pieces K.
     #[arg(long, value_name = "K")]
     pub pieces: usize,
-    /// For a mesh: grid size W x H x D.
+    /// For a mesh: grid size W x H x D, which the model spans (every layer used; see
+    /// `interlock voxelize --help`).
     #[arg(long, value_name = "WxHxD", value_parser = parse_dims, conflicts_with = "resolution")]
     pub dims: Option<[usize; 3]>,
-    /// For a mesh: voxels along its longest side.
+    /// For a mesh: voxels along its longest side, all used.
     #[arg(long, value_name = "N")]
     pub resolution: Option<usize>,
     /// Empty one fully enclosed voxel first (like the paper's "E1" models), so that a key piece
@@ -270,13 +275,15 @@ pub struct ExportArgs {
 pub struct VoxelizeArgs {
     /// The mesh.
     pub mesh: PathBuf,
-    /// Grid size W x H x D, e.g. 8x6x9.
+    /// Grid size W x H x D, e.g. 8x6x9: the model spans it, using every layer along every axis.
     #[arg(long, value_name = "WxHxD", value_parser = parse_dims)]
     pub dims: Option<[usize; 3]>,
-    /// Voxels along the mesh's longest side.
+    /// N voxels along the mesh's longest side, all used; the other sides get as many as the
+    /// mesh's proportions need.
     #[arg(long, value_name = "N")]
     pub resolution: Option<usize>,
-    /// Keep the naive grid (smallest fitting voxel size, centred) and the mesh undeformed.
+    /// Keep the naive grid (the smallest voxel size that holds the mesh, centred; its outer
+    /// layers may stay empty) and the mesh undeformed.
     #[arg(long)]
     pub no_optimize: bool,
     /// Recorded in the report; the search itself uses no randomness.

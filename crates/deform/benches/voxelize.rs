@@ -1,39 +1,62 @@
-//! Voxelise and deform the reference meshes end to end, once each, and print the seconds and
-//! the quality figures the geometry issue asks for: `cargo bench -p interlock-deform`.
+//! Voxelise and deform the reference meshes on the grids of the paper's volumes, once each, and
+//! print the README's table: our filled voxels against the paper's, the share of voxels on which
+//! both agree (after the best shift of up to two layers), the occupancy targets, the Hausdorff
+//! distance and the seconds. `cargo bench -p interlock-deform` (one run each: these are
+//! end-to-end times of seconds, not micro-benchmarks).
 
 use std::time::Instant;
 
 use interlock_deform::{DeformOptions, GridSize, VoxelizeOptions, deform_best, voxelize};
 use interlock_mesh::read_mesh;
-use interlock_testkit::reference_dir;
+use interlock_model::read_puzzle;
+use interlock_testkit::{best_agreement, reference_dir};
+
+/// (model, input mesh, the paper's volume). Owl has no input mesh in the reference data.
+const MODELS: [(&str, &str, &str); 5] = [
+    ("Cow", "Cow_after_optimization.obj", "fig_14_fabrication/Cow/Cow_4x7x8_E1.vol"),
+    ("Moai", "Moai.obj", "fig_13_results_smooth/Moai/Moai_8x6x9_E1.vol"),
+    ("AngryBird", "AngryBird_after_optimization.obj", "fig_13_results_smooth/AngryBird/AngryBird_7x8x6_E1.vol"),
+    ("Pumpkin", "Pumpkin_after_optimization.obj", "fig_13_results_smooth/Pumpkin/Pumpkin_9x9x9_E1.vol"),
+    ("Squirrel", "Squirrel_after_optimization.obj", "fig_13_results_smooth/Squirrel/Squirrel_6x9x8_E1.vol"),
+];
 
 fn main() {
     if std::env::args().any(|a| a == "--test") {
         return; // `cargo test --benches`: nothing quick to prove here.
     }
+    let filter = std::env::var("INTERLOCK_BENCH_FILTER").unwrap_or_default();
     println!(
-        "{:<36} {:>8} {:>8} {:>8} {:>10} {:>10} {:>9} {:>11}",
-        "mesh", "dims", "seconds", "filled", "min filled", "max empty", "ambiguous", "hausdorff/w"
+        "| model | grid | paper: filled (voxel) | ours: filled (voxel) | count | agreement | empty outer layers | min filled | max empty | off target | Hausdorff / voxel | seconds |"
     );
-    for (name, dims) in [
-        ("Moai.obj", [8, 6, 9]),
-        ("Cow_after_optimization.obj", [4, 7, 8]),
-        ("AngryBird_after_optimization.obj", [7, 6, 8]),
-    ] {
-        let mesh = read_mesh(&reference_dir().join("meshes").join(name)).expect("mesh");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let reference = reference_dir();
+    for (name, mesh, vol) in MODELS.iter().filter(|m| m.0.contains(filter.as_str())) {
+        let paper = read_puzzle(&reference.join("volumes").join(vol)).expect("the paper's volume");
+        let dims = paper.dims().as_array();
+        let mesh = read_mesh(&reference.join("meshes").join(mesh)).expect("mesh");
         let t = Instant::now();
         let v = voxelize(&mesh, &VoxelizeOptions::new(GridSize::Dims(dims))).expect("voxelises");
         let d = deform_best(&mesh, &v, &DeformOptions::default(), &[0.05, 0.15], 6).expect("deforms");
+        let seconds = t.elapsed().as_secs_f64();
+        let ours = d.labels.iter().filter(|&&l| l > 0).count();
+        let theirs = paper.filled_voxels();
+        let (agree, _) = best_agreement(&d.labels, paper.labels(), dims, 2);
+        let empty = interlock_deform::empty_outer_layers(dims, &d.labels);
         let s = d.stats;
         println!(
-            "{name:<36} {:>8} {:>8.2} {:>8} {:>10.3} {:>10.3} {:>9} {:>11.2}",
-            format!("{}x{}x{}", dims[0], dims[1], dims[2]),
-            t.elapsed().as_secs_f64(),
-            v.labels.iter().filter(|&&l| l > 0).count(),
+            "| {name} | {}×{}×{} | {theirs} ({}) | {ours} ({:.3}) | {:+.0} % | {:.1} % | {} | {:.2} | {:.3} | {} | {:.2} | {seconds:.1} |",
+            dims[0],
+            dims[1],
+            dims[2],
+            paper.voxel_size()[0],
+            v.grid.voxel_size,
+            100.0 * (ours as f64 / theirs as f64 - 1.0),
+            100.0 * agree,
+            if empty.is_empty() { "none".to_string() } else { format!("{empty:?}") },
             s.min_filled,
             s.max_empty,
             s.ambiguous,
-            d.hausdorff / v.grid.voxel_size
+            d.hausdorff / v.grid.voxel_size,
         );
     }
 }

@@ -65,6 +65,18 @@ impl InsideLattice {
     /// Fraction of the lattice points in the box `[b0, b1)` that are inside the mesh (0 when the
     /// box holds no lattice point).
     pub fn occupancy(&self, b0: Point, b1: Point) -> f64 {
+        let (inside, count) = self.count(b0, b1);
+        if count == 0 { 0.0 } else { inside as f64 / count as f64 }
+    }
+
+    /// Volume of the mesh's inside (by the lattice) that lies outside the box `[b0, b1)`.
+    pub fn inside_volume_outside(&self, b0: Point, b1: Point) -> f64 {
+        let total = *self.prefix.last().unwrap_or(&0) as u64;
+        (total - self.count(b0, b1).0) as f64 * self.spacing.powi(3)
+    }
+
+    /// Inside lattice points and all lattice points in the box `[b0, b1)`.
+    fn count(&self, b0: Point, b1: Point) -> (u64, u64) {
         let range = |a: usize| -> (usize, usize) {
             let lo = ((b0[a] - self.first[a]) / self.spacing).ceil().max(0.0) as usize;
             let hi = (((b1[a] - self.first[a]) / self.spacing).ceil().max(0.0) as usize).min(self.dims[a]);
@@ -73,7 +85,7 @@ impl InsideLattice {
         let ((x0, x1), (y0, y1), (z0, z1)) = (range(0), range(1), range(2));
         let count = (x1 - x0) * (y1 - y0) * (z1 - z0);
         if count == 0 {
-            return 0.0;
+            return (0, 0);
         }
         let (px, py) = (self.dims[0] + 1, self.dims[1] + 1);
         let p = |x: usize, y: usize, z: usize| self.prefix[x + px * (y + py * z)] as i64;
@@ -82,6 +94,6 @@ impl InsideLattice {
             + p(x0, y1, z0)
             + p(x1, y0, z0)
             - p(x0, y0, z0);
-        inside as f64 / count as f64
+        (inside as u64, count as u64)
     }
 }

@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use interlock_mesh::TriMesh;
 
 use crate::arap::ArapSolver;
-use crate::{DeformOptions, Deformation, Grid, Voxelization, fit, shell};
+use crate::{DeformOptions, Deformation, Grid, MAX_EMPTY, MIN_FILLED, Voxelization, fit, shell};
 
 /// Material (of the input mesh) an empty voxel needs before it is refilled, tried in turn.
 pub const REFILLS: [f64; 2] = [0.1, 0.2];
@@ -35,8 +35,6 @@ pub const MAX_PUSHES: usize = 4;
 const LEAK: f64 = 0.01;
 /// How much deeper (in voxels) the vertices in a leaky voxel are held.
 const TIGHTER: f64 = 0.1;
-/// Least material of a filled voxel (the target).
-const MIN_FILLED: f64 = 0.25;
 /// Fits after the first, per threshold.
 const ROUNDS: usize = 6;
 /// Later fits run this fraction (1/n) of the iterations of the first.
@@ -48,6 +46,19 @@ const ROUND_SHARE: usize = 3;
 /// AngryBird want 0.1, the Cow 0.05); then refined as the module says. `None` if the ARAP
 /// system cannot be factored.
 pub fn deform_best(
+    mesh: &TriMesh,
+    voxels: &Voxelization,
+    options: &DeformOptions,
+    margins: &[f64],
+    report_samples: usize,
+) -> Option<Deformation> {
+    // Run on a worker of the pool: the fits make thousands of small parallel calls, and each one
+    // made from outside the pool sleeps and wakes the caller through a futex (a fifth of Moai's
+    // time went there).
+    rayon::scope(|_| deform_best_in_pool(mesh, voxels, options, margins, report_samples))
+}
+
+fn deform_best_in_pool(
     mesh: &TriMesh,
     voxels: &Voxelization,
     options: &DeformOptions,
@@ -73,7 +84,7 @@ pub fn deform_best(
     let refine = Refine { mesh, solver: &solver, grid, voxels, report_samples, options: chosen };
     for refill in REFILLS {
         let d = refine.run(&first, refill);
-        let done = d.as_ref().is_some_and(|d| d.stats.ambiguous == 0);
+        let done = d.as_ref().is_some_and(settled);
         if let Some(d) = d.filter(|d| better(d, best.as_ref())) {
             best = Some(d);
         }
@@ -84,13 +95,19 @@ pub fn deform_best(
     best
 }
 
-/// Fewer voxels off target, then not just barely on target (within 0.01 of a limit, where
-/// another sampling could disagree), then a smaller Hausdorff distance.
+/// Whether a fit is within 0.01 of a target somewhere, where another sampling could disagree.
+fn marginal(d: &Deformation) -> bool {
+    d.stats.min_filled < MIN_FILLED + 0.01 || d.stats.max_empty > MAX_EMPTY - 0.01
+}
+
+/// Every voxel on target with room to spare: nothing left to refine.
+fn settled(d: &Deformation) -> bool {
+    d.stats.ambiguous == 0 && !marginal(d)
+}
+
+/// Fewer voxels off target, then not marginal, then a smaller Hausdorff distance.
 fn better(d: &Deformation, than: Option<&Deformation>) -> bool {
-    let key = |d: &Deformation| {
-        let marginal = d.stats.min_filled < MIN_FILLED + 0.01 || d.stats.max_empty > 0.02 - 0.01;
-        (d.stats.ambiguous, marginal, d.hausdorff)
-    };
+    let key = |d: &Deformation| (d.stats.ambiguous, marginal(d), d.hausdorff);
     than.is_none_or(|b| key(d) < key(b))
 }
 
@@ -176,7 +193,7 @@ impl Refine<'_> {
             if better(&current, best.as_ref()) {
                 best = Some(current.clone());
             }
-            if current.stats.ambiguous == 0 && current.stats.min_filled >= MIN_FILLED + 0.01 {
+            if settled(&current) {
                 break;
             }
         }

@@ -1,11 +1,13 @@
 //! Test helpers shared by Interlock's crates: the published reference data, its expected
 //! numbers, random small puzzles, and an independent checker for disassembly plans.
 
+mod agreement;
 mod expected;
 mod random;
 mod replay;
 mod shapes;
 
+pub use agreement::best_agreement;
 pub use expected::{ExpectedRow, expected_rows};
 pub use random::{perturb_puzzle, random_puzzle};
 pub use replay::{ReplayError, ReplayStep, replay_plan, replay_solver_plan};

@@ -61,6 +61,20 @@ pub fn voxelize_into(
     tell(&format!("{} triangles read; sampling the inside and searching grid placements", mesh.triangles.len()));
     let v = voxelize(&mesh, &options)?;
     let g = v.grid;
+    let layer_name = |&(axis, layer): &(usize, usize)| format!("{} = {layer}", ["x", "y", "z"][axis]);
+    let empty_layers: Vec<String> = v.empty_outer_layers.iter().map(layer_name).collect();
+    if !empty_layers.is_empty() {
+        warnings.push(format!(
+            "the naive grid leaves the outer layer(s) {} empty (without --no-optimize the model spans the grid)",
+            empty_layers.join(", ")
+        ));
+    }
+    for cell in &v.layer_fills {
+        eprintln!(
+            "interlock: filled the voxel {cell:?}, which holds {:.2} of material, so that its outer layer is used (no grid size fills it more)",
+            v.occupancy[cell[0] + g.dims[0] * (cell[1] + g.dims[1] * cell[2])]
+        );
+    }
     if !no_optimize {
         tell("deforming the mesh into the shell (ARAP, then L-BFGS)");
     }
@@ -124,6 +138,10 @@ pub fn voxelize_into(
         "deformed": deformation.is_some(),
         "self_intersecting": { "input": input_self_intersects, "output": output_self_intersects },
         "grids_tried": v.candidates,
+        "grids_spanning": v.spanning_candidates,
+        "fill_threshold": options.fill_threshold,
+        "empty_outer_layers": empty_layers,
+        "layer_fills": v.layer_fills,
         "lattice_points": v.lattice_points,
         "energy": { "naive_grid": v.naive_energy, "chosen_grid": v.energy, "sampled": v.stats.energy },
         "occupancy_before": { "min_filled": v.stats.min_filled, "max_empty": v.stats.max_empty, "ambiguous": v.stats.ambiguous },
@@ -143,12 +161,17 @@ pub fn voxelize_into(
         eprintln!("interlock: warning: {w}");
     }
     println!(
-        "{}x{}x{} voxels of {:.6}: {} filled, E_voxel {:.3} (naive grid {:.3}), min filled {:.2}, max empty {:.3} -> {}",
+        "{}x{}x{} voxels of {:.6}: {} filled, {}, E_voxel {:.3} (naive grid {:.3}), min filled {:.2}, max empty {:.3} -> {}",
         g.dims[0],
         g.dims[1],
         g.dims[2],
         g.voxel_size,
         shape.filled_voxels(),
+        if empty_layers.is_empty() {
+            "every outer layer used".to_string()
+        } else {
+            format!("empty outer layers {}", empty_layers.join(", "))
+        },
         v.energy,
         v.naive_energy,
         after.min_filled,
