@@ -84,9 +84,16 @@ pub fn has_self_intersections(mesh: &TriMesh) -> Option<bool> {
     to_manifold(mesh, "the mesh").ok().map(|m| m.has_self_intersections())
 }
 
+/// A closed surface of a cut holding less than this fraction of a voxel is a speck, not a part:
+/// where the mesh grazes a cell wall the boolean leaves slivers of a few triangles (on Moai, a
+/// few thousandths of a voxel across and no volume), which would print as loose crumbs. A
+/// real detached feature holds far more, stays, and fails the mechanical check.
+pub const SPECK: f64 = 1e-4;
+
 /// The smooth pieces of `puzzle` cut from `mesh` (in the frame of the puzzle files: grid
 /// centred at the origin), each the mesh ∩ the piece's voxel cells shrunk by `tolerance`
-/// (a fraction of the voxel size). A piece the mesh misses entirely comes out empty.
+/// (a fraction of the voxel size), without [`SPECK`]s, with how many were dropped. A piece the
+/// mesh misses entirely comes out empty.
 ///
 /// # Errors
 /// [`BooleanError`] from the first piece that fails.
@@ -95,9 +102,38 @@ pub fn smooth_pieces(
     mesh: &TriMesh,
     tolerance: f64,
     backend: &dyn MeshBoolean,
-) -> Result<Vec<TriMesh>, BooleanError> {
+) -> Result<Vec<(TriMesh, usize)>, BooleanError> {
+    let voxel = puzzle.voxel_size().iter().product::<f64>();
     (0..puzzle.num_pieces())
         .into_par_iter()
-        .map(|p| backend.intersect(&piece_mesh(puzzle, p, tolerance), mesh))
+        .map(|p| backend.intersect(&piece_mesh(puzzle, p, tolerance), mesh).map(|m| without_specks(&m, SPECK * voxel)))
         .collect()
+}
+
+/// `mesh` without its closed surfaces of less than `min_volume` (by absolute volume), and how
+/// many those were.
+pub fn without_specks(mesh: &TriMesh, min_volume: f64) -> (TriMesh, usize) {
+    let parts = mesh.split_edge_components();
+    if parts.len() <= 1 {
+        return (mesh.clone(), 0);
+    }
+    let (kept, dropped): (Vec<TriMesh>, Vec<TriMesh>) = parts.into_iter().partition(|p| p.volume().abs() >= min_volume);
+    // Keep the vertices the kept triangles use, in their order (no welding: distinct sheets
+    // that touch keep their own vertices).
+    let mut remap = vec![u32::MAX; mesh.positions.len()];
+    let mut positions = Vec::new();
+    let triangles = kept
+        .into_iter()
+        .flat_map(|p| p.triangles)
+        .map(|t| {
+            t.map(|i| {
+                if remap[i as usize] == u32::MAX {
+                    remap[i as usize] = positions.len() as u32;
+                    positions.push(mesh.positions[i as usize]);
+                }
+                remap[i as usize]
+            })
+        })
+        .collect();
+    (TriMesh { positions, triangles }, dropped.len())
 }

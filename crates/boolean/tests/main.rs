@@ -10,7 +10,9 @@ fn cow_pieces_add_up_to_the_mesh_and_match_the_authors() {
     let dir = reference_dir().join("puzzles/fig_1_teaser/Cow_4x7x8_E1_K4_L6");
     let puzzle = read_puzzle(&dir.join("Cow_4x7x8_E1_K4_L6.puz")).expect("puzzle");
     let mesh = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("mesh");
-    let pieces = smooth_pieces(&puzzle, &mesh, 0.0, &ManifoldBoolean).expect("boolean");
+    let cut = smooth_pieces(&puzzle, &mesh, 0.0, &ManifoldBoolean).expect("boolean");
+    assert!(cut.iter().all(|(_, specks)| *specks == 0), "the authors' Cow cuts cleanly");
+    let pieces: Vec<_> = cut.into_iter().map(|(m, _)| m).collect();
     assert_eq!(pieces.len(), 4);
     // The pieces hold the whole mesh but for the hidden E1 voxel, which is fully inside the
     // mesh and belongs to no piece.
@@ -65,7 +67,11 @@ fn every_reference_smooth_result_matches_the_authors_pieces() {
         let path = reference_dir().join("puzzles").join(puz);
         let puzzle = read_puzzle(&path).expect("puzzle");
         let mesh = read_mesh(&reference_dir().join("meshes").join(mesh)).expect("mesh");
-        let pieces = smooth_pieces(&puzzle, &mesh, 0.0, &ManifoldBoolean).expect("boolean");
+        let pieces: Vec<_> = smooth_pieces(&puzzle, &mesh, 0.0, &ManifoldBoolean)
+            .expect("boolean")
+            .into_iter()
+            .map(|(m, _)| m)
+            .collect();
         let checks = mechanical_check(&puzzle, &pieces, 4, 0.02);
         for (i, p) in pieces.iter().enumerate() {
             assert!(p.topology().is_closed_manifold(), "{puz} piece {}", i + 1);
@@ -79,4 +85,28 @@ fn every_reference_smooth_result_matches_the_authors_pieces() {
         }
     }
     assert_eq!(report.len(), 13, "5 + 5 + 3 pieces: {report:?}");
+}
+
+/// Specks (closed surfaces of almost no volume) go, real parts stay, whatever their order.
+#[test]
+fn specks_are_dropped_and_parts_kept() {
+    use interlock_boolean::without_specks;
+    use interlock_model::{Dims, Puzzle};
+    // Two separate unit cubes as one mesh, plus a speck: a cube a thousandth across.
+    let puzzle = Puzzle::new(Dims::new(3, 1, 1), [1.0; 3], vec![1, 0, 1]).expect("puzzle");
+    let two = interlock_mesh::piece_mesh(&puzzle, 0, 0.0);
+    let tiny = Puzzle::new(Dims::new(1, 1, 1), [1e-3; 3], vec![1]).expect("puzzle");
+    let speck = interlock_mesh::piece_mesh(&tiny, 0, 0.0);
+    let n = two.positions.len() as u32;
+    let mut both = two.clone();
+    both.positions.extend(speck.positions.iter().map(|p| p.map(|c| c + 5.0)));
+    both.triangles.extend(speck.triangles.iter().map(|t| t.map(|i| i + n)));
+    assert_eq!(both.edge_components(), 3);
+    let (clean, dropped) = without_specks(&both, 1e-4);
+    assert_eq!(dropped, 1);
+    assert_eq!(clean.edge_components(), 2);
+    assert!((clean.volume() - 2.0).abs() < 1e-9, "{}", clean.volume());
+    assert!(clean.topology().is_closed_manifold());
+    assert_eq!(clean.positions.len(), two.positions.len());
+    assert_eq!(without_specks(&two, 1e-4).1, 0);
 }

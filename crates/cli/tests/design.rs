@@ -134,12 +134,19 @@ fn a_mesh_becomes_a_printable_puzzle_in_one_command() {
         "report.json",
         "print/pieces.3mf",
         "print/smooth_pieces.3mf",
+        "print/check.json",
     ] {
         assert!(dir.path().join("cow").join(f).is_file(), "{f} written");
     }
     for stage in ["[1/3]", "[2/3]", "[3/3]"] {
         assert!(run.stderr.contains(stage), "{}", run.stderr);
     }
+    // Every smooth piece passes the mechanical check, and the report says so.
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("cow/report.json")).expect("report"))
+            .expect("JSON");
+    assert_eq!(report["mechanical_check"]["passes"], true, "{}", report["mechanical_check"]);
+    assert_eq!(report["mechanical_check"]["pieces"].as_array().map(Vec::len), Some(3));
     let smooth = interlock_mesh::read_mesh(&dir.path().join("cow/print/smooth_pieces.3mf")).expect("3mf reads");
     assert!(smooth.volume() > 0.0);
     let no_size = interlock(dir.path(), &["design", &cow, "--pieces", "3", "--level", "3", "--out", "x"]);

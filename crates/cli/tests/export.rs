@@ -67,7 +67,18 @@ fn smooth_pieces_are_cut_checked_and_written() {
     let mesh = arg(&reference.join("meshes/Cow_after_optimization.obj"));
     let run =
         interlock(dir.path(), &["export", &puz, "--mesh", &mesh, "--format", "stl", "--tolerance", "0", "--out", "s"]);
-    assert_eq!(run.code, 0, "{}", run.stderr);
+    // The authors' own pieces leave some voxels nearly empty: the check says which piece and why,
+    // records it, and the export fails (exit 1) with every file written.
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    assert!(run.stdout.contains("FAILS the mechanical check"), "{}", run.stdout);
+    assert!(run.stderr.contains("smooth piece") && run.stderr.contains("almost no material"), "{}", run.stderr);
+    let check: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("s/check.json")).expect("check.json"))
+            .expect("JSON");
+    assert_eq!(check["passes"], false);
+    let pieces = check["pieces"].as_array().expect("pieces");
+    assert_eq!(pieces.len(), 4);
+    assert!(pieces.iter().any(|p| p["passes"] == false && !p["thin_voxels"].as_array().expect("list").is_empty()));
     let mut total = 0.0;
     for i in 1..=4 {
         let m = read_mesh(&dir.path().join(format!("s/smooth_piece{i}.stl"))).expect("smooth piece");
@@ -76,6 +87,4 @@ fn smooth_pieces_are_cut_checked_and_written() {
     let whole = read_mesh(&reference.join("meshes/Cow_after_optimization.obj")).expect("cow").volume();
     // All of the mesh but its hidden E1 voxel (0.25³), to STL's single precision.
     assert!((total - (whole - 0.25f64.powi(3))).abs() < 1e-3 * whole, "{total} vs {whole}");
-    // The authors' own pieces leave some voxels nearly empty; the check says so.
-    assert!(run.stdout.contains("FAILS the mechanical check") && run.stderr.contains("thin voxel"), "{}", run.stdout);
 }

@@ -18,8 +18,15 @@ fn voxelize_writes_a_volume_a_placed_mesh_and_a_report() {
     let r: Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("v/report.json")).expect("report"))
         .expect("JSON");
     assert_eq!(r["dims"], serde_json::json!([4, 7, 8]));
-    assert!(r["energy"]["chosen_grid"].as_f64() <= r["energy"]["naive_grid"].as_f64());
+    // The naive grid spans the Cow too, so it competed, and lost or tied.
+    let e = &r["energy_scale_free"];
+    assert!(e["chosen_grid"].as_f64() <= e["naive_grid"].as_f64(), "{e}");
     assert_eq!(r["filled_voxels"], shape.filled_voxels());
+    // The model spans the grid: every outer layer holds a filled voxel.
+    assert_eq!(r["empty_outer_layers"], serde_json::json!([]));
+    assert!(interlock_deform::empty_outer_layers([4, 7, 8], shape.labels()).is_empty());
+    assert!(r["grids_spanning"].as_u64().is_some_and(|n| n > 0));
+    assert!(run.stdout.contains("every outer layer used"), "{}", run.stdout);
     assert_eq!(r["deformed"], true);
     assert!(r["occupancy_after"]["max_empty"].as_f64() <= r["occupancy_before"]["max_empty"].as_f64());
     assert!(r["iterations"].as_array().is_some_and(|i| i.len() > 2));
@@ -53,6 +60,8 @@ fn bad_voxelize_input_exits_2() {
         (vec![cow()], "required"),
         (vec![cow(), "--resolution".into(), "5000".into()], "between 1 and"),
         (vec!["missing.obj".into(), "--resolution".into(), "4".into()], "missing.obj"),
+        // The Cow cannot span 12 layers along x and one along z: refused, with dims that fit.
+        (vec![cow(), "--dims".into(), "12x4x1".into()], "proportions suit"),
     ];
     for (args, message) in cases {
         let mut all = vec!["voxelize".to_string(), "--out".into(), "o".into()];
@@ -62,4 +71,17 @@ fn bad_voxelize_input_exits_2() {
         assert_eq!(run.code, 2, "{all:?}: {}", run.stderr);
         assert!(run.stderr.contains(message), "{all:?}: {}", run.stderr);
     }
+}
+
+#[test]
+fn a_resolution_puts_that_many_voxels_along_the_longest_side_all_used() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = interlock(dir.path(), &["voxelize", &cow(), "--resolution", "6", "--out", "r"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let shape = interlock_model::read_puzzle(&dir.path().join("r/volume.vol")).expect("volume reads");
+    let dims = shape.dims().as_array();
+    // The Cow is longest along z.
+    assert_eq!(dims[2], 6, "{dims:?}");
+    assert!(dims[0] < 6 && dims[1] <= 6, "{dims:?}");
+    assert!(interlock_deform::empty_outer_layers(dims, shape.labels()).is_empty(), "{dims:?}");
 }

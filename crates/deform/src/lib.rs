@@ -104,7 +104,9 @@ pub struct Voxelization {
     pub labels: Vec<u8>,
     /// E_voxel of the chosen grid (lattice estimate).
     pub energy: f64,
-    /// E_voxel of the naive grid (smallest size, centred).
+    /// The naive grid (the smallest voxel size that holds the mesh, centred).
+    pub naive_grid: Grid,
+    /// E_voxel of the naive grid.
     pub naive_energy: f64,
     /// Grids tried.
     pub candidates: usize,
@@ -228,6 +230,7 @@ pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelizatio
         layer_fills,
         labels,
         energy: placement.energy,
+        naive_grid: naive,
         naive_energy: scores[0].1,
         candidates: grids.len(),
         spanning_candidates: scores.iter().filter(|s| s.0 == 0).count(),

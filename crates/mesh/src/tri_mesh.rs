@@ -164,6 +164,29 @@ impl TriMesh {
 
     /// Groups of triangles connected through shared edges: 1 for one connected surface.
     pub fn edge_components(&self) -> usize {
+        let roots = self.edge_component_roots();
+        roots.iter().enumerate().filter(|&(i, &r)| i == r).count()
+    }
+
+    /// The connected surfaces (through shared edges) as meshes of their own, in the order of
+    /// their first triangle; every one keeps the whole vertex list (unused vertices are
+    /// harmless to the callers: volumes, winding numbers, booleans).
+    pub fn split_edge_components(&self) -> Vec<TriMesh> {
+        let roots = self.edge_component_roots();
+        let mut index: HashMap<usize, usize> = HashMap::new();
+        let mut parts: Vec<Vec<[u32; 3]>> = Vec::new();
+        for (t, &r) in self.triangles.iter().zip(&roots) {
+            let k = *index.entry(r).or_insert_with(|| {
+                parts.push(Vec::new());
+                parts.len() - 1
+            });
+            parts[k].push(*t);
+        }
+        parts.into_iter().map(|triangles| TriMesh { positions: self.positions.clone(), triangles }).collect()
+    }
+
+    /// The representative triangle of every triangle's edge-connected group (union-find).
+    fn edge_component_roots(&self) -> Vec<usize> {
         let mut parent: Vec<usize> = (0..self.triangles.len()).collect();
         fn find(parent: &mut [usize], mut x: usize) -> usize {
             while parent[x] != x {
@@ -184,7 +207,7 @@ impl TriMesh {
                 }
             }
         }
-        (0..self.triangles.len()).filter(|&i| find(&mut parent, i) == i).count()
+        (0..self.triangles.len()).map(|i| find(&mut parent, i)).collect()
     }
 
     /// The mesh with every position mapped by `f`.

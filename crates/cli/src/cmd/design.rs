@@ -188,9 +188,19 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
         stage(3, "exporting voxel and smooth pieces for printing");
         let smooth = args.search.out.join("voxelize/optimized.obj");
         let print = args.search.out.join("print");
-        in_pool(args.search.jobs, || {
+        let (exported, check) = in_pool(args.search.jobs, || {
             super::export::export_into(puzzle, Some(&smooth), 0.02, crate::args::MeshFormat::ThreeMf, None, &print)
         })??;
+        if let Some(check) = check {
+            writer.record("mechanical_check", check)?;
+        }
+        if exported != Outcome::Success {
+            eprintln!(
+                "interlock: the puzzle is designed, but its printed pieces fail the checks above (see {}/check.json); try another --dims or --seed",
+                print.display()
+            );
+            return Ok(Outcome::TaskFailed);
+        }
     }
     Ok(result)
 }
@@ -283,6 +293,17 @@ impl<'a> Writer<'a> {
         report["found_at_seconds"] = json!(self.start.elapsed().as_secs_f64());
         let written = self.write_puzzle(&shape, puzzle, &mut report)?;
         anyhow::ensure!(written == level, "the hunt's best has level {written} on file, not {level}");
+        self.write("report.json", &serde_json::to_string_pretty(&report)?)
+    }
+
+    /// Adds `key` to the written report.json (for what runs after the design, like the
+    /// mechanical check of the printed pieces).
+    fn record(&self, key: &str, value: serde_json::Value) -> anyhow::Result<()> {
+        let path = self.search.out.join("report.json");
+        let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+        let mut report: serde_json::Value =
+            serde_json::from_str(&text).with_context(|| format!("reading {}", path.display()))?;
+        report[key] = value;
         self.write("report.json", &serde_json::to_string_pretty(&report)?)
     }
 

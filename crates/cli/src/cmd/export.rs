@@ -6,16 +6,19 @@ use interlock_formats::write_atomic;
 use interlock_mesh::{TriMesh, piece_mesh, read_mesh, write_3mf, write_obj, write_stl};
 use interlock_model::read_puzzle;
 use rayon::prelude::*;
+use serde_json::json;
 
 use crate::Outcome;
 use crate::args::{ExportArgs, MeshFormat};
 
 pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
     let puzzle = read_puzzle(&args.puzzle)?;
-    export_into(&puzzle, args.mesh.as_deref(), args.tolerance, args.format, args.voxel_mm, &args.out)
+    Ok(export_into(&puzzle, args.mesh.as_deref(), args.tolerance, args.format, args.voxel_mm, &args.out)?.0)
 }
 
-/// Writes the voxel pieces of `puzzle` (and its smooth pieces cut from `mesh`) into `dir`.
+/// Writes the voxel pieces of `puzzle` (and its smooth pieces cut from `mesh`, with their
+/// mechanical check in check.json) into `dir`. The outcome fails when a piece mesh is not closed
+/// or a smooth piece fails the check; the check's record comes back for reports.
 pub fn export_into(
     puzzle: &interlock_model::Puzzle,
     mesh: Option<&std::path::Path>,
@@ -23,7 +26,7 @@ pub fn export_into(
     format: MeshFormat,
     voxel_mm: Option<f64>,
     dir: &std::path::Path,
-) -> anyhow::Result<Outcome> {
+) -> anyhow::Result<(Outcome, Option<serde_json::Value>)> {
     if !(0.0..0.5).contains(&tolerance) {
         bail!("--tolerance {tolerance}: give a fraction of the voxel size from 0 up to (not including) 0.5");
     }
@@ -53,12 +56,15 @@ pub fn export_into(
             let (msg, shown) = (e.to_string(), path.display().to_string());
             anyhow::anyhow!(if msg.contains(&shown) { msg } else { format!("{shown}: {msg}") })
         })?;
-        let smooth = smooth_pieces(puzzle, &smooth_input, tolerance, &ManifoldBoolean)
+        let cut = smooth_pieces(puzzle, &smooth_input, tolerance, &ManifoldBoolean)
             .with_context(|| format!("cutting smooth pieces from {}", path.display()))?;
+        let specks: Vec<usize> = cut.iter().map(|(_, s)| *s).collect();
+        let smooth: Vec<TriMesh> = cut.into_iter().map(|(m, _)| m).collect();
         let checks = mechanical_check(puzzle, &smooth, 5, 0.05);
         let scaled: Vec<TriMesh> = smooth.iter().map(|m| m.clone().map_positions(|v| v.map(|c| c * scale))).collect();
         write_set(dir, format, "smooth_piece", "smooth_pieces", &scaled)?;
-        for (c, m) in checks.iter().zip(&smooth) {
+        let mut records = Vec::new();
+        for ((c, m), &dropped) in checks.iter().zip(&smooth).zip(&specks) {
             let verdict = if c.passes() { "ok".to_string() } else { "FAILS the mechanical check".to_string() };
             println!(
                 "smooth_piece{}: {} triangles, volume {:.6}, {} part(s), least material in a voxel {:.2}, {} vertices outside its cells: {verdict}",
@@ -69,18 +75,61 @@ pub fn export_into(
                 c.min_material,
                 c.outside_vertices
             );
-            if !c.passes() {
+            let reasons = failure_reasons(c);
+            if !reasons.is_empty() {
                 eprintln!(
-                    "interlock: warning: smooth piece {} may not work as designed: {} part(s), {} thin voxel(s), {} vertices outside its cells",
+                    "interlock: smooth piece {} fails the mechanical check, so the printed puzzle may not move as designed: {}",
                     c.piece + 1,
-                    c.components,
-                    c.thin_voxels.len(),
-                    c.outside_vertices
+                    reasons.join("; ")
                 );
+                outcome = Outcome::TaskFailed;
             }
+            records.push(json!({
+                "piece": c.piece + 1,
+                "passes": c.passes(),
+                "parts": c.components,
+                "voxels": c.voxels,
+                "thin_voxels": c.thin_voxels,
+                "least_material": c.min_material,
+                "vertices_outside_cells": c.outside_vertices,
+                "specks_removed": dropped,
+                "reasons": reasons,
+            }));
         }
+        let report = json!({
+            "mesh": path.display().to_string(),
+            "tolerance": tolerance,
+            "least_material_per_voxel": 0.05,
+            "passes": records.iter().all(|r| r["passes"] == json!(true)),
+            "pieces": records,
+        });
+        let check_path = dir.join("check.json");
+        write_atomic(&check_path, serde_json::to_string_pretty(&report)?.as_bytes())
+            .with_context(|| format!("writing {}", check_path.display()))?;
+        return Ok((outcome, Some(report)));
     }
-    Ok(outcome)
+    Ok((outcome, None))
+}
+
+/// What fails in `c`, in words (empty when it passes).
+fn failure_reasons(c: &interlock_boolean::PieceCheck) -> Vec<String> {
+    let mut reasons = Vec::new();
+    if c.components != 1 {
+        reasons.push(format!("{} separate parts instead of one solid", c.components));
+    }
+    if !c.thin_voxels.is_empty() {
+        reasons.push(format!(
+            "{} voxel(s) with almost no material ({:?}{}; least {:.2})",
+            c.thin_voxels.len(),
+            &c.thin_voxels[..c.thin_voxels.len().min(4)],
+            if c.thin_voxels.len() > 4 { " ..." } else { "" },
+            c.min_material
+        ));
+    }
+    if c.outside_vertices > 0 {
+        reasons.push(format!("{} vertices outside its cells", c.outside_vertices));
+    }
+    reasons
 }
 
 /// Writes `meshes` as `<stem><i>.<ext>` files, or one `<all>.3mf` / `<all>.obj` as the format

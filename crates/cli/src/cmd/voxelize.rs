@@ -144,6 +144,11 @@ pub fn voxelize_into(
         "layer_fills": v.layer_fills,
         "lattice_points": v.lattice_points,
         "energy": { "naive_grid": v.naive_energy, "chosen_grid": v.energy, "sampled": v.stats.energy },
+        // What the search compares: E_voxel · w², ambiguity per unit of surface.
+        "energy_scale_free": {
+            "naive_grid": v.naive_energy * v.naive_grid.voxel_size.powi(2),
+            "chosen_grid": v.energy * g.voxel_size.powi(2),
+        },
         "occupancy_before": { "min_filled": v.stats.min_filled, "max_empty": v.stats.max_empty, "ambiguous": v.stats.ambiguous },
         "occupancy_after": { "min_filled": after.min_filled, "max_empty": after.max_empty, "ambiguous": after.ambiguous },
         "iterations": deformation.as_ref().map(|d| d.iterations.iter().map(|(ev, es)| json!({ "e_voxel": ev, "e_shape": es })).collect::<Vec<_>>()),
