@@ -2,9 +2,10 @@
 //! supplementary material; our formulation in shape-optimization.md).
 //!
 //! [`voxelize`] samples the mesh's inside on a fine lattice once ([`InsideLattice`], fast
-//! winding numbers), searches the grid placement with the least ambiguous voxelisation
-//! (TransformationOpt, [`transformation_opt`](self)), fills the voxels that are at least half
-//! inside, and measures the result again by direct sampling.
+//! winding numbers), searches the grid placement that spans the grid (every outer layer used)
+//! with the least ambiguous voxelisation (TransformationOpt, [`transformation_opt`](self)),
+//! fills the voxels that hold at least [`FILL_THRESHOLD`] of the mesh, and measures the result
+//! again by direct sampling.
 //!
 //! Then [`deform_to_shell`] moves the mesh into the shell of that voxelisation (ShellGeneration,
 //! [`shell`](self)) as rigidly as possible ([`arap`](self) local/global steps with one
@@ -36,8 +37,10 @@ pub enum VoxelizeError {
     /// A dimension or the resolution is zero or too large.
     #[error("grid size {0}: each dimension must be between 1 and 64 (the largest grid the solver takes)")]
     BadSize(String),
-    /// No voxel is at least half inside the mesh (is it closed and outward oriented?).
-    #[error("no voxel is at least half inside the mesh; is it closed, outward oriented and large enough for the grid?")]
+    /// No voxel holds enough of the mesh to be filled (is it closed and outward oriented?).
+    #[error(
+        "no voxel holds enough of the mesh to be filled; is it closed, outward oriented and large enough for the grid?"
+    )]
     Empty,
     /// No voxel size lets the mesh use every layer of the asked grid.
     #[error(

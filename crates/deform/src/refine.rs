@@ -1,6 +1,6 @@
 //! Keeping thin features where they are: the voxelisation's second look at the mesh.
 //!
-//! At coarse grids an ear or a leg often fills less than half of a voxel, so the 0.5 rule
+//! At coarse grids an ear or a leg often fills only a sliver of a voxel, so the fill rule
 //! leaves that voxel empty and the shell then pushes the whole feature out of it, by most of a
 //! voxel: the look changes. After
 //! a first fit, [`deform_best`] *refills* the empty voxels that hold some material of the input
@@ -11,10 +11,10 @@
 //! less than 0.25 after [`MAX_PUSHES`] rounds is emptied again for good. It keeps the fit with the
 //! fewest voxels off target, then the smallest Hausdorff distance; if the first threshold leaves
 //! voxels off target, the next one is tried. Once material leaks into an empty voxel (> 0.01), the
-//! vertices there and all later pulls are held 0.1 voxel deeper inside the shell. On the reference
-//! meshes this brings the Hausdorff distance from 0.83–0.88 to 0.40 (Cow), 0.46 (Moai) and 0.51
-//! (AngryBird) voxel with every voxel on target (our addition to Algorithm 1, which fixes the
-//! voxels after TransformationOpt).
+//! vertices there and all later pulls are held 0.1 voxel deeper inside the shell. A fit is done
+//! when every voxel is on target with 0.01 to spare (another sampling must agree). On the
+//! reference meshes the Hausdorff distance ends at 0.39–0.44 voxel with every voxel on target
+//! (our addition to Algorithm 1, which fixes the voxels after TransformationOpt).
 
 use rayon::prelude::*;
 

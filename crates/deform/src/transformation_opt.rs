@@ -2,10 +2,12 @@
 //! (origin and voxel size) under which the mesh's voxelisation is least ambiguous.
 //!
 //! E_voxel(t, w) = Σ_v min(occ(v), 1 − occ(v)) over the voxels of the grid with origin t and
-//! voxel size w; it is 0 when every voxel is entirely inside or outside. The search tries a
-//! lattice of voxel sizes (from the smallest that fits the mesh up to `size_range` larger) and,
-//! for each, a lattice of origins within the slack the grid leaves around the mesh, and keeps the
-//! minimum (ties to the first tried, so the result is deterministic).
+//! voxel size w, plus the material outside the grid; it is 0 when every voxel is entirely inside
+//! or outside. The grid must be *spanned*, as in the paper's volumes: every outer layer holds a
+//! filled voxel. So the search tries voxel sizes only over the range at which that is possible
+//! ([`size_range`]), and for each a lattice of origins within the room the grid leaves around
+//! the mesh; `voxelize` keeps the spanning grid of least E_voxel · w² (ties to the first tried,
+//! so the result is deterministic).
 
 use interlock_mesh::Point;
 
