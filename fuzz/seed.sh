@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Seed corpora for the fuzz targets, made from ../shared/reference with the interlock binary
+# Seed corpora for the fuzz targets, made from data/reference (shipped) with the interlock binary
 # (argument 1, default ../target/debug/interlock). Writes fuzz/corpus/<target>/ (not committed).
 set -euo pipefail
 cd "$(dirname "$0")"
 bin=${1:-../target/debug/interlock}
-ref=../../shared/reference
+ref=../data/reference
 mkdir -p corpus/{puz,xmpuzzle,obj,stl,ply,threemf,viewer_api}
 n=0
 for f in $(find "$ref/puzzles" -name '*.puz' | sort) $(find "$ref/volumes" -name '*.vol' | sort); do

@@ -2,7 +2,7 @@
 """Independent check of `interlock voxelize` output: numpy only, none of our code.
 
     python3 -m pip install numpy          # the one dependency
-    python3 scripts/check_voxelize.py INPUT_MESH.obj OUT_DIR [--strict]
+    python3 scripts/check_voxelize.py INPUT_MESH.obj[.gz] OUT_DIR [--strict]
 
 Reads OUT_DIR/volume.vol and OUT_DIR/optimized.obj (grid centred at the origin) and measures:
 * every voxel's material by ray parity along z (8x8 rays per voxel, 8 depth samples each);
@@ -14,6 +14,7 @@ Prints one JSON line. With --strict it exits 1 unless every empty voxel holds at
 filled one at least 0.25, no vertex is outside the grid, no outer layer is empty and the Hausdorff
 distance is at most half a voxel.
 """
+import gzip
 import json
 import sys
 
@@ -22,7 +23,7 @@ import numpy as np
 
 def read_obj(path):
     v, f = [], []
-    for line in open(path):
+    for line in (gzip.open(path, "rt") if path.endswith(".gz") else open(path)):
         w = line.split()
         if not w:
             continue

@@ -3,13 +3,13 @@
 use interlock_boolean::{ManifoldBoolean, mechanical_check, smooth_pieces};
 use interlock_mesh::read_mesh;
 use interlock_model::read_puzzle;
-use interlock_testkit::reference_dir;
+use interlock_testkit::{reference_dir, reference_mesh};
 
 #[test]
 fn cow_pieces_add_up_to_the_mesh_and_match_the_authors() {
     let dir = reference_dir().join("puzzles/fig_1_teaser/Cow_4x7x8_E1_K4_L6");
     let puzzle = read_puzzle(&dir.join("Cow_4x7x8_E1_K4_L6.puz")).expect("puzzle");
-    let mesh = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("mesh");
+    let mesh = read_mesh(&reference_mesh("Cow_after_optimization")).expect("mesh");
     let cut = smooth_pieces(&puzzle, &mesh, 0.0, &ManifoldBoolean).expect("boolean");
     assert!(cut.iter().all(|(_, specks)| *specks == 0), "the authors' Cow cuts cleanly");
     let pieces: Vec<_> = cut.into_iter().map(|(m, _)| m).collect();
@@ -22,7 +22,7 @@ fn cow_pieces_add_up_to_the_mesh_and_match_the_authors() {
     assert!((total - whole).abs() < 1e-3 * whole, "pieces {total} vs mesh minus the hole {whole}");
     for (i, p) in pieces.iter().enumerate() {
         assert!(p.topology().is_closed_manifold(), "piece {} {:?}", i + 1, p.topology());
-        let theirs = dir.join(format!("smooth_piece{}.obj", i + 1));
+        let theirs = dir.join(format!("smooth_piece{}.obj.gz", i + 1));
         if theirs.is_file() {
             let v = read_mesh(&theirs).expect("authors' piece").volume();
             assert!(
@@ -42,10 +42,9 @@ fn cow_pieces_add_up_to_the_mesh_and_match_the_authors() {
 #[test]
 fn self_intersections_are_detected() {
     use interlock_boolean::has_self_intersections;
-    let meshes = reference_dir().join("meshes");
-    let bird = read_mesh(&meshes.join("AngryBird_after_optimization.obj")).expect("bird");
+    let bird = read_mesh(&reference_mesh("AngryBird_after_optimization")).expect("bird");
     assert_eq!(has_self_intersections(&bird), Some(true), "rust-crates.md: AngryBird self-intersects");
-    let cow = read_mesh(&meshes.join("Cow_after_optimization.obj")).expect("cow");
+    let cow = read_mesh(&reference_mesh("Cow_after_optimization")).expect("cow");
     assert_eq!(has_self_intersections(&cow), Some(false));
 }
 
@@ -54,19 +53,16 @@ fn every_reference_smooth_result_matches_the_authors_pieces() {
     let cases = [
         (
             "fig_13_results_smooth/Angry_bird_7x6x8_E1_K5_L10/Angry_bird_7x6x8_E1_K5_L10.puz",
-            "AngryBird_after_optimization.obj",
+            "AngryBird_after_optimization",
         ),
-        ("fig_13_results_smooth/Pumpkin_9x9x9_E1_K5_L9/Pumpkin_9x9x9_E1_K5_L9.puz", "Pumpkin_after_optimization.obj"),
-        (
-            "fig_13_results_smooth/Squirrel_6x9x8_E1_K3_L10/Squirrel_6x9x8_E1_K3_L10.puz",
-            "Squirrel_after_optimization.obj",
-        ),
+        ("fig_13_results_smooth/Pumpkin_9x9x9_E1_K5_L9/Pumpkin_9x9x9_E1_K5_L9.puz", "Pumpkin_after_optimization"),
+        ("fig_13_results_smooth/Squirrel_6x9x8_E1_K3_L10/Squirrel_6x9x8_E1_K3_L10.puz", "Squirrel_after_optimization"),
     ];
     let mut report = Vec::new();
     for (puz, mesh) in cases {
         let path = reference_dir().join("puzzles").join(puz);
         let puzzle = read_puzzle(&path).expect("puzzle");
-        let mesh = read_mesh(&reference_dir().join("meshes").join(mesh)).expect("mesh");
+        let mesh = read_mesh(&reference_mesh(mesh)).expect("mesh");
         let pieces: Vec<_> = smooth_pieces(&puzzle, &mesh, 0.0, &ManifoldBoolean)
             .expect("boolean")
             .into_iter()
@@ -76,7 +72,7 @@ fn every_reference_smooth_result_matches_the_authors_pieces() {
         for (i, p) in pieces.iter().enumerate() {
             assert!(p.topology().is_closed_manifold(), "{puz} piece {}", i + 1);
             assert_eq!(checks[i].outside_vertices, 0, "{puz} piece {}", i + 1);
-            let theirs = path.with_file_name(format!("smooth_piece{}.obj", i + 1));
+            let theirs = path.with_file_name(format!("smooth_piece{}.obj.gz", i + 1));
             if let Ok(t) = read_mesh(&theirs) {
                 let rel = (p.volume() - t.volume()).abs() / t.volume().abs();
                 report.push(format!("{puz} piece {}: relative volume difference {rel:.1e}", i + 1));

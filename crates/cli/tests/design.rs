@@ -1,5 +1,6 @@
 //! `interlock design` / `interlock modify`: outputs, exit codes, determinism, bad input.
 
+use interlock_testkit::reference_mesh;
 use serde_json::Value;
 
 use crate::util::{arg, file, interlock};
@@ -123,7 +124,7 @@ fn bad_design_requests_exit_2() {
 #[test]
 fn a_mesh_becomes_a_printable_puzzle_in_one_command() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let cow = arg(&interlock_testkit::reference_dir().join("meshes/Cow_after_optimization.obj"));
+    let cow = arg(&reference_mesh("Cow_after_optimization"));
     let run =
         interlock(dir.path(), &["design", &cow, "--dims", "4x7x8", "--pieces", "3", "--level", "3", "--out", "cow"]);
     assert_eq!(run.code, 0, "{}", run.stderr);

@@ -2,6 +2,7 @@
 
 use interlock_mesh::read_mesh;
 use interlock_testkit::expected_rows;
+use interlock_testkit::reference_mesh;
 
 use crate::util::{arg, interlock};
 
@@ -64,7 +65,7 @@ fn smooth_pieces_are_cut_checked_and_written() {
     let dir = tempfile::tempdir().expect("tempdir");
     let reference = interlock_testkit::reference_dir();
     let puz = arg(&reference.join("puzzles/fig_1_teaser/Cow_4x7x8_E1_K4_L6/Cow_4x7x8_E1_K4_L6.puz"));
-    let mesh = arg(&reference.join("meshes/Cow_after_optimization.obj"));
+    let mesh = arg(&reference_mesh("Cow_after_optimization"));
     let run =
         interlock(dir.path(), &["export", &puz, "--mesh", &mesh, "--format", "stl", "--tolerance", "0", "--out", "s"]);
     // The authors' own pieces leave some voxels nearly empty: the check says which piece and why,
@@ -84,7 +85,7 @@ fn smooth_pieces_are_cut_checked_and_written() {
         let m = read_mesh(&dir.path().join(format!("s/smooth_piece{i}.stl"))).expect("smooth piece");
         total += m.volume();
     }
-    let whole = read_mesh(&reference.join("meshes/Cow_after_optimization.obj")).expect("cow").volume();
+    let whole = read_mesh(&reference_mesh("Cow_after_optimization")).expect("cow").volume();
     // All of the mesh but its hidden E1 voxel (0.25³), to STL's single precision.
     assert!((total - (whole - 0.25f64.powi(3))).abs() < 1e-3 * whole, "{total} vs {whole}");
 }

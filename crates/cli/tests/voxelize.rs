@@ -1,11 +1,12 @@
 //! `interlock voxelize`: outputs that the other commands read, the search, bad input.
 
+use interlock_testkit::reference_mesh;
 use serde_json::Value;
 
 use crate::util::{arg, file, interlock};
 
 fn cow() -> String {
-    arg(&interlock_testkit::reference_dir().join("meshes/Cow_after_optimization.obj"))
+    arg(&reference_mesh("Cow_after_optimization"))
 }
 
 #[test]

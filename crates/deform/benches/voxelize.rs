@@ -9,15 +9,15 @@ use std::time::Instant;
 use interlock_deform::{DeformOptions, GridSize, VoxelizeOptions, deform_best, voxelize};
 use interlock_mesh::read_mesh;
 use interlock_model::read_puzzle;
-use interlock_testkit::{best_agreement, reference_dir};
+use interlock_testkit::{best_agreement, reference_dir, reference_mesh};
 
-/// (model, input mesh, the paper's volume). Owl has no input mesh in the reference data.
+/// (model, input mesh name, the paper's volume). Owl has no input mesh in the reference data.
 const MODELS: [(&str, &str, &str); 5] = [
-    ("Cow", "Cow_after_optimization.obj", "fig_14_fabrication/Cow/Cow_4x7x8_E1.vol"),
-    ("Moai", "Moai.obj", "fig_13_results_smooth/Moai/Moai_8x6x9_E1.vol"),
-    ("AngryBird", "AngryBird_after_optimization.obj", "fig_13_results_smooth/AngryBird/AngryBird_7x8x6_E1.vol"),
-    ("Pumpkin", "Pumpkin_after_optimization.obj", "fig_13_results_smooth/Pumpkin/Pumpkin_9x9x9_E1.vol"),
-    ("Squirrel", "Squirrel_after_optimization.obj", "fig_13_results_smooth/Squirrel/Squirrel_6x9x8_E1.vol"),
+    ("Cow", "Cow_after_optimization", "fig_14_fabrication/Cow/Cow_4x7x8_E1.vol"),
+    ("Moai", "Moai", "fig_13_results_smooth/Moai/Moai_8x6x9_E1.vol"),
+    ("AngryBird", "AngryBird_after_optimization", "fig_13_results_smooth/AngryBird/AngryBird_7x8x6_E1.vol"),
+    ("Pumpkin", "Pumpkin_after_optimization", "fig_13_results_smooth/Pumpkin/Pumpkin_9x9x9_E1.vol"),
+    ("Squirrel", "Squirrel_after_optimization", "fig_13_results_smooth/Squirrel/Squirrel_6x9x8_E1.vol"),
 ];
 
 fn main() {
@@ -33,7 +33,7 @@ fn main() {
     for (name, mesh, vol) in MODELS.iter().filter(|m| m.0.contains(filter.as_str())) {
         let paper = read_puzzle(&reference.join("volumes").join(vol)).expect("the paper's volume");
         let dims = paper.dims().as_array();
-        let mesh = read_mesh(&reference.join("meshes").join(mesh)).expect("mesh");
+        let mesh = read_mesh(&reference_mesh(mesh)).expect("mesh");
         let t = Instant::now();
         let v = voxelize(&mesh, &VoxelizeOptions::new(GridSize::Dims(dims))).expect("voxelises");
         let d = deform_best(&mesh, &v, &DeformOptions::default(), &[0.05, 0.15], 6).expect("deforms");

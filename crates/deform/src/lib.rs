@@ -165,8 +165,7 @@ pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelizatio
     let naive = transformation_opt::naive_grid(options.size, lo, hi);
     let mut grids = vec![naive];
     if let Some(search) = options.search {
-        let found = transformation_opt::candidates(options.size, lo, hi, search)
-            .map_err(|e| VoxelizeError::CannotSpan { extent: e.extent, suggestion: e.suggestion })?;
+        let found = transformation_opt::candidates(options.size, lo, hi, search)?;
         grids.extend(found.into_iter().filter(|g| g.dims.iter().all(|&d| d <= max)));
     }
     let w_max = grids.iter().map(|g| g.voxel_size).fold(0.0, f64::max);

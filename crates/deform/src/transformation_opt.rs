@@ -11,6 +11,7 @@
 
 use interlock_mesh::Point;
 
+use crate::VoxelizeError;
 use crate::occupancy::InsideLattice;
 
 /// How the grid size is chosen.
@@ -147,15 +148,6 @@ pub fn voxel_energy(lattice: &InsideLattice, grid: &Grid, threshold: f64) -> Pla
     Placement { energy: inner + outside, occupancy, empty_outer_layers }
 }
 
-/// Why no grid of the asked size suits the mesh.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct NoSpan {
-    /// The mesh's extent along x, y, z.
-    pub extent: Point,
-    /// Dims of one voxel size that the mesh's proportions do fit.
-    pub suggestion: [usize; 3],
-}
-
 /// How far (in voxels, both ends together) the mesh may stick out of the grid along an axis:
 /// the deformation moves that material in, so each end moves by at most a quarter voxel, well
 /// within the half voxel the look may change by.
@@ -221,11 +213,16 @@ pub(crate) fn proportional_dims(size: GridSize, extent: Point) -> [usize; 3] {
 /// Every grid the search tries: voxel sizes evenly over [`size_range`], and for each the
 /// origins evenly over the room between the mesh's box and the grid's. `Err` when the range is
 /// empty: the mesh's proportions cannot span the asked dims with cubic voxels.
-pub(crate) fn candidates(size: GridSize, lo: Point, hi: Point, search: SearchLattice) -> Result<Vec<Grid>, NoSpan> {
+pub(crate) fn candidates(
+    size: GridSize,
+    lo: Point,
+    hi: Point,
+    search: SearchLattice,
+) -> Result<Vec<Grid>, VoxelizeError> {
     let extent = [0, 1, 2].map(|a| hi[a] - lo[a]);
     let (w_lo, w_hi) = size_range(size, extent);
     if !(w_lo <= w_hi && w_lo > 0.0) {
-        return Err(NoSpan { extent, suggestion: proportional_dims(size, extent) });
+        return Err(VoxelizeError::CannotSpan { extent, suggestion: proportional_dims(size, extent) });
     }
     let sizes = search.sizes.max(1);
     let n = search.origins.max(1);

@@ -3,11 +3,11 @@
 
 use interlock_deform::{GridSize, VoxelizeError, VoxelizeOptions, sampled_occupancy, voxelize};
 use interlock_mesh::read_mesh;
-use interlock_testkit::reference_dir;
+use interlock_testkit::reference_mesh;
 
 #[test]
 fn the_search_beats_the_naive_grid_on_the_cow() {
-    let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
+    let cow = read_mesh(&reference_mesh("Cow_after_optimization")).expect("cow");
     let mut o = VoxelizeOptions::new(GridSize::Dims([4, 7, 8]));
     o.search = Some(interlock_deform::SearchLattice { sizes: 3, origins: 3 });
     let v = voxelize(&cow, &o).expect("voxelises");
@@ -40,7 +40,7 @@ fn the_search_beats_the_naive_grid_on_the_cow() {
 
 #[test]
 fn bad_sizes_are_refused() {
-    let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
+    let cow = read_mesh(&reference_mesh("Cow_after_optimization")).expect("cow");
     let e = voxelize(&cow, &VoxelizeOptions::new(GridSize::Dims([0, 7, 8]))).expect_err("zero");
     assert!(matches!(e, VoxelizeError::BadSize(_)));
     assert!(voxelize(&cow, &VoxelizeOptions::new(GridSize::Resolution(0))).is_err());
@@ -49,7 +49,7 @@ fn bad_sizes_are_refused() {
 #[test]
 fn deforming_the_cow_empties_empty_voxels_and_keeps_filled_ones() {
     use interlock_deform::{DeformOptions, deform_best};
-    let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
+    let cow = read_mesh(&reference_mesh("Cow_after_optimization")).expect("cow");
     let v = voxelize(&cow, &VoxelizeOptions::new(GridSize::Dims([4, 7, 8]))).expect("voxelises");
     let d = deform_best(&cow, &v, &DeformOptions::default(), &[0.05, 0.15], 6).expect("deforms");
     assert!(d.stats.max_empty <= 0.02, "{:?}", d.stats);
@@ -87,7 +87,7 @@ fn on_cow_with_threads<T: Send>(
     threads: usize,
     deform: impl Fn(&interlock_mesh::TriMesh, &interlock_deform::Voxelization) -> T + Send + Sync,
 ) -> T {
-    let cow = read_mesh(&reference_dir().join("meshes/Cow_after_optimization.obj")).expect("cow");
+    let cow = read_mesh(&reference_mesh("Cow_after_optimization")).expect("cow");
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
     pool.install(|| {
         let mut o = VoxelizeOptions::new(GridSize::Dims([4, 7, 8]));

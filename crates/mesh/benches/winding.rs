@@ -4,7 +4,7 @@
 use std::sync::OnceLock;
 
 use interlock_mesh::{FastWindingNumber, TriMesh, read_mesh, winding_number};
-use interlock_testkit::reference_dir;
+use interlock_testkit::reference_mesh;
 
 fn main() {
     divan::main();
@@ -13,7 +13,7 @@ fn main() {
 fn moai() -> &'static (TriMesh, Vec<[f64; 3]>) {
     static M: OnceLock<(TriMesh, Vec<[f64; 3]>)> = OnceLock::new();
     M.get_or_init(|| {
-        let m = read_mesh(&reference_dir().join("meshes/Moai.obj")).expect("Moai");
+        let m = read_mesh(&reference_mesh("Moai")).expect("Moai");
         let (lo, hi) = m.bounds();
         let n = 10;
         let pts = (0..n * n * n)

@@ -25,7 +25,7 @@ pub enum MeshError {
     #[error("every triangle is degenerate (zero area)")]
     AllDegenerate,
     /// The file's format is not one Interlock reads or writes.
-    #[error("unknown mesh format {0:?}: use .obj, .stl, .ply or .3mf")]
+    #[error("unknown mesh format {0:?}: use .obj, .stl, .ply or .3mf (each may be gzip-compressed: .obj.gz)")]
     UnknownFormat(String),
     /// The file could not be parsed or written.
     #[error("{0}")]

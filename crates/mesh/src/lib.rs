@@ -5,7 +5,7 @@
 //! * [`piece_mesh`]: the printable mesh of one voxel piece with a fabrication gap.
 //! * [`winding_number`] (exact) and [`FastWindingNumber`] (Barill et al. 2018): inside/outside
 //!   that works for open and self-intersecting meshes too.
-//! * [`read_mesh`]: OBJ, STL, PLY and 3MF in; [`write_obj`], [`write_stl`], [`write_3mf`] out.
+//! * [`read_mesh`]: OBJ, STL, PLY and 3MF in, plain or gzip-compressed; [`write_obj`], [`write_stl`], [`write_3mf`] out.
 //!
 //! The solver never sees a mesh; this crate depends only on the puzzle model.
 
@@ -20,7 +20,7 @@ mod winding_number;
 pub use error::MeshError;
 pub use fast_winding_number::FastWindingNumber;
 pub use files::{write_3mf, write_obj, write_stl};
-pub use read::{parse_mesh, read_mesh, read_mesh_parts};
+pub use read::{MAX_UNPACKED, mesh_format, parse_mesh, read_mesh, read_mesh_parts};
 pub use tri_mesh::{Point, Topology, TriMesh};
 pub use voxel_mesh::piece_mesh;
 pub use winding_number::winding_number;

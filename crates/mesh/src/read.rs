@@ -1,5 +1,5 @@
 //! Reading meshes: OBJ (tobj), STL ASCII and binary (stl_io), PLY ASCII and binary (ply-rs-bw)
-//! and 3MF (threemf), chosen by the file extension. Every reader ends in [`TriMesh::new`], so a
+//! and 3MF (threemf), chosen by the file extension, each also gzip-compressed (`.obj.gz`, flate2). Every reader ends in [`TriMesh::new`], so a
 //! mesh that is empty, has NaN coordinates or only degenerate triangles is refused the same way
 //! whatever its format. Polygons are fan-triangulated.
 
@@ -38,10 +38,45 @@ pub fn parse_mesh(bytes: &[u8], format: &str) -> Result<TriMesh, MeshError> {
     TriMesh::new(positions, triangles)
 }
 
+/// A gzip-compressed mesh may unpack to at most this many bytes (a small file that unpacks to
+/// gigabytes is refused rather than read).
+pub const MAX_UNPACKED: u64 = 1 << 30;
+
+/// The mesh format of `path` by its extension (`obj`, `stl`, `ply`, `3mf`, lower case), looking
+/// through a `.gz` suffix, and whether it is gzip-compressed; `None` for other files.
+pub fn mesh_format(path: &Path) -> Option<(String, bool)> {
+    let name = path.file_name()?.to_string_lossy().to_lowercase();
+    let (inner, gz) = match name.strip_suffix(".gz") {
+        Some(inner) => (inner.to_string(), true),
+        None => (name, false),
+    };
+    let ext = Path::new(&inner).extension()?.to_string_lossy().to_string();
+    matches!(ext.as_str(), "obj" | "stl" | "ply" | "3mf").then_some((ext, gz))
+}
+
 fn read_soups(path: &Path) -> Result<Vec<Soup>, MeshError> {
-    let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
-    let bytes = std::fs::read(path).map_err(|e| MeshError::Format(format!("{}: {e}", path.display())))?;
-    parse_soups(&bytes, &ext, &format!("{}: ", path.display()))
+    let shown = path.display();
+    let Some((ext, gz)) = mesh_format(path) else {
+        let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
+        return Err(MeshError::UnknownFormat(ext));
+    };
+    let bytes = std::fs::read(path).map_err(|e| MeshError::Format(format!("{shown}: {e}")))?;
+    let bytes = if gz { gunzip(&bytes).map_err(|e| MeshError::Format(format!("{shown}: {e}")))? } else { bytes };
+    parse_soups(&bytes, &ext, &format!("{shown}: "))
+}
+
+/// The bytes that gzip data unpacks to, at most [`MAX_UNPACKED`] of them.
+fn gunzip(bytes: &[u8]) -> Result<Vec<u8>, String> {
+    use std::io::Read;
+    let mut out = Vec::new();
+    flate2::read::MultiGzDecoder::new(bytes)
+        .take(MAX_UNPACKED + 1)
+        .read_to_end(&mut out)
+        .map_err(|e| format!("not valid gzip data ({e})"))?;
+    if out.len() as u64 > MAX_UNPACKED {
+        return Err(format!("unpacks to more than {} MiB", MAX_UNPACKED >> 20));
+    }
+    Ok(out)
 }
 
 fn parse_soups(bytes: &[u8], format: &str, prefix: &str) -> Result<Vec<Soup>, MeshError> {

@@ -90,7 +90,7 @@ fn files_are_written() {
 mod files {
     use interlock_mesh::{MeshError, TriMesh, piece_mesh, read_mesh, write_3mf, write_obj, write_stl};
     use interlock_model::read_puzzle;
-    use interlock_testkit::{expected_rows, reference_dir};
+    use interlock_testkit::{expected_rows, reference_mesh};
 
     fn write(dir: &std::path::Path, name: &str, bytes: &[u8]) -> std::path::PathBuf {
         let p = dir.join(name);
@@ -100,8 +100,8 @@ mod files {
 
     #[test]
     fn every_reference_mesh_reads() {
-        for name in ["Moai.obj", "Cow_after_optimization.obj", "AngryBird_after_optimization.obj"] {
-            let m = read_mesh(&reference_dir().join("meshes").join(name)).expect(name);
+        for name in ["Moai", "Cow_after_optimization", "AngryBird_after_optimization"] {
+            let m = read_mesh(&reference_mesh(name)).expect(name);
             assert!(m.triangles.len() > 1000, "{name}");
             assert!(m.volume() > 0.0, "{name} is outward oriented");
         }
@@ -169,12 +169,41 @@ mod files {
         assert!(read_mesh(&write(&dir, "g.3mf", b"not a zip")).is_err());
         assert!(read_mesh(&write(&dir, "g.ply", b"ply\nnonsense")).is_err());
         assert!(matches!(read_mesh(&write(&dir, "x.dae", b"")), Err(MeshError::UnknownFormat(_))));
+        assert!(matches!(read_mesh(&write(&dir, "x.gz", b"")), Err(MeshError::UnknownFormat(_))));
+        let e = read_mesh(&write(&dir, "bad.obj.gz", b"plain text, not gzip")).expect_err("not gzip").to_string();
+        assert!(e.contains("bad.obj.gz") && e.contains("gzip"), "{e}");
+    }
+
+    /// A gzip-compressed mesh (the shipped reference meshes are) reads as the plain one does,
+    /// whatever its inner format, and its format is told through the `.gz`.
+    #[test]
+    fn gzip_compressed_meshes_read_like_plain_ones() {
+        use std::io::Write;
+        let tmp = tempfile::tempdir().expect("tempdir");
+        let dir = tmp.path().to_path_buf();
+        let cube = piece_mesh(
+            &interlock_model::Puzzle::new(interlock_model::Dims::new(1, 1, 1), [1.0; 3], vec![1]).expect("cube"),
+            0,
+            0.0,
+        );
+        for (name, bytes) in
+            [("c.obj", write_obj(&[("c".to_string(), &cube)]).into_bytes()), ("c.stl", write_stl(&cube).expect("stl"))]
+        {
+            let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+            gz.write_all(&bytes).expect("compress");
+            let packed = write(&dir, &format!("{name}.GZ"), &gz.finish().expect("compress"));
+            let plain = read_mesh(&write(&dir, name, &bytes)).expect("plain");
+            assert_eq!(read_mesh(&packed).expect("gzip"), plain, "{name}");
+            assert_eq!(interlock_mesh::mesh_format(&packed), Some((name[2..].to_string(), true)));
+        }
+        let moai = read_mesh(&reference_mesh("Moai")).expect("the shipped Moai");
+        assert!(moai.triangles.len() > 10_000);
     }
 }
 
 mod winding {
     use interlock_mesh::{FastWindingNumber, TriMesh, read_mesh, winding_number};
-    use interlock_testkit::reference_dir;
+    use interlock_testkit::reference_mesh;
 
     /// A closed UV sphere of radius 1, outward oriented.
     fn sphere(rings: usize, segments: usize) -> TriMesh {
@@ -255,7 +284,7 @@ mod winding {
 
     #[test]
     fn fast_agrees_with_exact_on_a_real_mesh() {
-        let moai = read_mesh(&reference_dir().join("meshes/Moai.obj")).expect("Moai");
+        let moai = read_mesh(&reference_mesh("Moai")).expect("Moai");
         let (lo, hi) = moai.bounds();
         let fast = FastWindingNumber::new(&moai, FastWindingNumber::DEFAULT_BETA);
         let mut worst: f64 = 0.0;

@@ -15,18 +15,25 @@ pub use shapes::{SHAPE_FAMILIES, generated_shape};
 
 use std::path::PathBuf;
 
-/// The shared reference folder (`../shared/reference` from the workspace root).
+/// The reference data shipped with the repository (`data/reference`: the authors' published
+/// puzzles, volumes and meshes, large files gzip-compressed; see its README), or the folder
+/// `INTERLOCK_REFERENCE` names.
 ///
 /// # Panics
 /// With a message saying where it was looked for, when it is missing.
 pub fn reference_dir() -> PathBuf {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let dir =
-        std::env::var_os("INTERLOCK_REFERENCE").map(PathBuf::from).unwrap_or_else(|| root.join("../shared/reference"));
+    let dir = std::env::var_os("INTERLOCK_REFERENCE").map(PathBuf::from).unwrap_or_else(|| root.join("data/reference"));
     assert!(
         dir.join("expected.tsv").is_file(),
-        "reference data not found at {} (set INTERLOCK_REFERENCE or put shared/ beside the checkout)",
+        "reference data not found at {} (it ships in data/reference; INTERLOCK_REFERENCE overrides it)",
         dir.display()
     );
     dir
+}
+
+/// The reference mesh `name` (`Cow_after_optimization`, `Moai`, ...: the files of
+/// `meshes/`, gzip-compressed OBJ, which `interlock_mesh::read_mesh` reads as they are).
+pub fn reference_mesh(name: &str) -> PathBuf {
+    reference_dir().join("meshes").join(format!("{name}.obj.gz"))
 }

@@ -15,7 +15,7 @@ import { chromium } from 'playwright-core';
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '../../..');
 const binary = process.argv[2] ?? path.join(root, 'target/debug/interlock');
-const target = process.argv[3] ?? path.resolve(root, '../shared/reference/puzzles/fig_13_results_smooth/Moai_8x6x9_K3_L7');
+const target = process.argv[3] ?? path.resolve(root, 'data/reference/puzzles/fig_13_results_smooth/Moai_8x6x9_K3_L7');
 const shots = process.env.SCREENSHOT_DIR;
 if (shots) mkdirSync(shots, { recursive: true });
 

@@ -82,7 +82,7 @@ fn parse_direction(s: &str) -> Option<Direction> {
 impl PuzzleView {
     /// Loads `path`: a `.puz` file, or a folder holding `puzzle.puz` (as `design` writes) or a
     /// single `.puz` (as the reference folders do). Smooth pieces come from `smooth_piece{i}.obj`
-    /// beside the puzzle (the authors' layout) or `print/smooth_pieces.3mf` (ours).
+    /// (or `.obj.gz`) beside the puzzle (the authors' layout) or `print/smooth_pieces.3mf` (ours).
     ///
     /// # Errors
     /// [`ViewError`] when nothing can be read or analysed.
@@ -198,8 +198,11 @@ fn puzzle_file(path: &Path) -> Result<PathBuf, ViewError> {
 
 /// The smooth pieces in `folder`, if a complete set is there.
 fn smooth_pieces(folder: &Path, pieces: usize) -> Option<Vec<TriMesh>> {
-    let each: Option<Vec<TriMesh>> =
-        (1..=pieces).map(|i| read_mesh(&folder.join(format!("smooth_piece{i}.obj"))).ok()).collect();
+    let piece = |i: usize| {
+        let plain = folder.join(format!("smooth_piece{i}.obj"));
+        read_mesh(&plain).or_else(|_| read_mesh(&plain.with_extension("obj.gz"))).ok()
+    };
+    let each: Option<Vec<TriMesh>> = (1..=pieces).map(piece).collect();
     each.or_else(|| {
         let parts = read_mesh_parts(&folder.join("print/smooth_pieces.3mf")).ok()?;
         (parts.len() == pieces).then_some(parts)

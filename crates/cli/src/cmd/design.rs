@@ -116,8 +116,7 @@ fn in_pool<T: Send>(jobs: Option<usize>, f: impl FnOnce() -> T + Send) -> anyhow
 }
 
 pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
-    let ext = args.volume.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
-    let from_mesh = matches!(ext.as_str(), "obj" | "stl" | "ply" | "3mf");
+    let from_mesh = interlock_mesh::mesh_format(&args.volume).is_some();
     let opts = options(&args.search, args.pieces)?;
     let stage = |n: usize, what: &str| {
         if from_mesh && !args.search.quiet {
