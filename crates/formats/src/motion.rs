@@ -56,6 +56,10 @@ pub fn format_g9(v: f32) -> String {
     if v == 0.0 {
         return "0".to_string();
     }
+    if !v.is_finite() {
+        // Puzzles keep their voxel size in range, so this is only reached by a direct caller.
+        return v.to_string();
+    }
     let v = v as f64;
     let sci = format!("{v:.8e}");
     let (mantissa, exp) = sci.split_once('e').expect("{:e} has an exponent");

@@ -73,8 +73,8 @@ pub enum ParseError {
         /// Largest number of cells.
         max_cells: usize,
     },
-    /// The voxel size is not a positive finite number.
-    #[error("voxel size {found} is not a positive finite number")]
+    /// The voxel size is not a number in [`crate::VOXEL_SIZE_RANGE`].
+    #[error("voxel size {found} is out of range: give a number from 1e-9 to 1e9")]
     BadVoxelSize {
         /// The value read.
         found: f64,

@@ -28,7 +28,7 @@ mod vol;
 pub use direction::{Axis, Direction, DirectionSet};
 pub use error::{FileError, FileErrorKind, ParseError};
 pub use grid::{Cell, Dims};
-pub use puzzle::{MAX_PIECES, Puzzle};
+pub use puzzle::{MAX_PIECES, Puzzle, VOXEL_SIZE_RANGE};
 pub use rotation::{ROTATIONS, rotate};
 pub use symmetry::Symmetry;
 pub use vol::{LabelLayout, MAX_CELLS, MAX_DIM, parse_puzzle, puzzle_to_string, read_puzzle, read_volume};

@@ -6,6 +6,11 @@ use crate::{Cell, Dims, Direction, LabelLayout, ParseError};
 /// Largest number of pieces a puzzle can have (labels are stored as bytes).
 pub const MAX_PIECES: usize = 255;
 
+/// The range a voxel size must lie in. Every consumer turns sizes into `f32` (motion files,
+/// meshes, pictures) and multiplies them by a grid of up to [`crate::MAX_DIM`] cells or by a
+/// millimetre scale; within these bounds all of that stays finite and distinct from zero.
+pub const VOXEL_SIZE_RANGE: std::ops::RangeInclusive<f64> = 1e-9..=1e9;
+
 /// A labelled voxel grid: the shape, and which piece every filled cell belongs to.
 ///
 /// Constructed only through [`Puzzle::new`], which checks that the labels are 1..K with every
@@ -45,7 +50,7 @@ impl Puzzle {
             });
         }
         for s in voxel_size {
-            if !(s.is_finite() && s > 0.0) {
+            if !VOXEL_SIZE_RANGE.contains(&s) {
                 return Err(ParseError::BadVoxelSize { found: s });
             }
         }

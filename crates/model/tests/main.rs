@@ -80,3 +80,17 @@ fn a_tiny_voxel_size_writes_back_readable() {
     assert_eq!(again.voxel_size(), p.voxel_size());
     assert_eq!(again.labels(), p.labels());
 }
+
+/// A voxel size beyond f32's range (1e39) made the motion file writer panic; sizes outside
+/// 1e-9..=1e9 are refused when read, so every later `f32` and millimetre scale stays finite.
+#[test]
+fn voxel_sizes_out_of_range_are_refused() {
+    for size in ["1e39", "1e10", "1e-10", "0", "-1"] {
+        let text = format!("2 1 1\n{size} 1 1\n1 2\n");
+        let e = parse_puzzle(text.as_bytes()).expect_err(&text);
+        assert!(e.to_string().contains("out of range"), "{size}: {e}");
+    }
+    for size in ["1e9", "1e-9"] {
+        parse_puzzle(format!("2 1 1\n{size} 1 1\n1 2\n").as_bytes()).expect(size);
+    }
+}

@@ -12,7 +12,7 @@ mod convert;
 mod read;
 mod write;
 
-pub use read::read_xmpuzzle;
+pub use read::{MAX_COORDINATE, MAX_PIECE_COPIES, read_xmpuzzle};
 pub use write::write_xmpuzzle;
 
 /// One cell of a BurrTools shape.

@@ -12,6 +12,19 @@ use crate::{CellState, Part, Placement, Problem, Shape, XmError, XmPuzzle};
 /// Largest decompressed file accepted (a gzip bomb gets a clear error instead of all memory).
 const MAX_XML_BYTES: u64 = 256 << 20;
 
+/// Most piece copies one problem may ask for (the sum of its parts' `max`), checked while
+/// reading so that a count of 10^11 is an error, not 10^11 copies of a shape. BurrTools' own
+/// sets stay far below it (the largest piece-generator sets: a few hundred).
+pub const MAX_PIECE_COPIES: usize = 4096;
+
+/// Largest magnitude of a hotspot or placement coordinate: a few grids' widths
+/// ([`MAX_DIM`]), so that cell + hotspot + position never overflows `i32`.
+pub const MAX_COORDINATE: i32 = 4 * MAX_DIM as i32;
+
+/// Most attributes on one element (BurrTools writes at most eight); more is not its format, and
+/// checking them for duplicates would be quadratic.
+const MAX_ATTRIBUTES: usize = 64;
+
 /// Reads an `.xmpuzzle` file's bytes: gzip-compressed or plain XML.
 ///
 /// # Errors
@@ -41,6 +54,10 @@ fn bad(what: impl Into<String>) -> XmError {
 
 /// The attributes of an element as (name, value) pairs.
 fn attributes(e: &BytesStart<'_>) -> Result<Vec<(String, String)>, XmError> {
+    let element = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+    if e.attributes().with_checks(false).take(MAX_ATTRIBUTES + 1).count() > MAX_ATTRIBUTES {
+        return Err(bad(format!("<{element}> has more than {MAX_ATTRIBUTES} attributes")));
+    }
     e.attributes()
         .map(|a| {
             let a = a.map_err(|e| bad(format!("attribute: {e}")))?;
@@ -49,6 +66,15 @@ fn attributes(e: &BytesStart<'_>) -> Result<Vec<(String, String)>, XmError> {
             Ok((key, value))
         })
         .collect()
+}
+
+/// A hotspot coordinate (0 when absent), within ±[`MAX_COORDINATE`].
+fn coordinate(attrs: &[(String, String)], key: &str, element: &str) -> Result<i32, XmError> {
+    let v: i32 = number(attrs, key, element)?.unwrap_or(0);
+    if v.unsigned_abs() > MAX_COORDINATE.unsigned_abs() {
+        return Err(XmError::Unsupported(format!("<{element} {key}=\"{v}\">: beyond ±{MAX_COORDINATE}")));
+    }
+    Ok(v)
 }
 
 fn get<'a>(attrs: &'a [(String, String)], key: &str) -> Option<&'a str> {
@@ -156,9 +182,9 @@ impl Parser {
                     number::<usize>(attrs, "z", name)?.ok_or_else(|| bad("<voxel> without z"))?,
                 ];
                 let hotspot = [
-                    number(attrs, "hx", name)?.unwrap_or(0),
-                    number(attrs, "hy", name)?.unwrap_or(0),
-                    number(attrs, "hz", name)?.unwrap_or(0),
+                    coordinate(attrs, "hx", name)?,
+                    coordinate(attrs, "hy", name)?,
+                    coordinate(attrs, "hz", name)?,
                 ];
                 let t: u32 = number(attrs, "type", name)?.unwrap_or(0);
                 if t != 0 {
@@ -185,6 +211,12 @@ impl Parser {
                     return Err(bad(format!("<shape id=\"{shape}\">: min {min} > max {max}")));
                 }
                 if let Some(p) = self.problem.as_mut() {
+                    let copies = p.parts.iter().map(|part| part.max).sum::<usize>().saturating_add(max);
+                    if copies > MAX_PIECE_COPIES {
+                        return Err(XmError::Unsupported(format!(
+                            "a problem with {copies} or more pieces (<shape id=\"{shape}\"> asks for {max}; at most {MAX_PIECE_COPIES} in all)"
+                        )));
+                    }
                     p.parts.push(Part { shape, min, max });
                 }
             }
@@ -303,6 +335,11 @@ fn assembly(text: &str) -> Result<Vec<Option<Placement>>, XmError> {
         };
         let x: i32 = first.parse().map_err(|_| bad(format!("assembly: bad x {first:?}")))?;
         let (y, z, t) = (next("y")?, next("z")?, next("transformation")?);
+        if [x, y, z].iter().any(|v| v.unsigned_abs() > MAX_COORDINATE.unsigned_abs()) {
+            return Err(XmError::Unsupported(format!(
+                "assembly: position {x} {y} {z} beyond ±{MAX_COORDINATE}"
+            )));
+        }
         let transform = u8::try_from(t).ok().filter(|&t| t < 24).ok_or_else(|| {
             if (24..48).contains(&t) {
                 XmError::Unsupported(format!("transformation {t} mirrors a piece"))

@@ -88,7 +88,7 @@ fn broken_files_get_reasons() {
             "missing",
         ),
     ];
-    for (text, want) in cases {
+    for (text, want) in cases.into_iter().chain(crafted_but_valid_looking()) {
         let e = read_xmpuzzle(text.as_bytes()).expect_err(&text);
         assert!(e.to_string().contains(want), "{text}: {e}");
     }
@@ -97,4 +97,32 @@ fn broken_files_get_reasons() {
     let xm = read_xmpuzzle(BURRTOOLS.as_bytes()).expect("reads");
     let outside = [None, Some(interlock_xmpuzzle::Placement { position: [5, 0, 0], transform: 0 })];
     assert!(xm.to_puzzle(0, Some(&outside)).expect_err("outside").to_string().contains("outside"));
+}
+
+/// Files that are well-formed BurrTools XML but ask for absurd amounts: each is refused while
+/// reading, before anything is copied (these once took 11 GB, panicked, or ran quadratically).
+fn crafted_but_valid_looking() -> Vec<(String, &'static str)> {
+    let problem = |shape: &str| {
+        format!(
+            "<puzzle><shapes><voxel x=\"2\" y=\"1\" z=\"1\">##</voxel><voxel x=\"1\" y=\"1\" z=\"1\">#</voxel></shapes><problems><problem><shapes>{shape}</shapes><result id=\"0\"/></problem></problems></puzzle>"
+        )
+    };
+    let hotspot = |h: &str| {
+        format!(
+            "<puzzle><shapes><voxel x=\"2\" y=\"1\" z=\"1\" hx=\"{h}\">##</voxel></shapes></puzzle>"
+        )
+    };
+    let many_attributes: String = (0..10_000).map(|i| format!(" a{i}=\"1\"")).collect();
+    vec![
+        (problem("<shape id=\"1\" count=\"100000000000\"/>"), "at most 4096"),
+        (problem(&"<shape id=\"1\" count=\"1\"/>".repeat(interlock_xmpuzzle::MAX_PIECE_COPIES + 1)), "at most 4096"),
+        (problem("<shape id=\"1\" min=\"0\" max=\"18446744073709551615\"/>"), "at most 4096"),
+        (hotspot("-2147483648"), "beyond"),
+        (hotspot("2147483647"), "beyond"),
+        (format!("<puzzle><shapes><voxel x=\"1\" y=\"1\" z=\"1\"{many_attributes}>#</voxel></shapes></puzzle>"), "attributes"),
+        (
+            "<puzzle><shapes><voxel x=\"1\" y=\"1\" z=\"1\">#</voxel></shapes><problems><problem><shapes><shape id=\"0\" count=\"1\"/></shapes><result id=\"0\"/><solutions><solution><assembly>-2147483648 0 0 0</assembly></solution></solutions></problem></problems></puzzle>".into(),
+            "beyond",
+        ),
+    ]
 }

@@ -11,6 +11,10 @@ use serde_json::json;
 use crate::Outcome;
 use crate::args::{ExportArgs, MeshFormat};
 
+/// Voxel sizes `--voxel-mm` accepts: a micrometre to 100 m, so that a grid of the largest
+/// size still has finite single-precision coordinates in every file format.
+const VOXEL_MM_RANGE: std::ops::RangeInclusive<f64> = 1e-3..=1e5;
+
 pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
     let puzzle = read_puzzle(&args.puzzle)?;
     Ok(export_into(&puzzle, args.mesh.as_deref(), args.tolerance, args.format, args.voxel_mm, &args.out)?.0)
@@ -30,8 +34,8 @@ pub fn export_into(
     if !(0.0..0.5).contains(&tolerance) {
         bail!("--tolerance {tolerance}: give a fraction of the voxel size from 0 up to (not including) 0.5");
     }
-    if let Some(mm) = voxel_mm.filter(|mm| !(mm.is_finite() && *mm > 0.0)) {
-        bail!("--voxel-mm {mm}: give a positive size");
+    if let Some(mm) = voxel_mm.filter(|mm| !VOXEL_MM_RANGE.contains(mm)) {
+        bail!("--voxel-mm {mm}: give a voxel size from 0.001 mm to 100000 mm");
     }
     let scale = voxel_mm.map_or(1.0, |mm| mm / puzzle.voxel_size()[0]);
     let meshes: Vec<TriMesh> = (0..puzzle.num_pieces())
