@@ -119,6 +119,14 @@ fn bad_design_requests_exit_2() {
     let run = interlock(d, &["modify", &arg(&split), "--level", "3", "--out", "y"]);
     assert_eq!(run.code, 2, "{}", run.stderr);
     assert!(run.stderr.contains("not valid"), "{}", run.stderr);
+    // Errors speak plainly: no internal state names (this said "does not interlock (DeadLock)").
+    let stuck = file(d, "stuck.puz", b"3 1 1\n1 1 1\n1 2 2 ");
+    let run = interlock(d, &["modify", &arg(&stuck), "--level", "3", "--out", "y"]);
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert!(run.stderr.contains("does not interlock: "), "{}", run.stderr);
+    for internal in ["DeadLock", "PieceMove", "GroupMove", "Interlocking", "Some(", "TooLarge"] {
+        assert!(!run.stderr.contains(internal), "{internal}: {}", run.stderr);
+    }
 }
 
 #[test]

@@ -190,7 +190,7 @@ fn report(case: &Case, out: &DesignOutcome, records: &mut Vec<Record>) {
     let verified = match &out.puzzle {
         Some(p) => match verify_design(&shape, p, case.pieces, case.target.unwrap_or(1)) {
             Ok(v) => format!("ok (level {})", v.level),
-            Err(e) => e,
+            Err(e) => e.to_string(),
         },
         None => "no puzzle".into(),
     };

@@ -1,7 +1,7 @@
 //! Why a design cannot start.
 
 /// Bad input to [`crate::design`] or [`crate::modify`]; each says what to change.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum DesignError {
     /// Fewer than two pieces were asked for.
@@ -35,7 +35,16 @@ pub enum DesignError {
     NoRoomForKey,
     /// The puzzle to modify is not a valid starting point.
     #[error("the puzzle to modify is not valid: {0}")]
-    InvalidStart(String),
+    InvalidStart(crate::VerifyError),
+    /// The puzzle to modify has a graph over the search budget.
+    #[error("the puzzle to modify has a disassembly graph over the budget of {budget} configurations")]
+    StartTooLarge {
+        /// The budget, in configurations.
+        budget: usize,
+    },
+    /// The shape is not a valid voxel grid (no filled voxel, say).
+    #[error("the shape is not valid: {0}")]
+    Shape(interlock_model::ParseError),
     /// The solver cannot handle the puzzle.
     #[error(transparent)]
     Solver(#[from] interlock_solver::SolveError),

@@ -40,7 +40,7 @@ use std::time::{Duration, Instant};
 use interlock_model::Puzzle;
 
 pub use error::DesignError;
-pub use verify::{Verified, verify_design};
+pub use verify::{Verified, VerifyError, verify_design};
 
 use construct::{ConstructSettings, construct};
 use evaluate::Score;
@@ -328,8 +328,7 @@ fn check_request(filled: usize, options: &DesignOptions) -> Result<(), DesignErr
 /// [`DesignError`] for a request that cannot work (see its variants).
 pub fn design(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress) -> Result<DesignOutcome, DesignError> {
     let labels: Vec<u8> = shape.labels().iter().map(|&l| u8::from(l > 0)).collect();
-    let shape =
-        Puzzle::new(shape.dims(), shape.voxel_size(), labels).map_err(|e| DesignError::InvalidStart(e.to_string()))?;
+    let shape = Puzzle::new(shape.dims(), shape.voxel_size(), labels).map_err(DesignError::Shape)?;
     check_request(shape.filled_voxels(), options)?;
     let components = shape.shape_components();
     if components > 1 {
@@ -389,9 +388,7 @@ pub fn modify(puzzle: &Puzzle, options: &DesignOptions, progress: &dyn Progress)
     run.report();
     let mut modify_round = 0;
     let score = evaluate::complete(&mut evaluate::SolverSlot::default(), puzzle, options.budget, Score::floor(1))
-        .ok_or_else(|| {
-            DesignError::InvalidStart(format!("its graph exceeds the budget of {} configurations", options.budget))
-        })?;
+        .ok_or(DesignError::StartTooLarge { budget: options.budget })?;
     run.improve((puzzle.clone(), score), &mut modify_round, None);
     Ok(run.outcome())
 }

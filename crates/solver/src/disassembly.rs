@@ -76,6 +76,19 @@ pub enum Completion {
     TooLarge(SolveError),
 }
 
+impl std::fmt::Display for Completion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Completion::Complete => f.write_str("every piece comes apart"),
+            Completion::Stuck { pieces } => {
+                let names: Vec<String> = pieces.iter().map(|p| (p + 1).to_string()).collect();
+                write!(f, "pieces {} stay locked together", names.join(", "))
+            }
+            Completion::TooLarge(e) => write!(f, "{e}"),
+        }
+    }
+}
+
 /// Complete-graph node and edge counts (Table 1's complete graph), the kernel's real nodes
 /// included, pseudo nodes not.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

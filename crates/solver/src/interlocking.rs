@@ -24,6 +24,20 @@ pub enum LockState {
     GroupMove,
 }
 
+impl std::fmt::Display for LockState {
+    /// What the state means, for messages (the authors' names are in `Debug`).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            LockState::DeadLock => "no piece and no group can move at all",
+            LockState::Interlocking => "only the key piece can move",
+            LockState::PieceMove => {
+                "more than a single key can move (two or more pieces, a group as well, or a key free in too many directions)"
+            }
+            LockState::GroupMove => "no single piece can move, only groups of pieces",
+        })
+    }
+}
+
 impl LockState {
     /// Whether this is [`LockState::Interlocking`].
     pub fn is_interlocking(self) -> bool {

@@ -47,7 +47,8 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
             "file", "K", "dims", "level", "kernel N/E/T", "complete N/E"
         )?;
     }
-    for r in &results {
+    let shown = shown_names(&args.files);
+    for (r, shown) in results.iter().zip(&shown) {
         for (path, text) in &r.files {
             write_atomic(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
         }
@@ -66,7 +67,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
         if args.json {
             writeln!(out, "{}", rep.to_json_line())?;
         } else {
-            write_row(&mut out, rep, args.plan)?;
+            write_row(&mut out, shown, rep, args.plan)?;
         }
     }
     out.flush()?;
@@ -114,9 +115,41 @@ fn output_names(files: &[PathBuf]) -> Vec<String> {
         .collect()
 }
 
-fn write_row(out: &mut impl Write, r: &FileReport, plan: bool) -> std::io::Result<()> {
-    let name =
-        Path::new(&r.file).file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| r.file.clone());
+/// What the table calls each file: its name, with as many parent folders as it takes to tell
+/// it from the other files (`a/puzzle.puz`, `b/puzzle.puz`), the whole path at most.
+fn shown_names(files: &[PathBuf]) -> Vec<String> {
+    let parts: Vec<Vec<String>> = files
+        .iter()
+        .map(|f| f.components().rev().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect())
+        .collect();
+    let suffix = |i: usize, n: usize| -> String {
+        let mut p: Vec<&str> = parts[i].iter().take(n).map(String::as_str).collect();
+        p.reverse();
+        p.join("/")
+    };
+    let mut depth = vec![1usize; files.len()];
+    loop {
+        let mut count: HashMap<String, usize> = HashMap::new();
+        for i in 0..files.len() {
+            *count.entry(suffix(i, depth[i])).or_insert(0) += 1;
+        }
+        let mut grew = false;
+        for i in 0..files.len() {
+            if count[&suffix(i, depth[i])] > 1 && depth[i] < parts[i].len() {
+                depth[i] += 1;
+                grew = true;
+            }
+        }
+        if !grew {
+            break;
+        }
+    }
+    (0..files.len())
+        .map(|i| if depth[i] >= parts[i].len() { files[i].display().to_string() } else { suffix(i, depth[i]) })
+        .collect()
+}
+
+fn write_row(out: &mut impl Write, name: &str, r: &FileReport, plan: bool) -> std::io::Result<()> {
     let dims = r.dims.map(|[w, h, d]| format!("{w}x{h}x{d}")).unwrap_or_else(|| "-".into());
     let level = r.level.map(|l| l.to_string()).unwrap_or_else(|| "-".into());
     let kernel = r.kernel_graph.map(|k| format!("{}/{}/{}", k.nodes, k.edges, k.targets)).unwrap_or_else(|| "-".into());
@@ -141,4 +174,20 @@ fn write_row(out: &mut impl Write, r: &FileReport, plan: bool) -> std::io::Resul
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shown_names_tell_files_apart_with_the_fewest_folders() {
+        let files: Vec<PathBuf> =
+            ["runs/a/puzzle.puz", "runs/b/puzzle.puz", "x/y/other.puz", "puzzle.puz", "deep/b/puzzle.puz"]
+                .iter()
+                .map(PathBuf::from)
+                .collect();
+        let want = ["a/puzzle.puz", "runs/b/puzzle.puz", "other.puz", "puzzle.puz", "deep/b/puzzle.puz"];
+        assert_eq!(shown_names(&files), want);
+    }
 }
