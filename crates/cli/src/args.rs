@@ -6,7 +6,15 @@ use clap::{Parser, Subcommand};
 
 /// Design, analyse and fabricate high-level interlocking puzzles.
 #[derive(Parser, Debug)]
-#[command(name = "interlock", version, about, long_about = None)]
+#[command(
+    name = "interlock",
+    version,
+    about,
+    long_about = None,
+    after_help = "Exit status: 0 done; 1 the task failed (target level not reached, a graph over its budget, a failed check); \
+2 bad input or usage; 3 an output could not be written (read-only folder, full disk).\n\
+Output folders (--out) are replaced whole by each run: a new or empty folder, or one the same command wrote."
+)]
 pub struct Args {
     /// What to do.
     #[command(subcommand)]

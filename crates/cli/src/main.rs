@@ -2,7 +2,7 @@
 //!
 //! The binary is glue: [`args`] defines the flags, each `cmd/` module turns them into library
 //! calls, and `main` maps the outcome to an exit code: 0 done, 1 the task failed (for example a
-//! graph over budget), 2 bad input or usage.
+//! graph over budget), 2 bad input or usage, 3 an output could not be written.
 
 mod args;
 mod cmd;
@@ -44,9 +44,17 @@ fn main() -> ExitCode {
                 return ExitCode::SUCCESS;
             }
             eprintln!("interlock: {err:#}");
-            ExitCode::from(2)
+            if is_write_failure(&err) { ExitCode::from(WRITE_FAILED) } else { ExitCode::from(2) }
         }
     }
+}
+
+/// The exit status when an output could not be written (read-only folder, full disk): not the
+/// input's fault, so not 2.
+const WRITE_FAILED: u8 = 3;
+
+fn is_write_failure(err: &anyhow::Error) -> bool {
+    err.chain().any(|e| matches!(e.downcast_ref::<interlock_formats::OutputError>(), Some(interlock_formats::OutputError::Write { .. })))
 }
 
 fn is_broken_pipe(err: &anyhow::Error) -> bool {

@@ -1,48 +1,60 @@
-//! Outputs are written atomically: a run killed in the middle of writing leaves every output
-//! either as it was before or complete, never half written.
+//! Outputs are written as one set: a run killed at any moment leaves its output folder exactly
+//! as the previous run left it or exactly as the new run makes it, never a mixture, and the next
+//! run clears what the killed one left beside it.
 
+use std::collections::BTreeMap;
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
-use crate::util::arg;
+use crate::util::{arg, interlock};
 
-const OLD: &[u8] = b"the previous file";
-
-/// Whether `bytes` is the old content or a whole picture: a PNG ending with its IEND chunk, an
-/// SVG ending with `</svg>`.
-fn whole_or_old(bytes: &[u8]) -> bool {
-    let png = bytes.starts_with(b"\x89PNG") && bytes.ends_with(&[0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82]);
-    let svg = bytes.starts_with(b"<svg") && bytes.ends_with(b"</svg>\n");
-    bytes == OLD || png || svg
+/// Every file under `dir` with its bytes.
+fn contents(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    for entry in std::fs::read_dir(dir).expect("ls").flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        out.insert(name, std::fs::read(entry.path()).expect("read"));
+    }
+    out
 }
 
-/// Whether any file in `dir` differs from what was put there: the run has started writing.
-fn writing_started(dir: &std::path::Path, names: &[&str]) -> bool {
-    std::fs::read_dir(dir).map(|d| d.count()).unwrap_or(0) > names.len()
-        || names.iter().any(|n| std::fs::metadata(dir.join(n)).map_or(true, |m| m.len() != OLD.len() as u64))
+/// Names in `dir` other than `keep`: staging folders and temporaries.
+fn others(dir: &Path, keep: &str) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .expect("ls")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n != keep)
+        .collect()
+}
+
+fn render(puzzle: &Path, size: &str, out: &Path) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_interlock"));
+    c.args(["render", &arg(puzzle), "--size", size, "--out", &arg(out)]).stdout(Stdio::null()).stderr(Stdio::null());
+    c
 }
 
 #[test]
-fn killing_a_render_never_leaves_a_half_written_picture() {
-    let row = &interlock_testkit::expected_rows()[0];
+fn killing_a_render_leaves_the_old_set_or_the_new_one() {
+    let rows = interlock_testkit::expected_rows();
+    let (short, long) = (rows.iter().min_by_key(|r| r.level).expect("rows"), rows.iter().max_by_key(|r| r.level).expect("rows"));
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("pictures");
-    let names = ["assembled.png", "exploded.png", "step_001.png", "step_002.png", "kernel_graph.png"];
+    // The old set: a puzzle with many steps. The new: one with few, so a mixture would show as
+    // stale step pictures or a new assembled.png beside old steps.
+    assert!(render(&long.path(), "320x240", &out).status().expect("runs").success());
+    let old = contents(&out);
+    assert!(render(&short.path(), "1600x1200", &out).status().expect("runs").success());
+    let new = contents(&out);
+    assert!(new.len() < old.len(), "the new set has fewer pictures");
     let mut interrupted = 0;
-    // Kill the moment the first output (or its temporary) appears, then later and later.
-    for extra_ms in [0u64, 0, 1, 2, 3, 5, 8, 12, 20, 40] {
-        std::fs::create_dir_all(&out).expect("mkdir");
-        for n in names {
-            std::fs::write(out.join(n), OLD).expect("old file");
-        }
-        let mut child = Command::new(env!("CARGO_BIN_EXE_interlock"))
-            .args(["render", &arg(&row.path()), "--size", "1600x1200", "--out", &arg(&out)])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("starts");
+    for extra_ms in [0u64, 0, 1, 2, 3, 5, 8, 12, 20, 40, 80, 160] {
+        assert!(render(&long.path(), "320x240", &out).status().expect("runs").success());
+        let mut child = render(&short.path(), "1600x1200", &out).spawn().expect("starts");
+        // Wait until the run has begun writing its staging folder beside the output.
         let start = std::time::Instant::now();
-        while !writing_started(&out, &names) && start.elapsed() < Duration::from_secs(60) {
+        while others(dir.path(), "pictures").is_empty() && start.elapsed() < Duration::from_secs(60) {
             if child.try_wait().expect("status").is_some() {
                 break;
             }
@@ -54,16 +66,47 @@ fn killing_a_render_never_leaves_a_half_written_picture() {
         }
         let _ = child.kill();
         let _ = child.wait();
-        for entry in std::fs::read_dir(&out).expect("ls") {
-            let path = entry.expect("entry").path();
-            let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-            if name.starts_with('.') && name.ends_with(".tmp") {
-                continue; // a temporary the killed process could not remove; never the output
-            }
-            let bytes = std::fs::read(&path).expect("read");
-            assert!(whole_or_old(&bytes), "{name} is half written after a kill ({} bytes)", bytes.len());
-        }
-        std::fs::remove_dir_all(&out).expect("clean");
+        let now = contents(&out);
+        assert!(now == old || now == new, "a mixture after a kill at +{extra_ms} ms: {:?}", now.keys());
     }
     assert!(interrupted > 0, "no run was interrupted; the test proved nothing");
+    // The next run removes what the killed ones left beside the folder.
+    let run = interlock(dir.path(), &["render", &arg(&short.path()), "--out", "pictures"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert_eq!(others(dir.path(), "pictures"), Vec::<String>::new());
+}
+
+#[test]
+fn output_folders_are_checked_first_and_never_take_a_users_files() {
+    let row = &interlock_testkit::expected_rows()[0];
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    std::fs::create_dir(d.join("notes")).expect("mkdir");
+    std::fs::write(d.join("notes/thesis.tex"), "mine").expect("write");
+    let vol = d.join("cube.vol");
+    std::fs::write(&vol, format!("4 4 4\n1 1 1\n{}", "1 ".repeat(64))).expect("write");
+    // A design into a folder of the user's fails at once (not after the search), exit 2.
+    let started = std::time::Instant::now();
+    let run = interlock(d, &["design", &arg(&vol), "--pieces", "3", "--level", "99", "--time-limit", "60", "--out", "notes"]);
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert!(run.stderr.contains("did not write"), "{}", run.stderr);
+    assert!(started.elapsed() < Duration::from_secs(30), "refused before the search");
+    // Another command's folder is refused too.
+    assert_eq!(interlock(d, &["render", &arg(&row.path()), "--out", "pics"]).code, 0);
+    let run = interlock(d, &["export", &arg(&row.path()), "--out", "pics"]);
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert!(run.stderr.contains("outputs of `interlock render`"), "{}", run.stderr);
+    assert_eq!(std::fs::read_to_string(d.join("notes/thesis.tex")).expect("kept"), "mine");
+}
+
+/// A folder that cannot be written is a failure to write (exit 3), not bad input. `/proc`
+/// refuses new folders even to root, like a read-only mount.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_write_failure_has_its_own_exit_code() {
+    let row = &interlock_testkit::expected_rows()[0];
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = interlock(dir.path(), &["render", &arg(&row.path()), "--out", "/proc/self/interlock-pictures"]);
+    assert_eq!(run.code, 3, "{}", run.stderr);
+    assert!(run.stderr.contains("cannot write"), "{}", run.stderr);
 }

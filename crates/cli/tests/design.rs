@@ -239,6 +239,23 @@ fn a_hunt_that_finds_no_valid_puzzle_exits_1_and_says_why() {
     assert!(run.stderr.contains("no valid puzzle"), "{}", run.stderr);
     assert_eq!(report(&dir.path().join("r"))["level"], Value::Null);
     assert!(!dir.path().join("r/puzzle.puz").exists());
+    // Over an earlier run's folder, the outputs stay one set: the old puzzle and graphs go with
+    // the new report that says none was found (they once stayed beside it).
+    let good = interlock(dir.path(), &["design", &cube(4), "--pieces", "3", "--level", "2", "--quiet", "--out", "r"]);
+    assert_eq!(good.code, 0, "{}", good.stderr);
+    assert!(dir.path().join("r/kernel_graph.dot").exists());
+    let run = interlock(
+        dir.path(),
+        &["design", &arg(&ring), "--pieces", "2", "--level", "max", "--time-limit", "1", "--quiet", "--out", "r"],
+    );
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    let mut left: Vec<String> = std::fs::read_dir(dir.path().join("r"))
+        .expect("ls")
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, [interlock_formats::MARKER, "report.json"]);
 }
 
 /// Starts a hunt in `dir/out` and waits until its first best puzzle is on disk.

@@ -1,30 +1,131 @@
-//! Writing files so that a crash never leaves half a file or destroys the old one.
+//! Writing one file so that a crash never leaves half a file or destroys the old one.
+//!
+//! The temporary file is created exclusively (`O_EXCL` through `tempfile`) under a random
+//! name, so a symlink planted at a guessable name cannot redirect the write; the rename then
+//! replaces the target itself, never what a symlink there points to. Temporary files that a
+//! killed run left behind are removed by the next write into the same folder.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so the
-/// file is either the old one or the complete new one.
-///
-/// # Errors
-/// Any I/O error; the temporary file is removed on failure.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = match path.parent() {
+/// The end of every temporary name Interlock makes, so that leftovers are recognisable.
+pub(crate) const TEMP_SUFFIX: &str = ".interlock-tmp";
+
+/// Why an output could not be written.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum OutputError {
+    /// The file system refused the write (read-only, full, no permission).
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        /// What was being written.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// The output path is something other than a folder.
+    #[error("{} exists and is not a folder", path.display())]
+    NotAFolder {
+        /// The path given.
+        path: PathBuf,
+    },
+    /// The output folder holds files Interlock did not write there; replacing it would lose them.
+    #[error(
+        "{} holds {} that interlock did not write; give a new or empty folder (each run replaces its output folder as a whole)",
+        path.display(), example.display()
+    )]
+    Foreign {
+        /// The folder.
+        path: PathBuf,
+        /// One of the files found there.
+        example: PathBuf,
+    },
+    /// The output folder holds another command's outputs.
+    #[error("{} holds the outputs of `interlock {found}`; give another folder for `interlock {wanted}`", path.display())]
+    OtherCommand {
+        /// The folder.
+        path: PathBuf,
+        /// The command whose outputs are there.
+        found: String,
+        /// The command writing now.
+        wanted: String,
+    },
+}
+
+impl OutputError {
+    pub(crate) fn write(path: &Path, source: std::io::Error) -> OutputError {
+        OutputError::Write { path: path.to_path_buf(), source }
+    }
+}
+
+/// The folder a path lives in (`.` for a bare name).
+pub(crate) fn parent_of(path: &Path) -> &Path {
+    match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
-    };
-    let name = path.file_name().ok_or_else(|| std::io::Error::other(format!("{}: not a file name", path.display())))?;
-    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
     }
-    result
+}
+
+/// Writes `bytes` to `path` through an exclusively created temporary file in the same folder
+/// and a rename, so the file is either the old one or the complete new one.
+///
+/// # Errors
+/// [`OutputError::Write`]; the temporary file is removed on failure.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let dir = parent_of(path);
+    let name = path
+        .file_name()
+        .ok_or_else(|| OutputError::write(path, std::io::Error::other("not a file name")))?
+        .to_string_lossy()
+        .into_owned();
+    let prefix = format!(".{name}.{}.", std::process::id());
+    remove_leftovers(dir, &format!(".{name}."));
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&prefix)
+        .suffix(TEMP_SUFFIX)
+        .tempfile_in(dir)
+        .map_err(|e| OutputError::write(path, e))?;
+    tmp.write_all(bytes).and_then(|()| tmp.as_file().sync_all()).map_err(|e| OutputError::write(path, e))?;
+    // On failure the temporary file is dropped, which removes it.
+    tmp.persist(path).map_err(|e| OutputError::write(path, e.error))?;
+    Ok(())
+}
+
+/// Removes the temporary files and folders named `{start}{pid}.…` + [`TEMP_SUFFIX`] in `dir`
+/// whose process is gone (a killed run's leftovers). Best effort: what cannot be removed stays.
+pub(crate) fn remove_leftovers(dir: &Path, start: &str) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(pid) = name
+            .strip_prefix(start)
+            .filter(|_| name.ends_with(TEMP_SUFFIX))
+            .and_then(|rest| rest.split('.').next())
+            .and_then(|pid| pid.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        if process_is_gone(pid, &entry.path()) {
+            let path = entry.path();
+            let _ = if path.is_dir() { std::fs::remove_dir_all(&path) } else { std::fs::remove_file(&path) };
+        }
+    }
+}
+
+/// Whether the run that made `path` has ended: on Linux its process is not in `/proc`;
+/// elsewhere the leftover is a day old.
+fn process_is_gone(pid: u32, path: &Path) -> bool {
+    if pid == std::process::id() {
+        return false;
+    }
+    if cfg!(target_os = "linux") {
+        return !Path::new("/proc").join(pid.to_string()).exists();
+    }
+    std::fs::symlink_metadata(path)
+        .and_then(|m| m.modified())
+        .ok()
+        .and_then(|t| t.elapsed().ok())
+        .is_some_and(|age| age.as_secs() > 24 * 3600)
 }
 
 #[cfg(test)]
@@ -45,7 +146,7 @@ mod tests {
     fn a_failed_write_keeps_the_old_file() {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("missing-dir").join("out.txt");
-        assert!(write_atomic(&path, b"new").is_err());
+        assert!(matches!(write_atomic(&path, b"new"), Err(OutputError::Write { .. })));
         let existing = dir.path().join("keep.txt");
         std::fs::write(&existing, "old").expect("write");
         // A directory in the way of the rename: the write fails, the old content stays.
@@ -55,5 +156,43 @@ mod tests {
         assert!(write_atomic(&blocked, b"new").is_err());
         assert_eq!(std::fs::read_to_string(&existing).expect("read"), "old");
         assert_eq!(std::fs::read_dir(dir.path()).expect("ls").count(), 2, "no temporary left");
+    }
+
+    /// The old temporary name was `.out.txt.<pid>.tmp`: a symlink planted there sent the
+    /// write to the file it points at.
+    #[cfg(unix)]
+    #[test]
+    fn a_planted_symlink_is_never_followed() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let outside = dir.path().join("outside.txt");
+        std::fs::write(&outside, "precious").expect("write");
+        let work = dir.path().join("work");
+        std::fs::create_dir(&work).expect("mkdir");
+        for name in [
+            format!(".out.txt.{}.tmp", std::process::id()),
+            format!(".out.txt.{}.{TEMP_SUFFIX}", std::process::id()),
+        ] {
+            std::os::unix::fs::symlink(&outside, work.join(name)).expect("symlink");
+        }
+        std::os::unix::fs::symlink(&outside, work.join("out.txt")).expect("symlink");
+        write_atomic(&work.join("out.txt"), b"new").expect("write");
+        assert_eq!(std::fs::read_to_string(&outside).expect("read"), "precious");
+        assert!(!work.join("out.txt").is_symlink(), "the target is replaced, not followed");
+        assert_eq!(std::fs::read_to_string(work.join("out.txt")).expect("read"), "new");
+    }
+
+    #[test]
+    fn leftovers_of_a_killed_run_are_removed_by_the_next_write() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        // No process has this number on Linux (pid_max is at most 2^22).
+        let dead = format!(".out.txt.4294967294.abc{TEMP_SUFFIX}");
+        let alive = format!(".out.txt.{}.abc{TEMP_SUFFIX}", std::process::id());
+        std::fs::write(dir.path().join(&dead), "half").expect("write");
+        std::fs::write(dir.path().join(&alive), "mine").expect("write");
+        write_atomic(&dir.path().join("out.txt"), b"new").expect("write");
+        if cfg!(target_os = "linux") {
+            assert!(!dir.path().join(&dead).exists());
+        }
+        assert!(dir.path().join(&alive).exists(), "a running process's temporary stays");
     }
 }

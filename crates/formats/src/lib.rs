@@ -5,14 +5,17 @@
 //!   their files.
 //! * [`motion_xml`]: the authors' `animation.motion.xml` (§1.3) from a plan.
 //! * [`FileReport`]: the JSON object `interlock analyze --json` prints per file.
-//! * [`write_atomic`]: every output goes through it (temporary file, then rename).
+//! * [`write_atomic`]: a single output file (exclusive temporary file, then rename).
+//! * [`OutputSet`]: a run's output folder, replaced as a whole.
 
 mod atomic;
 mod dot;
 mod motion;
+mod output_set;
 mod report;
 
-pub use atomic::write_atomic;
+pub use atomic::{OutputError, write_atomic};
+pub use output_set::{MARKER, OutputSet};
 pub use dot::{complete_graph_dot, kernel_graph_dot};
 pub use motion::{format_g9, motion_xml};
 pub use report::{CompleteSizes, FileReport, KernelSizes, State, StepReport};

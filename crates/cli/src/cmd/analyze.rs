@@ -21,7 +21,8 @@ struct Outputs {
 
 pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
     for dir in [&args.dot, &args.motion].into_iter().flatten() {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|source| interlock_formats::OutputError::Write { path: dir.clone(), source })?;
     }
     let names = output_names(&args.files);
     let options = SolverOptions { max_configs: usize::try_from(args.max_configs).unwrap_or(usize::MAX) };

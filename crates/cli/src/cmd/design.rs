@@ -10,7 +10,7 @@ use std::time::Duration;
 use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use interlock_design::{DesignOptions, DesignOutcome, HUNT, Progress, ProgressReport, design, modify, verify_design};
-use interlock_formats::{complete_graph_dot, kernel_graph_dot, motion_xml, write_atomic};
+use interlock_formats::{OutputSet, complete_graph_dot, kernel_graph_dot, motion_xml};
 use interlock_model::{Puzzle, puzzle_to_string, read_puzzle, read_volume};
 use serde_json::json;
 
@@ -118,6 +118,8 @@ fn in_pool<T: Send>(jobs: Option<usize>, f: impl FnOnce() -> T + Send) -> anyhow
 pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
     let from_mesh = interlock_mesh::mesh_format(&args.volume).is_some();
     let opts = options(&args.search, args.pieces)?;
+    // The output folder is checked before any work, so a bad --out costs nothing.
+    let writer = Writer::new(&args.search, &opts, &args.volume, "design")?;
     let stage = |n: usize, what: &str| {
         if from_mesh && !args.search.quiet {
             eprintln!("interlock: [{n}/3] {what}");
@@ -132,9 +134,10 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
             }
         };
         stage(1, "voxelising and deforming the mesh");
-        let dir = args.search.out.join("voxelize");
+        let dir = writer.dir().join("voxelize");
+        let shown = args.search.out.join("voxelize");
         in_pool(args.search.jobs, || {
-            super::voxelize::voxelize_into(&args.volume, size, false, args.search.seed, &dir)
+            super::voxelize::voxelize_into(&args.volume, size, false, args.search.seed, &dir, &shown)
         })??
     } else {
         let (shape, trailing) = read_volume(&args.volume)?;
@@ -167,7 +170,6 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
         shape
     };
     stage(2, "designing the pieces");
-    let writer = Writer::new(&args.search, &opts, &args.volume, "design")?;
     let bar = Bar::new(args.search.quiet, opts.target_level, writer.hunting().then_some(&writer));
     let outcome = in_pool(args.search.jobs, || design(&shape, &opts, &bar))??;
     bar.finish();
@@ -185,8 +187,8 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
     let result = writer.finish(&shape, &outcome, emptied)?;
     if let Some(puzzle) = outcome.puzzle.as_ref().filter(|_| from_mesh) {
         stage(3, "exporting voxel and smooth pieces for printing");
-        let smooth = args.search.out.join("voxelize/optimized.obj");
-        let print = args.search.out.join("print");
+        let smooth = writer.dir().join("voxelize/optimized.obj");
+        let print = writer.dir().join("print");
         let (exported, check) = in_pool(args.search.jobs, || {
             super::export::export_into(puzzle, Some(&smooth), 0.02, crate::args::MeshFormat::ThreeMf, None, &print)
         })??;
@@ -194,13 +196,15 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
             writer.record("mechanical_check", check)?;
         }
         if exported != Outcome::Success {
+            writer.commit()?;
             eprintln!(
-                "interlock: the puzzle is designed, but its printed pieces fail the checks above (see {}/check.json); try another --dims or --seed",
-                print.display()
+                "interlock: the puzzle is designed, but its printed pieces fail the checks above (see {}); try another --dims or --seed",
+                args.search.out.join("print/check.json").display()
             );
             return Ok(Outcome::TaskFailed);
         }
     }
+    writer.commit()?;
     Ok(result)
 }
 
@@ -212,11 +216,15 @@ pub fn run_modify(args: ModifyArgs) -> anyhow::Result<Outcome> {
     let outcome = in_pool(args.search.jobs, || modify(&start, &opts, &bar))??;
     bar.finish();
     hunt_error(&bar)?;
-    writer.finish(&start, &outcome, None)
+    let result = writer.finish(&start, &outcome, None)?;
+    writer.commit()?;
+    Ok(result)
 }
 
-/// Writes the outputs of one design or modify run into `--out`.
+/// Writes the outputs of one design or modify run into `--out`, as one set: nothing there
+/// changes until [`Writer::commit`] (or a hunt's every new best) replaces the folder whole.
 struct Writer<'a> {
+    set: Mutex<OutputSet>,
     search: &'a SearchArgs,
     opts: &'a DesignOptions,
     input: &'a Path,
@@ -225,16 +233,27 @@ struct Writer<'a> {
 }
 
 impl<'a> Writer<'a> {
-    /// Checks that the output folder can be made before any search time is spent.
+    /// Checks that the output folder can be replaced before any search time is spent.
     fn new(
         search: &'a SearchArgs,
         opts: &'a DesignOptions,
         input: &'a Path,
         command: &'static str,
     ) -> anyhow::Result<Self> {
-        let dir = &search.out;
-        std::fs::create_dir_all(dir).with_context(|| format!("creating the output folder {}", dir.display()))?;
-        Ok(Writer { search, opts, input, command, start: std::time::Instant::now() })
+        // `design` and `modify` write the same set, so either may replace the other's folder.
+        let set = OutputSet::begin(&search.out, "design")?;
+        Ok(Writer { set: Mutex::new(set), search, opts, input, command, start: std::time::Instant::now() })
+    }
+
+    /// The folder the files go to until the set is published.
+    fn dir(&self) -> std::path::PathBuf {
+        self.set.lock().unwrap_or_else(|e| e.into_inner()).dir().to_path_buf()
+    }
+
+    /// Replaces `--out` with everything written.
+    fn commit(self) -> anyhow::Result<()> {
+        self.set.into_inner().unwrap_or_else(|e| e.into_inner()).commit()?;
+        Ok(())
     }
 
     fn hunting(&self) -> bool {
@@ -242,8 +261,7 @@ impl<'a> Writer<'a> {
     }
 
     fn write(&self, name: &str, text: &str) -> anyhow::Result<()> {
-        let path = self.search.out.join(name);
-        write_atomic(&path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))
+        Ok(self.set.lock().unwrap_or_else(|e| e.into_inner()).write(name, text.as_bytes())?)
     }
 
     fn report(&self) -> serde_json::Value {
@@ -261,7 +279,7 @@ impl<'a> Writer<'a> {
     /// and motion; returns the verification and the puzzle as read back.
     fn write_puzzle(&self, shape: &Puzzle, puzzle: &Puzzle, report: &mut serde_json::Value) -> anyhow::Result<usize> {
         self.write("puzzle.puz", &puzzle_to_string(puzzle))?;
-        let written = read_puzzle(&self.search.out.join("puzzle.puz")).context("re-reading the designed puzzle")?;
+        let written = read_puzzle(&self.dir().join("puzzle.puz")).context("re-reading the designed puzzle")?;
         let verified = verify_design(shape, &written, self.opts.pieces, 1)
             .map_err(|e| anyhow::anyhow!("the designed puzzle failed verification: {e}"))?;
         let analysis = &verified.analysis;
@@ -292,13 +310,14 @@ impl<'a> Writer<'a> {
         report["found_at_seconds"] = json!(self.start.elapsed().as_secs_f64());
         let written = self.write_puzzle(&shape, puzzle, &mut report)?;
         anyhow::ensure!(written == level, "the hunt's best has level {written} on file, not {level}");
-        self.write("report.json", &serde_json::to_string_pretty(&report)?)
+        self.write("report.json", &serde_json::to_string_pretty(&report)?)?;
+        Ok(self.set.lock().unwrap_or_else(|e| e.into_inner()).publish()?)
     }
 
     /// Adds `key` to the written report.json (for what runs after the design, like the
     /// mechanical check of the printed pieces).
     fn record(&self, key: &str, value: serde_json::Value) -> anyhow::Result<()> {
-        let path = self.search.out.join("report.json");
+        let path = self.dir().join("report.json");
         let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
         let mut report: serde_json::Value =
             serde_json::from_str(&text).with_context(|| format!("reading {}", path.display()))?;

@@ -2,7 +2,7 @@
 
 use anyhow::{Context, bail};
 use interlock_boolean::{ManifoldBoolean, mechanical_check, smooth_pieces};
-use interlock_formats::write_atomic;
+use interlock_formats::{OutputSet, write_atomic};
 use interlock_mesh::{TriMesh, piece_mesh, read_mesh, write_3mf, write_obj, write_stl};
 use interlock_model::read_puzzle;
 use rayon::prelude::*;
@@ -17,7 +17,10 @@ const VOXEL_MM_RANGE: std::ops::RangeInclusive<f64> = 1e-3..=1e5;
 
 pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
     let puzzle = read_puzzle(&args.puzzle)?;
-    Ok(export_into(&puzzle, args.mesh.as_deref(), args.tolerance, args.format, args.voxel_mm, &args.out)?.0)
+    let set = OutputSet::begin(&args.out, "export")?;
+    let (outcome, _) = export_into(&puzzle, args.mesh.as_deref(), args.tolerance, args.format, args.voxel_mm, set.dir())?;
+    set.commit()?;
+    Ok(outcome)
 }
 
 /// Writes the voxel pieces of `puzzle` (and its smooth pieces cut from `mesh`, with their

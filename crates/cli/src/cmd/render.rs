@@ -1,7 +1,7 @@
 //! `interlock render`: PNG pictures of a puzzle and its disassembly.
 
 use anyhow::Context;
-use interlock_formats::write_atomic;
+use interlock_formats::{OutputSet, write_atomic};
 use interlock_model::read_puzzle;
 use interlock_render::{Frame, GraphLayout, Scene, disassembly_gif, plan_frames, render_png};
 use interlock_solver::{Solver, SolverOptions};
@@ -11,6 +11,7 @@ use crate::Outcome;
 use crate::args::RenderArgs;
 
 pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
+    let set = OutputSet::begin(&args.out, "render")?;
     let path = if args.path.is_dir() { args.path.join("puzzle.puz") } else { args.path.clone() };
     let puzzle = read_puzzle(&path)?;
     let analysis = Solver::new(&puzzle, SolverOptions::default())?.analyze()?;
@@ -24,8 +25,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
             pictures.push((format!("step_{:03}.png", i + 1), f));
         }
     }
-    let dir = &args.out;
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let dir = set.dir();
     let encoded: Vec<(String, Option<Vec<u8>>)> =
         pictures.par_iter().map(|(name, f)| (name.clone(), render_png(&puzzle, f, w, h))).collect();
     for (name, png) in &encoded {
@@ -52,6 +52,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
         let out = dir.join("disassembly.gif");
         write_atomic(&out, &gif).with_context(|| format!("writing {}", out.display()))?;
     }
-    println!("{} pictures ({}x{}) -> {}", encoded.len(), w, h, dir.display());
+    set.commit()?;
+    println!("{} pictures ({}x{}) -> {}", encoded.len(), w, h, args.out.display());
     Ok(Outcome::Success)
 }

@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use interlock_deform::{DeformOptions, GridSize, VoxelizeOptions, deform_best, voxelize};
-use interlock_formats::write_atomic;
+use interlock_formats::{OutputSet, write_atomic};
 use interlock_mesh::{read_mesh, write_obj};
 use interlock_model::{Dims, Puzzle, puzzle_to_string};
 use serde_json::json;
@@ -18,18 +18,21 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
         (None, Some(n)) => GridSize::Resolution(n),
         (None, None) => unreachable!("clap requires --dims or --resolution"),
     };
-    voxelize_into(&args.mesh, size, args.no_optimize, args.seed, &args.out)?;
+    let set = OutputSet::begin(&args.out, "voxelize")?;
+    voxelize_into(&args.mesh, size, args.no_optimize, args.seed, set.dir(), &args.out)?;
+    set.commit()?;
     Ok(Outcome::Success)
 }
 
 /// Voxelises the mesh at `mesh_path` into `dir` (volume.vol, optimized.obj, report.json) and
-/// returns the shape.
+/// returns the shape; messages call the folder `shown`.
 pub fn voxelize_into(
     mesh_path: &std::path::Path,
     size: GridSize,
     no_optimize: bool,
     seed: u64,
     dir: &std::path::Path,
+    shown: &std::path::Path,
 ) -> anyhow::Result<Puzzle> {
     let start = Instant::now();
     let mesh = read_mesh(mesh_path).map_err(|e| {
@@ -181,7 +184,7 @@ pub fn voxelize_into(
         v.naive_energy,
         after.min_filled,
         after.max_empty,
-        dir.display()
+        shown.display()
     );
     Ok(shape)
 }
