@@ -9,7 +9,7 @@
 mod server;
 mod session;
 
-pub use server::{router, serve};
+pub use server::{IDLE_TIMEOUT, router, serve, serve_on};
 pub use session::{MoveError, MoveRequest, PuzzleView, ViewOptions};
 
 /// Why a puzzle cannot be viewed.

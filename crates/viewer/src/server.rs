@@ -12,17 +12,29 @@
 //!
 //! Assets are looked up by name in the embedded table, never on disk, so no path can reach
 //! outside them; suspicious names are refused before the lookup anyway.
+//!
+//! A page on another site must not reach this server through the user's browser: every request
+//! must name the server itself in `Host` (`127.0.0.1:PORT` or `localhost:PORT`), which defeats
+//! DNS rebinding (421 otherwise), and a request that changes anything (`POST`) must come from
+//! the server's own page (`Origin`, 403 otherwise) with a JSON body (415 otherwise), which a
+//! cross-site form or `text/plain` fetch cannot send without the browser asking first. A
+//! connection silent for [`IDLE_TIMEOUT`] is closed; bodies over 64 KiB are refused (413); an
+//! error message never repeats more than a line of what was sent.
 
 use std::net::{Ipv4Addr, SocketAddr};
+use std::pin::Pin;
 use std::sync::Arc;
+use std::time::Duration;
 
 use axum::Router;
 use axum::body::Bytes;
-use axum::extract::{Path, State};
-use axum::http::{StatusCode, header};
+use axum::extract::{DefaultBodyLimit, Path, Request, State};
+use axum::http::{Method, StatusCode, header};
+use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use serde_json::json;
+use tokio_io_timeout::TimeoutStream;
 
 use crate::ViewError;
 use crate::session::{MoveError, MoveRequest, PuzzleView};
@@ -35,8 +47,109 @@ fn json_text(status: StatusCode, body: String) -> Response {
     (status, [(header::CONTENT_TYPE, "application/json"), (header::CACHE_CONTROL, "no-store")], body).into_response()
 }
 
+/// How long a connection may stay silent (an idle keep-alive, a request trickled in byte by
+/// byte) before the server closes it.
+pub const IDLE_TIMEOUT: Duration = Duration::from_secs(20);
+
+/// Largest request body: a move request is a few hundred bytes.
+const MAX_BODY: usize = 64 << 10;
+
+/// Longest error message sent back, so that nothing the client sent is echoed at length.
+const MAX_MESSAGE: usize = 300;
+
 fn error(status: StatusCode, message: &str) -> Response {
-    json_text(status, json!({ "error": message }).to_string())
+    let mut end = message.len().min(MAX_MESSAGE);
+    while !message.is_char_boundary(end) {
+        end -= 1;
+    }
+    let shown = if end < message.len() { format!("{}…", &message[..end]) } else { message.to_string() };
+    json_text(status, json!({ "error": shown }).to_string())
+}
+
+/// Who may talk to the server: the `Host` values naming it and the page origins it serves.
+#[derive(Clone, Debug)]
+struct Allowed {
+    hosts: Vec<String>,
+    origins: Vec<String>,
+}
+
+impl Allowed {
+    fn for_address(addr: SocketAddr) -> Allowed {
+        let port = addr.port();
+        let hosts = vec![format!("127.0.0.1:{port}"), format!("localhost:{port}")];
+        let origins = hosts.iter().map(|h| format!("http://{h}")).collect();
+        Allowed { hosts, origins }
+    }
+}
+
+/// Refuses requests from anywhere but the server's own page (see the module text).
+async fn guard(State(allowed): State<Arc<Allowed>>, request: Request, next: Next) -> Response {
+    match refusal(&allowed, &request) {
+        Some(refused) => refused,
+        None => next.run(request).await,
+    }
+}
+
+/// Why `request` is refused, if it is.
+fn refusal(allowed: &Allowed, request: &Request) -> Option<Response> {
+    let header_text = |name: header::HeaderName| request.headers().get(name).and_then(|v| v.to_str().ok());
+    let host = header_text(header::HOST);
+    if !host.is_some_and(|h| allowed.hosts.iter().any(|a| a.eq_ignore_ascii_case(h))) {
+        return Some(error(
+            StatusCode::MISDIRECTED_REQUEST,
+            &format!("this server answers only to {}", allowed.hosts[0]),
+        ));
+    }
+    let announced = header_text(header::CONTENT_LENGTH).and_then(|l| l.trim().parse::<u64>().ok());
+    if announced.is_some_and(|l| l > MAX_BODY as u64) {
+        return Some(error(StatusCode::PAYLOAD_TOO_LARGE, &format!("a request body is at most {MAX_BODY} bytes")));
+    }
+    if request.method() != Method::GET && request.method() != Method::HEAD {
+        let origin = header_text(header::ORIGIN);
+        if !origin.is_some_and(|o| allowed.origins.iter().any(|a| a.eq_ignore_ascii_case(o))) {
+            return Some(error(StatusCode::FORBIDDEN, "changes are accepted only from the viewer's own page"));
+        }
+        let json_body = header_text(header::CONTENT_TYPE)
+            .is_some_and(|t| t.split(';').next().is_some_and(|m| m.trim().eq_ignore_ascii_case("application/json")));
+        if !json_body {
+            return Some(error(StatusCode::UNSUPPORTED_MEDIA_TYPE, "send the request as application/json"));
+        }
+    }
+    None
+}
+
+/// The loopback listener, each connection closed after a time of silence either way.
+struct TimedListener(tokio::net::TcpListener, Duration);
+
+impl axum::serve::Listener for TimedListener {
+    type Io = Pin<Box<TimeoutStream<tokio::net::TcpStream>>>;
+    type Addr = SocketAddr;
+
+    async fn accept(&mut self) -> (Self::Io, Self::Addr) {
+        let (io, addr) = axum::serve::Listener::accept(&mut self.0).await;
+        let mut timed = TimeoutStream::new(io);
+        timed.set_read_timeout(Some(self.1));
+        timed.set_write_timeout(Some(self.1));
+        (Box::pin(timed), addr)
+    }
+
+    fn local_addr(&self) -> std::io::Result<Self::Addr> {
+        self.0.local_addr()
+    }
+}
+
+/// Serves `router` on `listener` (bound on loopback), closing connections silent for `idle`
+/// ([`IDLE_TIMEOUT`] in `serve`), until `shutdown`.
+///
+/// # Errors
+/// The server's I/O errors.
+pub async fn serve_on(
+    listener: tokio::net::TcpListener,
+    router: Router,
+    idle: Duration,
+    shutdown: impl Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
+    axum::serve(TimedListener(listener, idle), router).with_graceful_shutdown(shutdown).await
 }
 
 fn not_found() -> Response {
@@ -81,8 +194,9 @@ async fn move_piece(State(view): State<Arc<PuzzleView>>, body: Bytes) -> Respons
     }
 }
 
-/// The viewer's routes over `view`.
-pub fn router(view: Arc<PuzzleView>) -> Router {
+/// The viewer's routes over `view`, answering only to requests addressed to `addr` (where it
+/// is bound).
+pub fn router(view: Arc<PuzzleView>, addr: SocketAddr) -> Router {
     Router::new()
         .route("/", get(|| async { asset("index.html") }))
         .route("/assets/{*path}", get(|Path(p): Path<String>| async move { asset(&p) }))
@@ -107,6 +221,8 @@ pub fn router(view: Arc<PuzzleView>) -> Router {
         .route("/api/move", post(move_piece))
         .fallback(|| async { not_found() })
         .with_state(view)
+        .layer(DefaultBodyLimit::max(MAX_BODY))
+        .layer(axum::middleware::from_fn_with_state(Arc::new(Allowed::for_address(addr)), guard))
 }
 
 /// Serves `view` on 127.0.0.1:`port` (0: a free port) until Ctrl-C; `ready` gets the address
@@ -118,12 +234,12 @@ pub fn serve(view: PuzzleView, port: u16, ready: impl FnOnce(SocketAddr)) -> Res
     let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build()?;
     runtime.block_on(async move {
         let listener = tokio::net::TcpListener::bind((Ipv4Addr::LOCALHOST, port)).await?;
-        ready(listener.local_addr()?);
-        axum::serve(listener, router(Arc::new(view)))
-            .with_graceful_shutdown(async {
-                let _ = tokio::signal::ctrl_c().await;
-            })
-            .await?;
+        let addr = listener.local_addr()?;
+        ready(addr);
+        serve_on(listener, router(Arc::new(view), addr), IDLE_TIMEOUT, async {
+            let _ = tokio::signal::ctrl_c().await;
+        })
+        .await?;
         Ok(())
     })
 }

@@ -5,32 +5,49 @@ use std::io::{Read, Write};
 use std::net::{SocketAddr, TcpStream};
 use std::path::Path;
 use std::sync::Arc;
+use std::time::Duration;
 
 use interlock_model::read_puzzle;
 use interlock_solver::{Solver, SolverOptions};
 use interlock_testkit::{expected_rows, reference_dir};
-use interlock_viewer::{PuzzleView, ViewOptions, router};
+use interlock_viewer::{PuzzleView, ViewOptions, router, serve_on};
 use serde_json::Value;
 
-/// Serves `view` on a free loopback port in a background thread.
-fn start(view: PuzzleView) -> SocketAddr {
+/// Serves `view` on a free loopback port in a background thread, closing connections silent
+/// for `idle`.
+fn start_with(view: PuzzleView, idle: Duration) -> SocketAddr {
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
         let rt = tokio::runtime::Builder::new_current_thread().enable_all().build().expect("runtime");
         rt.block_on(async move {
             let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.expect("bind");
-            tx.send(listener.local_addr().expect("addr")).expect("send");
-            axum::serve(listener, router(Arc::new(view))).await.expect("serve");
+            let addr = listener.local_addr().expect("addr");
+            tx.send(addr).expect("send");
+            serve_on(listener, router(Arc::new(view), addr), idle, std::future::pending()).await.expect("serve");
         });
     });
     rx.recv().expect("server started")
 }
 
-/// One raw HTTP/1.1 request (the target is sent exactly as given); status and body.
+fn start(view: PuzzleView) -> SocketAddr {
+    start_with(view, interlock_viewer::IDLE_TIMEOUT)
+}
+
+/// One raw HTTP/1.1 request as the viewer's own page sends it (the target exactly as given);
+/// status and body.
 fn request(addr: SocketAddr, method: &str, target: &str, body: &str) -> (u16, String) {
+    let port = addr.port();
+    let headers = format!(
+        "Host: 127.0.0.1:{port}\r\nOrigin: http://127.0.0.1:{port}\r\nContent-Type: application/json\r\n"
+    );
+    raw_request(addr, method, target, &headers, body)
+}
+
+/// A request with exactly `headers` (each ending in CRLF).
+fn raw_request(addr: SocketAddr, method: &str, target: &str, headers: &str, body: &str) -> (u16, String) {
     let mut s = TcpStream::connect(addr).expect("connect");
     let head = format!(
-        "{method} {target} HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n",
+        "{method} {target} HTTP/1.1\r\n{headers}Connection: close\r\nContent-Length: {}\r\n\r\n",
         body.len()
     );
     s.write_all(head.as_bytes()).expect("write");
@@ -234,4 +251,68 @@ fn a_design_folder_shows_its_smooth_pieces_from_the_3mf() {
     assert_eq!(json(addr, "/api/puzzle")["smooth"], true);
     let smooth = json(addr, "/api/smooth");
     assert_eq!(smooth["pieces"].as_array().map(Vec::len), Some(puzzle.num_pieces()));
+}
+
+/// A page on another site reaches a loopback server through the browser: by DNS rebinding (its
+/// own name, resolving to 127.0.0.1, in `Host`) or by a cross-origin `text/plain` POST, which
+/// needs no preflight. Both are refused; the server's own page is not.
+#[test]
+fn other_sites_cannot_read_or_change_anything() {
+    let row = &expected_rows()[0];
+    let addr = start(view_of(&row.path()));
+    let port = addr.port();
+    let rebound = format!("Host: evil.example:{port}\r\n");
+    let (status, body) = raw_request(addr, "GET", "/api/puzzle", &rebound, "");
+    assert_eq!(status, 421, "{body}");
+    assert!(!body.contains("dims"), "nothing of the puzzle is sent: {body}");
+    let (status, _) = raw_request(addr, "GET", "/", "Host: localhost\r\n", "");
+    assert_eq!(status, 421, "the port is part of the name");
+    let (status, _) = raw_request(addr, "GET", "/api/puzzle", &format!("Host: localhost:{port}\r\n"), "");
+    assert_eq!(status, 200);
+    let moved = r#"{"offsets":[],"pieces":[0],"direction":"+x","distance":1}"#;
+    let host = format!("Host: 127.0.0.1:{port}\r\n");
+    let cases = [
+        (format!("{host}Origin: http://evil.example\r\nContent-Type: application/json\r\n"), 403),
+        (format!("{host}Content-Type: application/json\r\n"), 403),
+        (format!("{host}Origin: http://127.0.0.1:{port}\r\nContent-Type: text/plain\r\n"), 415),
+        (format!("{host}Origin: http://127.0.0.1:{port}\r\n"), 415),
+    ];
+    for (headers, want) in cases {
+        let (status, body) = raw_request(addr, "POST", "/api/move", &headers, moved);
+        assert_eq!(status, want, "{headers:?}: {body}");
+    }
+    let (status, _) = request(addr, "POST", "/api/move", moved);
+    assert!(status == 200 || status == 422, "the page's own request is answered: {status}");
+}
+
+/// Megabytes sent are not echoed back, and a connection that stays silent is closed.
+#[test]
+fn big_bodies_are_refused_and_idle_connections_closed() {
+    let row = &expected_rows()[0];
+    let addr = start_with(view_of(&row.path()), Duration::from_millis(500));
+    // A body announced at 4 MB is refused from its length, before it is read.
+    let port = addr.port();
+    let mut s = TcpStream::connect(addr).expect("connect");
+    let head = format!(
+        "POST /api/move HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nOrigin: http://127.0.0.1:{port}\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{{\"offsets\":\"AAAA",
+        4 << 20
+    );
+    s.write_all(head.as_bytes()).expect("write");
+    let mut reply = Vec::new();
+    let _ = s.read_to_end(&mut reply);
+    let reply = String::from_utf8_lossy(&reply);
+    assert!(reply.starts_with("HTTP/1.1 413"), "{reply}");
+    assert!(reply.len() < 1000, "the reply is short: {} bytes", reply.len());
+    let garbage = format!("{{\"{}", "B".repeat(60 << 10));
+    let (status, body) = request(addr, "POST", "/api/move", &garbage);
+    assert_eq!(status, 400);
+    assert!(body.len() < 1000, "the reply is short: {} bytes", body.len());
+    // A connection that sends half a request and then nothing is closed by the server.
+    let mut s = TcpStream::connect(addr).expect("connect");
+    s.write_all(b"GET / HTTP/1.1\r\nHost: 127.0.0.1").expect("write");
+    s.set_read_timeout(Some(Duration::from_secs(30))).expect("timeout");
+    let started = std::time::Instant::now();
+    let mut buf = Vec::new();
+    let _ = s.read_to_end(&mut buf);
+    assert!(started.elapsed() < Duration::from_secs(20), "closed by the server, not by our own timeout");
 }
