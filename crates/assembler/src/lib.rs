@@ -13,6 +13,8 @@
 
 mod placements;
 
+use std::time::Instant;
+
 use interlock_model::{Dims, Puzzle};
 use interlock_solver::{Completion, Solver, SolverOptions};
 use rustc_hash::FxHashSet;
@@ -39,14 +41,28 @@ pub struct AssemblyProblem {
 pub struct AssembleOptions {
     /// Stop after this many distinct assemblies.
     pub max: Option<usize>,
-    /// Most placements (options of the exact cover) built before giving up: a memory budget.
+    /// Most placements (options of the exact cover) built before giving up.
     pub max_placements: usize,
+    /// Most cells over all placements (the exact cover's nodes, about 40 bytes each): the
+    /// memory budget, since a placement of a big piece holds many cells.
+    pub max_placement_cells: usize,
+    /// When the search must stop, counting what it found so far ([`Assemblies::stopped`]).
+    pub deadline: Option<Instant>,
 }
 
 impl Default for AssembleOptions {
     fn default() -> Self {
-        AssembleOptions { max: None, max_placements: 5_000_000 }
+        AssembleOptions { max: None, max_placements: 5_000_000, max_placement_cells: 25_000_000, deadline: None }
     }
+}
+
+/// Why a search ended before it had seen everything.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stopped {
+    /// It found `max` assemblies.
+    AtMax,
+    /// The deadline came.
+    TimeLimit,
 }
 
 /// One assembly: a label per cell of the target's box (x fastest), 0 empty, k piece k.
@@ -61,8 +77,10 @@ pub struct Assembly {
 pub struct Assemblies {
     /// The distinct assemblies, in the order found.
     pub assemblies: Vec<Assembly>,
-    /// Whether the search ran to the end (false when it stopped at `max`).
+    /// Whether the search ran to the end (false when it stopped at `max` or the deadline).
     pub complete: bool,
+    /// Why it did not, if it did not.
+    pub stopped: Option<Stopped>,
     /// Exact covers visited, symmetric copies included.
     pub covers: u64,
     /// Rotations that map the target onto itself (1 to 24).
@@ -91,6 +109,45 @@ pub enum AssembleError {
     /// The exact cover would need more placements than the budget.
     #[error("more than {0} placements of the pieces; the problem is too large for the budget")]
     TooManyPlacements(usize),
+    /// The placements would hold more cells than the memory budget.
+    #[error(
+        "the placements of the pieces would hold more than {0} cells (about {1} MB); the problem is too large for the budget"
+    )]
+    TooManyPlacementCells(usize, usize),
+}
+
+/// The exact-cover search with a deadline: once it has passed, the search reports itself
+/// exhausted at the next step (its state is not used again).
+struct TimedSearch {
+    search: MrvExactCoverSearch,
+    deadline: Option<Instant>,
+    steps: u32,
+    stopped: bool,
+}
+
+impl TimedSearch {
+    /// Whether to stop now; the clock is read every 4096 steps.
+    fn must_stop(&mut self) -> bool {
+        self.steps = self.steps.wrapping_add(1);
+        if !self.stopped && self.steps % 4096 == 0 {
+            self.stopped = self.deadline.is_some_and(|d| Instant::now() >= d);
+        }
+        self.stopped
+    }
+}
+
+impl ExactCoverProblem for TimedSearch {
+    fn try_next_item(&mut self) -> bool {
+        self.search.try_next_item()
+    }
+
+    fn select_option_or_undo_item(&mut self) -> bool {
+        !self.must_stop() && self.search.select_option_or_undo_item()
+    }
+
+    fn try_undo_option(&mut self) -> bool {
+        !self.stopped && self.search.try_undo_option()
+    }
 }
 
 impl AssemblyProblem {
@@ -120,18 +177,30 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
     if let Some(p) = problem.pieces.iter().position(Vec::is_empty) {
         return Err(AssembleError::EmptyPiece(p + 1));
     }
-    let table = placements::Table::new(problem, options.max_placements)?;
+    // Every piece is turned 24 ways before it is placed: bound that before computing them.
+    let turned = problem.pieces.iter().map(Vec::len).fold(0usize, |a, n| a.saturating_add(n.saturating_mul(24)));
+    if turned > options.max_placement_cells {
+        let cells = options.max_placement_cells;
+        return Err(AssembleError::TooManyPlacementCells(cells, cells * 40 >> 20));
+    }
+    let table = placements::Table::new(problem, options.max_placements, options.max_placement_cells)?;
     let symmetry = placements::Symmetry::of(problem);
     let classes = placements::shape_classes(&problem.pieces);
     let mut builder = DlxBuilder::new(k + table.required, table.optional);
     for items in &table.options {
         builder.add_option(items);
     }
-    let mut search = MrvExactCoverSearch::new(builder.build());
+    let mut search = TimedSearch {
+        search: MrvExactCoverSearch::new(builder.build()),
+        deadline: options.deadline,
+        steps: 0,
+        stopped: false,
+    };
     let mut seen = FxHashSet::default();
     let mut out = Assemblies {
         assemblies: Vec::new(),
         complete: true,
+        stopped: None,
         covers: 0,
         symmetries: symmetry.len(),
         placements: table.options.len(),
@@ -140,7 +209,7 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
     while search.search() {
         out.covers += 1;
         let mut labels = vec![0u8; cells];
-        if let Some(solution) = search.current_solution() {
+        if let Some(solution) = search.search.current_solution() {
             for items in solution {
                 // Items 1..=k are the pieces; the rest are cells.
                 let piece = items[0];
@@ -153,9 +222,14 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
             out.assemblies.push(Assembly { labels });
             if options.max.is_some_and(|m| out.assemblies.len() >= m) {
                 out.complete = false;
+                out.stopped = Some(Stopped::AtMax);
                 break;
             }
         }
+    }
+    if search.stopped {
+        out.complete = false;
+        out.stopped = Some(Stopped::TimeLimit);
     }
     Ok(out)
 }
@@ -174,13 +248,14 @@ pub enum Disassembly {
     TooLarge,
 }
 
-/// Asks the solver whether `assembly` of `problem` can be taken apart.
-pub fn check_disassembly(problem: &AssemblyProblem, assembly: &Assembly, max_configs: usize) -> Disassembly {
+/// Asks the solver whether `assembly` of `problem` can be taken apart, within `options`' budget
+/// and deadline (past either: [`Disassembly::TooLarge`]).
+pub fn check_disassembly(problem: &AssemblyProblem, assembly: &Assembly, options: &SolverOptions) -> Disassembly {
     let [w, h, d] = problem.dims;
     let Ok(puzzle) = Puzzle::new(Dims::new(w, h, d), [1.0; 3], assembly.labels.clone()) else {
         return Disassembly::No;
     };
-    let Ok(mut solver) = Solver::new(&puzzle, SolverOptions { max_configs }) else {
+    let Ok(mut solver) = Solver::new(&puzzle, options.clone()) else {
         return Disassembly::TooLarge;
     };
     match solver.analyze() {

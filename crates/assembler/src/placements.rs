@@ -48,7 +48,7 @@ pub(crate) struct Table {
 }
 
 impl Table {
-    pub(crate) fn new(problem: &AssemblyProblem, budget: usize) -> Result<Table, AssembleError> {
+    pub(crate) fn new(problem: &AssemblyProblem, budget: usize, cell_budget: usize) -> Result<Table, AssembleError> {
         let k = problem.pieces.len();
         let [w, h, d] = problem.dims.map(|v| v as i32);
         let index = |c: Cell| (c[0] + w * (c[1] + h * c[2])) as usize;
@@ -63,6 +63,7 @@ impl Table {
         let required = problem.required.iter().filter(|&&c| inside(c)).count();
         let optional = item_cell.len() - 1 - k - required;
         let mut options = Vec::new();
+        let mut cells_held = 0usize;
         for (p, cells) in problem.pieces.iter().enumerate() {
             for o in orientations(cells) {
                 let size = [0, 1, 2].map(|a| o.iter().map(|c| c[a]).max().unwrap_or(0) + 1);
@@ -78,6 +79,13 @@ impl Table {
                             });
                             if fits {
                                 row[1..].sort_unstable();
+                                cells_held += row.len();
+                                if cells_held > cell_budget {
+                                    return Err(AssembleError::TooManyPlacementCells(
+                                        cell_budget,
+                                        cell_budget * 40 >> 20,
+                                    ));
+                                }
                                 options.push(row);
                                 if options.len() > budget {
                                     return Err(AssembleError::TooManyPlacements(budget));

@@ -14,7 +14,11 @@ fn every_published_puzzle_has_exactly_one_assembly_and_it_comes_apart() {
         assert!(found.is_unique(), "{}: {} assemblies ({} covers)", row.name(), found.assemblies.len(), found.covers);
         assert_eq!(found.covers % found.symmetries as u64, 0, "{}: covers come in symmetric copies", row.name());
         assert_eq!(
-            check_disassembly(&problem, &found.assemblies[0], 10_000_000),
+            check_disassembly(
+                &problem,
+                &found.assemblies[0],
+                &interlock_solver::SolverOptions::with_budget(10_000_000)
+            ),
             Disassembly::Yes { level: Some(row.level) },
             "{}",
             row.name()
@@ -66,7 +70,8 @@ fn small_cases_have_the_counts_worked_out_by_hand() {
         "the two are mirror images by a turn"
     );
     // Budgets and bad pieces are errors, not panics.
-    let e = assemble(&problem, &AssembleOptions { max: None, max_placements: 2 }).expect_err("budget");
+    let e = assemble(&problem, &AssembleOptions { max: None, max_placements: 2, ..AssembleOptions::default() })
+        .expect_err("budget");
     assert!(e.to_string().contains("placements"));
     assert!(assemble(&line(vec![vec![], single], 1), &AssembleOptions::default()).is_err());
 }

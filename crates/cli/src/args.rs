@@ -121,6 +121,9 @@ pub struct AssembleArgs {
     /// Most configurations each disassembly check may create.
     #[arg(long, value_name = "N", default_value_t = interlock_solver::SolverOptions::default().max_configs)]
     pub max_configs: usize,
+    /// Stop counting after this many seconds per file and report what was found (exit 1).
+    #[arg(long, value_name = "SECONDS", default_value = "600", value_parser = parse_seconds, allow_negative_numbers = true)]
+    pub time_limit: f64,
 }
 
 /// Flags of `interlock view`.
@@ -168,9 +171,12 @@ pub struct AnalyzeArgs {
     /// Most configurations the searches of one file may create.
     #[arg(long, value_name = "N", default_value_t = 10_000_000, value_parser = clap::value_parser!(u64).range(1..))]
     pub max_configs: u64,
-    /// Worker threads (default: all cores). The output does not depend on it.
-    #[arg(long, value_name = "N")]
+    /// Worker threads (default: all cores; at most 256). The output does not depend on it.
+    #[arg(long, value_name = "N", value_parser = parse_jobs)]
     pub jobs: Option<usize>,
+    /// Stop each file's analysis after this many seconds (it is then reported as stopped, exit 1).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds, allow_negative_numbers = true)]
+    pub time_limit: Option<f64>,
 }
 
 /// Flags shared by `design` and `modify`.
@@ -187,10 +193,10 @@ pub struct SearchArgs {
     pub seed: u64,
     /// Stop after this many seconds and keep the best valid puzzle found (exit 1, or 0 when
     /// hunting with --level max). Ctrl-C stops the same way.
-    #[arg(long, value_name = "SECONDS", default_value_t = 120.0, allow_negative_numbers = true)]
+    #[arg(long, value_name = "SECONDS", default_value = "120", value_parser = parse_seconds, allow_negative_numbers = true)]
     pub time_limit: f64,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N")]
+    /// Worker threads (default: all cores; at most 256).
+    #[arg(long, value_name = "N", value_parser = parse_jobs)]
     pub jobs: Option<usize>,
     /// No progress bar.
     #[arg(long)]
@@ -302,6 +308,26 @@ pub struct VoxelizeArgs {
     pub out: PathBuf,
 }
 
+/// Longest time limit accepted: about 30 years, so every deadline fits the clock.
+pub const MAX_SECONDS: f64 = 1e9;
+
+/// Most worker threads: more only costs memory and start-up time.
+pub const MAX_JOBS: usize = 256;
+
+fn parse_seconds(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v > 0.0 && v <= MAX_SECONDS => Ok(v),
+        _ => Err(format!("{s:?}: give a number of seconds above 0 and at most {MAX_SECONDS:e}")),
+    }
+}
+
+fn parse_jobs(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if (1..=MAX_JOBS).contains(&n) => Ok(n),
+        _ => Err(format!("{s:?}: give a number of threads from 1 to {MAX_JOBS}")),
+    }
+}
+
 fn parse_level(s: &str) -> Result<usize, String> {
     if s.eq_ignore_ascii_case("max") {
         return Ok(interlock_design::HUNT);
@@ -341,8 +367,8 @@ fn parse_size(s: &str) -> Result<[u32; 2], String> {
     let parts: Vec<&str> = s.split(['x', 'X']).collect();
     match parts.as_slice() {
         [w, h] => match (w.trim().parse::<u32>(), h.trim().parse::<u32>()) {
-            (Ok(w), Ok(h)) if (16..=8192).contains(&w) && (16..=8192).contains(&h) => Ok([w, h]),
-            _ => Err(format!("{s:?}: width and height must be whole numbers from 16 to 8192")),
+            (Ok(w), Ok(h)) if (16..=4096).contains(&w) && (16..=4096).contains(&h) => Ok([w, h]),
+            _ => Err(format!("{s:?}: width and height must be whole numbers from 16 to 4096")),
         },
         _ => Err(format!("{s:?} is not WxH, e.g. 800x600")),
     }

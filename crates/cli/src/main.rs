@@ -54,7 +54,9 @@ fn main() -> ExitCode {
 const WRITE_FAILED: u8 = 3;
 
 fn is_write_failure(err: &anyhow::Error) -> bool {
-    err.chain().any(|e| matches!(e.downcast_ref::<interlock_formats::OutputError>(), Some(interlock_formats::OutputError::Write { .. })))
+    err.chain().any(|e| {
+        matches!(e.downcast_ref::<interlock_formats::OutputError>(), Some(interlock_formats::OutputError::Write { .. }))
+    })
 }
 
 fn is_broken_pipe(err: &anyhow::Error) -> bool {

@@ -38,7 +38,8 @@ fn render(puzzle: &Path, size: &str, out: &Path) -> Command {
 #[test]
 fn killing_a_render_leaves_the_old_set_or_the_new_one() {
     let rows = interlock_testkit::expected_rows();
-    let (short, long) = (rows.iter().min_by_key(|r| r.level).expect("rows"), rows.iter().max_by_key(|r| r.level).expect("rows"));
+    let (short, long) =
+        (rows.iter().min_by_key(|r| r.level).expect("rows"), rows.iter().max_by_key(|r| r.level).expect("rows"));
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("pictures");
     // The old set: a puzzle with many steps. The new: one with few, so a mixture would show as
@@ -87,7 +88,8 @@ fn output_folders_are_checked_first_and_never_take_a_users_files() {
     std::fs::write(&vol, format!("4 4 4\n1 1 1\n{}", "1 ".repeat(64))).expect("write");
     // A design into a folder of the user's fails at once (not after the search), exit 2.
     let started = std::time::Instant::now();
-    let run = interlock(d, &["design", &arg(&vol), "--pieces", "3", "--level", "99", "--time-limit", "60", "--out", "notes"]);
+    let run =
+        interlock(d, &["design", &arg(&vol), "--pieces", "3", "--level", "99", "--time-limit", "60", "--out", "notes"]);
     assert_eq!(run.code, 2, "{}", run.stderr);
     assert!(run.stderr.contains("did not write"), "{}", run.stderr);
     assert!(started.elapsed() < Duration::from_secs(30), "refused before the search");

@@ -21,7 +21,8 @@ fn view_and_get_puzzle(dir: &std::path::Path, path: &str) -> (String, String) {
     let url = line.split_whitespace().find(|w| w.starts_with("http://")).expect("a URL").to_string();
     let host = url.trim_start_matches("http://").trim_end_matches('/');
     let mut s = TcpStream::connect(host).expect("connects");
-    s.write_all(b"GET /api/puzzle HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n").expect("write");
+    let request = format!("GET /api/puzzle HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n");
+    s.write_all(request.as_bytes()).expect("write");
     let mut reply = String::new();
     s.read_to_string(&mut reply).expect("read");
     let _ = child.kill();

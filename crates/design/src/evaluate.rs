@@ -11,7 +11,7 @@ pub(crate) struct SolverSlot(Option<Solver>);
 impl SolverSlot {
     /// The slot's solver, now working on `puzzle` with `budget`.
     fn load(&mut self, puzzle: &Puzzle, budget: usize) -> Option<&mut Solver> {
-        let options = SolverOptions { max_configs: budget };
+        let options = SolverOptions::with_budget(budget);
         match &mut self.0 {
             Some(s) => {
                 s.reset(puzzle).ok()?;

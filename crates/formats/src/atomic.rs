@@ -168,10 +168,9 @@ mod tests {
         std::fs::write(&outside, "precious").expect("write");
         let work = dir.path().join("work");
         std::fs::create_dir(&work).expect("mkdir");
-        for name in [
-            format!(".out.txt.{}.tmp", std::process::id()),
-            format!(".out.txt.{}.{TEMP_SUFFIX}", std::process::id()),
-        ] {
+        for name in
+            [format!(".out.txt.{}.tmp", std::process::id()), format!(".out.txt.{}.{TEMP_SUFFIX}", std::process::id())]
+        {
             std::os::unix::fs::symlink(&outside, work.join(name)).expect("symlink");
         }
         std::os::unix::fs::symlink(&outside, work.join("out.txt")).expect("symlink");

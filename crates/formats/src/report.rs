@@ -16,6 +16,8 @@ pub enum State {
     NoRemoval,
     /// The configuration budget ran out.
     TooLarge,
+    /// The time limit came before the analysis ended.
+    Stopped,
     /// The file could not be read or analysed.
     Error,
 }
@@ -192,7 +194,11 @@ impl FileReport {
 
     /// The report for a solver error on a readable puzzle.
     pub fn solver_failed(file: &str, puzzle: &Puzzle, e: &SolveError) -> FileReport {
-        let state = if matches!(e, SolveError::GraphTooLarge { .. }) { State::TooLarge } else { State::Error };
+        let state = match e {
+            SolveError::GraphTooLarge { .. } => State::TooLarge,
+            SolveError::TimeLimit { .. } => State::Stopped,
+            _ => State::Error,
+        };
         FileReport::failed(file, Some(puzzle), e.to_string(), state)
     }
 

@@ -23,6 +23,46 @@ use crate::winding_number::solid_angle;
 
 const LEAF_SIZE: usize = 8;
 
+/// Triangles with an edge longer than the mesh's bounding diagonal over this are split (for the
+/// hierarchy only) before it is built. A long thin triangle, as CAD exports make by the
+/// thousand, has a bounding ball far larger than its area, so no node holding it is ever far
+/// enough for the expansion and every query sums it exactly: a 4,000-triangle cylinder cost
+/// as much as the brute-force sum. The winding number is additive over any subdivision of the
+/// surface, so splitting changes nothing but the speed.
+const SPLIT_FRACTION: f64 = 32.0;
+
+/// The length of the diagonal of `mesh`'s bounding box.
+fn bounding_diagonal(mesh: &TriMesh) -> f64 {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in &mesh.positions {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    if lo[0] > hi[0] { 0.0 } else { norm(sub(hi, lo)) }
+}
+
+/// Pushes `t` onto `out`, halved at the middle of its longest edge until no edge exceeds
+/// `longest` (a triangle already that small, or a degenerate bound, is pushed as it is).
+fn split_long(t: [Point; 3], longest: f64, out: &mut Vec<[Point; 3]>) {
+    let mut pending = vec![t];
+    while let Some([a, b, c]) = pending.pop() {
+        let edges = [norm(sub(b, a)), norm(sub(c, b)), norm(sub(a, c))];
+        let (k, len) = edges.iter().copied().enumerate().fold((0, 0.0), |m, e| if e.1 > m.1 { e } else { m });
+        if !(len > longest && longest > 0.0) {
+            out.push([a, b, c]);
+            continue;
+        }
+        let corners = [a, b, c];
+        let (p, q, r) = (corners[k], corners[(k + 1) % 3], corners[(k + 2) % 3]);
+        let m = [0, 1, 2].map(|i| (p[i] + q[i]) / 2.0);
+        pending.push([p, m, r]);
+        pending.push([m, q, r]);
+    }
+}
+
 struct Node {
     centroid: Point,
     area_vector: Point,
@@ -69,7 +109,11 @@ impl FastWindingNumber {
     /// Builds the hierarchy of `mesh` with accuracy `beta` (far-field use when the distance
     /// exceeds β node radii: larger is more accurate and slower).
     pub fn new(mesh: &TriMesh, beta: f64) -> FastWindingNumber {
-        let corners: Vec<[Point; 3]> = mesh.triangles.iter().map(|t| t.map(|i| mesh.positions[i as usize])).collect();
+        let longest = bounding_diagonal(mesh) / SPLIT_FRACTION;
+        let mut corners: Vec<[Point; 3]> = Vec::with_capacity(mesh.triangles.len());
+        for t in &mesh.triangles {
+            split_long(t.map(|i| mesh.positions[i as usize]), longest, &mut corners);
+        }
         let mut fwn =
             FastWindingNumber { order: (0..corners.len() as u32).collect(), corners, nodes: Vec::new(), beta };
         let n = fwn.order.len();
@@ -120,14 +164,13 @@ impl FastWindingNumber {
         if hi - lo > LEAF_SIZE {
             // Median split along the longest axis of the triangle centres.
             let axis = (0..3).max_by(|&i, &j| (hi_c[i] - lo_c[i]).total_cmp(&(hi_c[j] - lo_c[j]))).unwrap_or(0);
+            let corners = &self.corners;
             let key = |t: &u32| {
-                let [a, b, c] = self.corners[*t as usize];
+                let [a, b, c] = corners[*t as usize];
                 a[axis] + b[axis] + c[axis]
             };
             let mid = (lo + hi) / 2;
-            let mut slice = self.order[lo..hi].to_vec();
-            slice.select_nth_unstable_by(mid - lo, |x, y| key(x).total_cmp(&key(y)));
-            self.order[lo..hi].copy_from_slice(&slice);
+            self.order[lo..hi].select_nth_unstable_by(mid - lo, |x, y| key(x).total_cmp(&key(y)));
             let left = self.build(lo, mid);
             let right = self.build(mid, hi);
             self.nodes[index as usize].kind = NodeKind::Inner(left, right);

@@ -13,6 +13,14 @@ pub enum SolveError {
         /// The budget.
         budget: usize,
     },
+    /// The deadline came first.
+    #[error("stopped at the time limit after {:.1} s and {explored} configurations", *.millis as f64 / 1000.0)]
+    TimeLimit {
+        /// Configurations created before stopping.
+        explored: usize,
+        /// Milliseconds spent.
+        millis: u64,
+    },
     /// Group enumeration is exponential in the number of pieces.
     #[error("{count} pieces: the solver handles at most {max}")]
     TooManyPieces {

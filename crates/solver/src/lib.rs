@@ -57,6 +57,10 @@ pub use play::{IllegalMove, MAX_DISTANCE, MoveOutcome};
 pub use search::{NodeId, SearchGraph};
 pub use shapes::MAX_SOLVER_DIM;
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
 use expand::Workspace;
 use movement_cache::MovementCache;
 use search::{SearchMode, search};
@@ -66,35 +70,78 @@ use shapes::PieceShapes;
 pub const MAX_SOLVER_PIECES: usize = 20;
 
 /// Limits of one analysis.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug)]
 pub struct SolverOptions {
     /// Most configurations all searches of one puzzle may create together.
     pub max_configs: usize,
+    /// When the analysis must stop ([`SolveError::TimeLimit`]).
+    pub deadline: Option<Instant>,
+    /// Configurations created so far, for a progress display on another thread.
+    pub progress: Option<Arc<AtomicUsize>>,
+}
+
+impl SolverOptions {
+    /// The default budget ([`DEFAULT_MAX_CONFIGS`]), no deadline, no progress counter.
+    pub fn new() -> SolverOptions {
+        SolverOptions::with_budget(DEFAULT_MAX_CONFIGS)
+    }
+
+    /// At most `max_configs` configurations, no deadline.
+    pub fn with_budget(max_configs: usize) -> SolverOptions {
+        SolverOptions { max_configs, deadline: None, progress: None }
+    }
 }
 
 impl Default for SolverOptions {
     fn default() -> Self {
-        SolverOptions { max_configs: 10_000_000 }
+        SolverOptions::new()
     }
 }
 
-/// A configuration budget shared by the searches of one analysis.
-#[derive(Clone, Copy, Debug)]
+/// The configuration budget of [`SolverOptions::new`]: about 1 GB for six pieces.
+pub const DEFAULT_MAX_CONFIGS: usize = 10_000_000;
+
+/// How many configurations are created between two looks at the clock and the progress counter.
+const CHECK_EVERY: usize = 4096;
+
+/// A configuration budget shared by the searches of one analysis, with its deadline.
+#[derive(Clone, Debug)]
 pub(crate) struct Budget {
     used: usize,
     limit: usize,
+    deadline: Option<Instant>,
+    progress: Option<Arc<AtomicUsize>>,
+    started: Instant,
 }
 
 impl Budget {
-    fn new(limit: usize) -> Budget {
-        Budget { used: 0, limit }
+    fn new(options: &SolverOptions) -> Budget {
+        Budget {
+            used: 0,
+            limit: options.max_configs,
+            deadline: options.deadline,
+            progress: options.progress.clone(),
+            started: Instant::now(),
+        }
     }
 
     pub(crate) fn spend(&mut self, n: usize) -> Result<(), SolveError> {
         if self.used + n > self.limit {
             return Err(SolveError::GraphTooLarge { explored: self.used, budget: self.limit });
         }
+        let before = self.used / CHECK_EVERY;
         self.used += n;
+        if self.used / CHECK_EVERY != before {
+            if let Some(p) = &self.progress {
+                p.fetch_add(CHECK_EVERY, Ordering::Relaxed);
+            }
+            if self.deadline.is_some_and(|d| Instant::now() >= d) {
+                return Err(SolveError::TimeLimit {
+                    explored: self.used,
+                    millis: u64::try_from(self.started.elapsed().as_millis()).unwrap_or(u64::MAX),
+                });
+            }
+        }
         Ok(())
     }
 }
@@ -187,7 +234,7 @@ impl Solver {
     /// # Errors
     /// [`SolveError::GraphTooLarge`].
     pub fn kernel_graph(&mut self) -> Result<KernelGraph, SolveError> {
-        let mut budget = Budget::new(self.options.max_configs);
+        let mut budget = Budget::new(&self.options);
         self.kernel_with(&mut budget)
     }
 
@@ -200,7 +247,7 @@ impl Solver {
     /// The complete disassembly from `kernel`'s nearest target (computed by this solver), with
     /// a fresh budget; `None` when nothing can be removed.
     pub fn disassemble(&mut self, kernel: &KernelGraph) -> Option<Disassembly> {
-        let mut budget = Budget::new(self.options.max_configs);
+        let mut budget = Budget::new(&self.options);
         let t = kernel.nearest_target()?;
         Some(disassembly::disassemble(&mut self.cache, &mut self.ws, &mut budget, kernel.graph(), t))
     }
@@ -212,7 +259,7 @@ impl Solver {
     /// disassembly that does is reported as [`Completion::TooLarge`] with the level kept.
     pub fn analyze(&mut self) -> Result<Analysis, SolveError> {
         let lock_state = self.lock_state();
-        let mut budget = Budget::new(self.options.max_configs);
+        let mut budget = Budget::new(&self.options);
         let kernel = self.kernel_with(&mut budget)?;
         let level = kernel.level();
         let disassembly = kernel

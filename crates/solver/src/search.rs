@@ -5,6 +5,14 @@
 //! hash table of arena indices, so a node costs `6·n` bytes plus its bookkeeping; the authors'
 //! code keeps heap objects and finds duplicates by a linear scan. The queue holds every node once
 //! (the authors queue duplicates and re-expand them, which changes nothing but time).
+//!
+//! Links are kept without a set of all seen pairs: moves are reversible, so the link between `a`
+//! and `b` is met once from each end, and it is recorded from the end expanded first (the other
+//! end is then not expanded yet). The exception is a node where a group can be removed: its
+//! expansion stops at the removal ([`expand`]), so it may not have met all its links; the few
+//! links recorded from such nodes are kept in a set and checked. A per-node stamp drops a second
+//! move from one node to the same neighbour. This keeps the bytes and the time per configuration flat as the graph grows
+//! (`cargo bench -p interlock-solver --bench growth`).
 
 use std::collections::VecDeque;
 use std::hash::Hasher;
@@ -132,7 +140,10 @@ fn hash_offsets(offsets: &[[i16; 3]]) -> u64 {
 #[derive(Default)]
 pub(crate) struct SearchScratch {
     table: HashTable<NodeId>,
-    edge_set: FxHashSet<u64>,
+    /// Per node: the last node whose expansion reached it (drops a repeated link).
+    reached_by: Vec<NodeId>,
+    /// Links recorded while expanding a node with a removal (whose move list is partial).
+    from_removal_nodes: FxHashSet<u64>,
     queued: Vec<bool>,
     queue: VecDeque<NodeId>,
     current: Vec<[i16; 3]>,
@@ -176,7 +187,8 @@ fn search_with(
         first_removal: None,
     };
     s.table.clear();
-    s.edge_set.clear();
+    s.reached_by.clear();
+    s.from_removal_nodes.clear();
     s.queued.clear();
     s.queue.clear();
     s.current.clear();
@@ -187,6 +199,7 @@ fn search_with(
     budget.spend(1)?;
     add_node(&mut g, &mut s.table, &root, NO_PARENT, 0);
     s.queued.push(true);
+    s.reached_by.push(NO_PARENT);
     s.queue.push_back(0 as NodeId);
 
     while let Some(c) = s.queue.pop_front() {
@@ -212,13 +225,28 @@ fn search_with(
                 None => {
                     budget.spend(1)?;
                     s.queued.push(false);
+                    s.reached_by.push(NO_PARENT);
                     let depth = g.depth[c as usize] + 1;
                     add_node(&mut g, &mut s.table, &s.neighbour, c, depth)
                 }
             };
+            if s.reached_by[id as usize] == c {
+                continue;
+            }
+            s.reached_by[id as usize] = c;
             let key = (c.min(id) as u64) << 32 | c.max(id) as u64;
-            if s.edge_set.insert(key) {
+            let recorded = if !g.expanded[id as usize] {
+                false
+            } else if g.removal[id as usize].is_some() {
+                s.from_removal_nodes.contains(&key)
+            } else {
+                true
+            };
+            if !recorded {
                 g.edges.push([c, id]);
+                if removal.is_some() {
+                    s.from_removal_nodes.insert(key);
+                }
             }
             s.reached.push(id);
         }

@@ -8,7 +8,7 @@ use interlock_testkit::{ReplayStep, expected_rows, perturb_puzzle, random_puzzle
 use proptest::prelude::*;
 
 fn analyze(p: &Puzzle) -> Analysis {
-    Solver::new(p, SolverOptions { max_configs: 200_000 }).expect("small puzzle").analyze().expect("fits the budget")
+    Solver::new(p, SolverOptions::with_budget(200_000)).expect("small puzzle").analyze().expect("fits the budget")
 }
 
 /// The published puzzles of at most 6 pieces and 150 voxels: small and mostly of high level.
@@ -91,7 +91,7 @@ fn the_replay_checker_rejects_a_colliding_move() {
 #[test]
 fn a_tiny_budget_is_reported_not_exceeded() {
     let p = random_puzzle(Dims::new(4, 4, 3), 5, &[7, 1, 9, 4, 2, 8, 3, 5]).expect("valid");
-    let err = Solver::new(&p, SolverOptions { max_configs: 1 }).expect("ok").analyze();
+    let err = Solver::new(&p, SolverOptions::with_budget(1)).expect("ok").analyze();
     match err {
         Err(interlock_solver::SolveError::GraphTooLarge { budget, .. }) => assert_eq!(budget, 1),
         Ok(a) => assert_eq!(a.kernel.graph().len(), 1, "only a 1-node kernel fits a budget of 1"),

@@ -11,7 +11,7 @@ pub use agreement::best_agreement;
 pub use expected::{ExpectedRow, expected_rows};
 pub use random::{perturb_puzzle, random_puzzle};
 pub use replay::{ReplayError, ReplayStep, replay_plan, replay_solver_plan};
-pub use shapes::{SHAPE_FAMILIES, generated_shape};
+pub use shapes::{SHAPE_FAMILIES, generated_shape, loose_cubes_in_box};
 
 use std::path::PathBuf;
 

@@ -177,3 +177,26 @@ mod tests {
         assert_ne!(generated_shape(1, 0).1, generated_shape(2, 0).1, "another seed, another shape");
     }
 }
+
+/// `loose` unit cubes in a closed box with a `cavity`³ hollow (the box is the last piece):
+/// nothing can ever come out, so the kernel graph is every placement of the distinct cubes in
+/// the hollow, `c³!/(c³−m)!` configurations (46 k for 6 and 2, 10^6 for 10 and 2, 10^7 for 6
+/// and 3). Cubes start in the hollow's first cells. The solver's worst case: many loose pieces,
+/// every subset movable.
+pub fn loose_cubes_in_box(cavity: usize, loose: usize) -> Puzzle {
+    let n = cavity + 2;
+    let dims = Dims::new(n, n, n);
+    let frame = (loose + 1) as u8;
+    let mut labels = vec![frame; dims.cells()];
+    let mut placed = 0;
+    for z in 1..=cavity {
+        for y in 1..=cavity {
+            for x in 1..=cavity {
+                let i = x + n * (y + n * z);
+                labels[i] = if placed < loose { placed as u8 + 1 } else { 0 };
+                placed += 1;
+            }
+        }
+    }
+    Puzzle::new(dims, [1.0; 3], labels).expect("invariant: a valid box")
+}

@@ -114,7 +114,7 @@ impl PuzzleView {
         smooth: Option<&[TriMesh]>,
         options: ViewOptions,
     ) -> Result<PuzzleView, ViewError> {
-        let solver_options = SolverOptions { max_configs: options.max_configs };
+        let solver_options = SolverOptions::with_budget(options.max_configs);
         let mut solver = Solver::new(puzzle, solver_options).map_err(|e| ViewError::Solver(e.to_string()))?;
         let analysis = solver.analyze().map_err(|e| ViewError::Solver(e.to_string()))?;
         let g = analysis.kernel.graph();

@@ -37,19 +37,16 @@ fn start(view: PuzzleView) -> SocketAddr {
 /// status and body.
 fn request(addr: SocketAddr, method: &str, target: &str, body: &str) -> (u16, String) {
     let port = addr.port();
-    let headers = format!(
-        "Host: 127.0.0.1:{port}\r\nOrigin: http://127.0.0.1:{port}\r\nContent-Type: application/json\r\n"
-    );
+    let headers =
+        format!("Host: 127.0.0.1:{port}\r\nOrigin: http://127.0.0.1:{port}\r\nContent-Type: application/json\r\n");
     raw_request(addr, method, target, &headers, body)
 }
 
 /// A request with exactly `headers` (each ending in CRLF).
 fn raw_request(addr: SocketAddr, method: &str, target: &str, headers: &str, body: &str) -> (u16, String) {
     let mut s = TcpStream::connect(addr).expect("connect");
-    let head = format!(
-        "{method} {target} HTTP/1.1\r\n{headers}Connection: close\r\nContent-Length: {}\r\n\r\n",
-        body.len()
-    );
+    let head =
+        format!("{method} {target} HTTP/1.1\r\n{headers}Connection: close\r\nContent-Length: {}\r\n\r\n", body.len());
     s.write_all(head.as_bytes()).expect("write");
     s.write_all(body.as_bytes()).expect("write");
     let mut out = Vec::new();

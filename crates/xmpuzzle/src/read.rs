@@ -181,11 +181,8 @@ impl Parser {
                     number::<usize>(attrs, "y", name)?.ok_or_else(|| bad("<voxel> without y"))?,
                     number::<usize>(attrs, "z", name)?.ok_or_else(|| bad("<voxel> without z"))?,
                 ];
-                let hotspot = [
-                    coordinate(attrs, "hx", name)?,
-                    coordinate(attrs, "hy", name)?,
-                    coordinate(attrs, "hz", name)?,
-                ];
+                let hotspot =
+                    [coordinate(attrs, "hx", name)?, coordinate(attrs, "hy", name)?, coordinate(attrs, "hz", name)?];
                 let t: u32 = number(attrs, "type", name)?.unwrap_or(0);
                 if t != 0 {
                     return Err(XmError::Unsupported(format!("voxel type {t} (only cubes)")));
@@ -336,9 +333,7 @@ fn assembly(text: &str) -> Result<Vec<Option<Placement>>, XmError> {
         let x: i32 = first.parse().map_err(|_| bad(format!("assembly: bad x {first:?}")))?;
         let (y, z, t) = (next("y")?, next("z")?, next("transformation")?);
         if [x, y, z].iter().any(|v| v.unsigned_abs() > MAX_COORDINATE.unsigned_abs()) {
-            return Err(XmError::Unsupported(format!(
-                "assembly: position {x} {y} {z} beyond ±{MAX_COORDINATE}"
-            )));
+            return Err(XmError::Unsupported(format!("assembly: position {x} {y} {z} beyond ±{MAX_COORDINATE}")));
         }
         let transform = u8::try_from(t).ok().filter(|&t| t < 24).ok_or_else(|| {
             if (24..48).contains(&t) {

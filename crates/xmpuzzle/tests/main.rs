@@ -107,11 +107,8 @@ fn crafted_but_valid_looking() -> Vec<(String, &'static str)> {
             "<puzzle><shapes><voxel x=\"2\" y=\"1\" z=\"1\">##</voxel><voxel x=\"1\" y=\"1\" z=\"1\">#</voxel></shapes><problems><problem><shapes>{shape}</shapes><result id=\"0\"/></problem></problems></puzzle>"
         )
     };
-    let hotspot = |h: &str| {
-        format!(
-            "<puzzle><shapes><voxel x=\"2\" y=\"1\" z=\"1\" hx=\"{h}\">##</voxel></shapes></puzzle>"
-        )
-    };
+    let hotspot =
+        |h: &str| format!("<puzzle><shapes><voxel x=\"2\" y=\"1\" z=\"1\" hx=\"{h}\">##</voxel></shapes></puzzle>");
     let many_attributes: String = (0..10_000).map(|i| format!(" a{i}=\"1\"")).collect();
     vec![
         (problem("<shape id=\"1\" count=\"100000000000\"/>"), "at most 4096"),

@@ -5,6 +5,10 @@ use std::collections::HashMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
 use anyhow::Context;
 use interlock_formats::{FileReport, State, complete_graph_dot, kernel_graph_dot, motion_xml, write_atomic};
 use interlock_solver::{Solver, SolverOptions};
@@ -12,6 +16,55 @@ use rayon::prelude::*;
 
 use crate::Outcome;
 use crate::args::AnalyzeArgs;
+
+/// The progress of a long analysis on stderr (a terminal only): configurations created, their
+/// rate, and files done.
+struct ProgressBar {
+    bar: Option<indicatif::ProgressBar>,
+    files: usize,
+    done: AtomicUsize,
+    /// Stops the thread that refreshes the bar.
+    stop: Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl ProgressBar {
+    fn new(configs: &Arc<AtomicUsize>, files: usize) -> ProgressBar {
+        use std::io::IsTerminal;
+        let stop = Arc::new(std::sync::atomic::AtomicBool::new(false));
+        if !std::io::stderr().is_terminal() {
+            return ProgressBar { bar: None, files, done: AtomicUsize::new(0), stop };
+        }
+        let bar = indicatif::ProgressBar::new_spinner();
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{elapsed_precise} {spinner} {pos} configurations ({per_sec}) {msg}",
+            )
+            .expect("invariant: valid template"),
+        );
+        let (shown, counter, halt) = (bar.clone(), configs.clone(), stop.clone());
+        std::thread::spawn(move || {
+            while !halt.load(Ordering::Relaxed) {
+                shown.set_position(counter.load(Ordering::Relaxed) as u64);
+                std::thread::sleep(Duration::from_millis(200));
+            }
+        });
+        ProgressBar { bar: Some(bar), files, done: AtomicUsize::new(0), stop }
+    }
+
+    fn file_done(&self) {
+        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Some(b) = &self.bar {
+            b.set_message(format!("files {done}/{}", self.files));
+        }
+    }
+
+    fn finish(&self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
 
 /// The files one input produces.
 struct Outputs {
@@ -25,18 +78,32 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
             .map_err(|source| interlock_formats::OutputError::Write { path: dir.clone(), source })?;
     }
     let names = output_names(&args.files);
-    let options = SolverOptions { max_configs: usize::try_from(args.max_configs).unwrap_or(usize::MAX) };
+    let progress = Arc::new(AtomicUsize::new(0));
+    let options = SolverOptions {
+        progress: Some(progress.clone()),
+        ..SolverOptions::with_budget(usize::try_from(args.max_configs).unwrap_or(usize::MAX))
+    };
+    let bar = ProgressBar::new(&progress, args.files.len());
     let work = || -> Vec<Outputs> {
-        args.files.par_iter().zip(&names).map(|(file, name)| analyze_file(file, name, &args, options)).collect()
+        args.files
+            .par_iter()
+            .zip(&names)
+            .map(|(file, name)| {
+                let mut options = options.clone();
+                options.deadline = args.time_limit.map(|t| Instant::now() + Duration::from_secs_f64(t));
+                let out = analyze_file(file, name, &args, options);
+                bar.file_done();
+                out
+            })
+            .collect()
     };
     let results = match args.jobs {
-        Some(jobs) => rayon::ThreadPoolBuilder::new()
-            .num_threads(jobs.max(1))
-            .build()
-            .context("starting worker threads")?
-            .install(work),
+        Some(jobs) => {
+            rayon::ThreadPoolBuilder::new().num_threads(jobs).build().context("starting worker threads")?.install(work)
+        }
         None => work(),
     };
+    bar.finish();
 
     let mut outcome = Outcome::Success;
     let stdout = std::io::stdout();
@@ -56,7 +123,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
         let rep = &r.report;
         outcome = outcome.max(match rep.state {
             Some(State::Error) => Outcome::BadInput,
-            Some(State::TooLarge) => Outcome::TaskFailed,
+            Some(State::TooLarge | State::Stopped) => Outcome::TaskFailed,
             _ => Outcome::Success,
         });
         for w in &rep.warnings {
@@ -160,6 +227,7 @@ fn write_row(out: &mut impl Write, name: &str, r: &FileReport, plan: bool) -> st
         Some(State::NotInterlocking) => "not interlocking",
         Some(State::NoRemoval) => "no removal",
         Some(State::TooLarge) => "too large",
+        Some(State::Stopped) => "stopped",
         Some(State::Error) | None => "error",
     };
     let k = r.pieces.map(|k| k.to_string()).unwrap_or_else(|| "-".into());

@@ -2,9 +2,12 @@
 
 use std::io::Write;
 use std::path::Path;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
-use interlock_assembler::{AssembleError, AssembleOptions, AssemblyProblem, Disassembly, assemble, check_disassembly};
+use interlock_assembler::{
+    AssembleError, AssembleOptions, AssemblyProblem, Disassembly, Stopped, assemble, check_disassembly,
+};
+use interlock_solver::SolverOptions;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
@@ -30,16 +33,18 @@ fn count(path: &Path, args: &AssembleArgs) -> (Value, Outcome) {
         Ok(p) => p,
         Err(e) => return (json!({ "file": file, "error": e }), Outcome::BadInput),
     };
-    let options = AssembleOptions { max: args.max, ..AssembleOptions::default() };
+    let deadline = start + Duration::from_secs_f64(args.time_limit);
+    let options = AssembleOptions { max: args.max, deadline: Some(deadline), ..AssembleOptions::default() };
     let found = match assemble(&problem, &options) {
         Ok(f) => f,
-        Err(e @ AssembleError::TooManyPlacements(_)) => {
+        Err(e @ (AssembleError::TooManyPlacements(_) | AssembleError::TooManyPlacementCells(..))) => {
             return (json!({ "file": file, "error": e.to_string() }), Outcome::TaskFailed);
         }
         Err(e) => return (json!({ "file": file, "error": e.to_string() }), Outcome::BadInput),
     };
+    let solver = SolverOptions { deadline: Some(deadline), ..SolverOptions::with_budget(args.max_configs) };
     let checks: Vec<Disassembly> =
-        found.assemblies.par_iter().map(|a| check_disassembly(&problem, a, args.max_configs)).collect();
+        found.assemblies.par_iter().map(|a| check_disassembly(&problem, a, &solver)).collect();
     let solutions = checks.iter().filter(|c| matches!(c, Disassembly::Yes { .. })).count();
     let per_assembly: Vec<Value> = checks
         .iter()
@@ -49,13 +54,16 @@ fn count(path: &Path, args: &AssembleArgs) -> (Value, Outcome) {
             Disassembly::TooLarge => json!({ "disassemblable": null, "level": null }),
         })
         .collect();
-    let outcome = if checks.contains(&Disassembly::TooLarge) { Outcome::TaskFailed } else { Outcome::Success };
+    let timed_out = found.stopped == Some(Stopped::TimeLimit) || Instant::now() >= deadline;
+    let outcome =
+        if checks.contains(&Disassembly::TooLarge) || timed_out { Outcome::TaskFailed } else { Outcome::Success };
     let report = json!({
         "file": file,
         "assemblies": found.assemblies.len(),
         // Proven unique only by a search that ran to the end ("complete" says whether it did).
         "unique": found.is_unique(),
         "complete": found.complete,
+        "stopped_at_time_limit": timed_out,
         "solutions": solutions,
         "per_assembly": per_assembly,
         "symmetries": found.symmetries,
@@ -75,6 +83,13 @@ pub fn run(args: AssembleArgs) -> anyhow::Result<Outcome> {
     let mut outcome = Outcome::Success;
     for (r, o) in &results {
         outcome = outcome.max(*o);
+        if r["stopped_at_time_limit"] == true {
+            eprintln!(
+                "interlock: {}: stopped at the time limit ({} s); the counts are what was found by then",
+                r["file"].as_str().unwrap_or(""),
+                args.time_limit
+            );
+        }
         if args.json {
             writeln!(out, "{r}")?;
         } else if let Some(e) = r["error"].as_str() {

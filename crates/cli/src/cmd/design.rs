@@ -76,13 +76,10 @@ impl Progress for Bar<'_> {
 }
 
 fn options(search: &SearchArgs, pieces: usize) -> anyhow::Result<DesignOptions> {
-    if !(search.time_limit.is_finite() && search.time_limit > 0.0) {
-        bail!("--time-limit {}: give a positive number of seconds", search.time_limit);
-    }
     let mut o = DesignOptions::new(pieces, search.level);
     o.seed = search.seed;
     o.unique = search.unique;
-    o.time_limit = Some(Duration::try_from_secs_f64(search.time_limit).unwrap_or(Duration::MAX));
+    o.time_limit = Some(Duration::from_secs_f64(search.time_limit));
     o.cancel = Some(ctrl_c_flag());
     Ok(o)
 }
@@ -106,11 +103,9 @@ fn ctrl_c_flag() -> Arc<AtomicBool> {
 
 fn in_pool<T: Send>(jobs: Option<usize>, f: impl FnOnce() -> T + Send) -> anyhow::Result<T> {
     match jobs {
-        Some(n) => Ok(rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
-            .build()
-            .context("starting worker threads")?
-            .install(f)),
+        Some(n) => {
+            Ok(rayon::ThreadPoolBuilder::new().num_threads(n).build().context("starting worker threads")?.install(f))
+        }
         None => Ok(f()),
     }
 }

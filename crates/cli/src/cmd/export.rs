@@ -18,7 +18,8 @@ const VOXEL_MM_RANGE: std::ops::RangeInclusive<f64> = 1e-3..=1e5;
 pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
     let puzzle = read_puzzle(&args.puzzle)?;
     let set = OutputSet::begin(&args.out, "export")?;
-    let (outcome, _) = export_into(&puzzle, args.mesh.as_deref(), args.tolerance, args.format, args.voxel_mm, set.dir())?;
+    let (outcome, _) =
+        export_into(&puzzle, args.mesh.as_deref(), args.tolerance, args.format, args.voxel_mm, set.dir())?;
     set.commit()?;
     Ok(outcome)
 }

@@ -10,6 +10,10 @@ use rayon::prelude::*;
 use crate::Outcome;
 use crate::args::RenderArgs;
 
+/// Most pixels over all frames of `disassembly.gif` (GIF encoding quantises every frame: about
+/// a minute on this machine at this size); checked before anything is drawn.
+const MAX_GIF_PIXELS: u64 = 100_000_000;
+
 pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
     let set = OutputSet::begin(&args.out, "render")?;
     let path = if args.path.is_dir() { args.path.join("puzzle.puz") } else { args.path.clone() };
@@ -23,6 +27,17 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
     if let Some(d) = &analysis.disassembly {
         for (i, f) in plan_frames(&puzzle, &d.plan).into_iter().enumerate() {
             pictures.push((format!("step_{:03}.png", i + 1), f));
+        }
+    }
+    if args.gif {
+        let frames_wanted = pictures.iter().filter(|(n, _)| n.starts_with("step_")).count() + 1;
+        let pixels = frames_wanted as u64 * u64::from(w) * u64::from(h);
+        if pixels > MAX_GIF_PIXELS {
+            anyhow::bail!(
+                "--gif at {w}x{h}: {frames_wanted} frames would be {} million pixels to encode (at most {}); give a smaller --size",
+                pixels / 1_000_000,
+                MAX_GIF_PIXELS / 1_000_000
+            );
         }
     }
     let dir = set.dir();

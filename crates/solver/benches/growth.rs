@@ -1,0 +1,50 @@
+//! How the kernel-graph search scales: configurations per second and bytes per configuration
+//! as the graph grows from 10^4 to 10^7 (loose cubes in a closed box, the worst case: every
+//! subset of pieces movable, nothing ever removed). Both should stay flat.
+//!
+//! `cargo bench -p interlock-solver --bench growth` prints one line per size; memory is the
+//! growth of the resident set while the graph is alive (Linux `/proc/self/statm`).
+
+use std::time::Instant;
+
+use interlock_solver::{Solver, SolverOptions};
+use interlock_testkit::loose_cubes_in_box;
+
+/// Resident bytes of this process (0 where `/proc` is missing).
+fn resident_bytes() -> usize {
+    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
+    let pages: usize = statm.split_whitespace().nth(1).and_then(|p| p.parse().ok()).unwrap_or(0);
+    pages * 4096
+}
+
+fn main() {
+    println!("| configurations | cavity | loose | seconds | configurations/s | bytes/configuration |");
+    println!("|---:|---:|---:|---:|---:|---:|");
+    for (cavity, loose) in sizes() {
+        let puzzle = loose_cubes_in_box(cavity, loose);
+        let before = resident_bytes();
+        let start = Instant::now();
+        let graph = Solver::new(&puzzle, SolverOptions::with_budget(20_000_000))
+            .expect("solvable")
+            .kernel_graph()
+            .expect("fits the budget");
+        let seconds = start.elapsed().as_secs_f64();
+        let nodes = graph.graph().len();
+        let bytes = resident_bytes().saturating_sub(before);
+        println!(
+            "| {nodes} | {cavity} | {loose} | {seconds:.2} | {:.0} | {:.0} |",
+            nodes as f64 / seconds,
+            bytes as f64 / nodes as f64
+        );
+        drop(graph);
+    }
+}
+
+/// The (cavity, loose cubes) sizes: `GROWTH_SIZES=4x2,6x2` picks, default up to 10^7.
+fn sizes() -> Vec<(usize, usize)> {
+    let text = std::env::var("GROWTH_SIZES").unwrap_or_else(|_| "4x2,6x2,10x2,6x3".into());
+    text.split(',')
+        .filter_map(|p| p.split_once('x'))
+        .filter_map(|(c, l)| Some((c.trim().parse().ok()?, l.trim().parse().ok()?)))
+        .collect()
+}
