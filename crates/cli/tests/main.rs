@@ -3,6 +3,7 @@
 mod analyze;
 mod atomic;
 mod convert;
+mod crafted;
 mod design;
 mod export;
 mod render;

@@ -192,7 +192,9 @@ impl Run<'_> {
     }
 
     fn offer(&mut self, puzzle: Puzzle, level: usize) {
-        if self.best.as_ref().is_none_or(|b| level > b.1) && (!self.options.unique || has_unique_assembly(&puzzle)) {
+        let deadline = self.stop.deadline();
+        let better = self.best.as_ref().is_none_or(|b| level > b.1);
+        if better && (!self.options.unique || assembly_is_unique(&puzzle, deadline) == Some(true)) {
             self.history.push((self.start.elapsed().as_secs_f64(), level));
             self.progress.improved(&puzzle, level);
             self.best = Some((puzzle, level));
@@ -262,9 +264,20 @@ pub fn has_room_for_key(shape: &Puzzle) -> bool {
 /// Whether the pieces of `puzzle` go together in exactly one way (up to rotations of the whole,
 /// [`interlock_assembler`]); false when the count does not fit the assembler's budget.
 pub fn has_unique_assembly(puzzle: &Puzzle) -> bool {
+    assembly_is_unique(puzzle, None) == Some(true)
+}
+
+/// Whether the pieces of `puzzle` go together in exactly one way, decided by `deadline`; `None`
+/// when the assembler ran out of time or budget first.
+pub fn assembly_is_unique(puzzle: &Puzzle, deadline: Option<Instant>) -> Option<bool> {
     let problem = interlock_assembler::AssemblyProblem::from_puzzle(puzzle);
-    let options = interlock_assembler::AssembleOptions { max: Some(2), ..Default::default() };
-    interlock_assembler::assemble(&problem, &options).is_ok_and(|a| a.assemblies.len() == 1)
+    let options = interlock_assembler::AssembleOptions { max: Some(2), deadline, ..Default::default() };
+    let found = interlock_assembler::assemble(&problem, &options).ok()?;
+    match (found.assemblies.len(), found.stopped) {
+        (n, _) if n >= 2 => Some(false),
+        (_, Some(interlock_assembler::Stopped::TimeLimit)) => None,
+        (n, _) => Some(n == 1),
+    }
 }
 
 /// The shape with one hidden empty voxel, like the paper's "E1" models: the filled voxel with

@@ -18,6 +18,11 @@ impl Stop {
         Stop { deadline, cancel }
     }
 
+    /// The deadline, if there is one.
+    pub(crate) fn deadline(&self) -> Option<Instant> {
+        self.deadline
+    }
+
     /// Whether the run must end now.
     pub(crate) fn now(&self) -> bool {
         self.deadline.is_some_and(|d| Instant::now() >= d)

@@ -7,6 +7,14 @@ pub enum MeshError {
     /// No triangles: nothing to voxelise or print.
     #[error("the mesh has no triangles")]
     Empty,
+    /// More triangles than [`crate::MAX_TRIANGLES`].
+    #[error("{found} triangles (at most {max}); simplify the mesh first (a decimation in MeshLab or Blender)")]
+    TooManyTriangles {
+        /// Triangles in the file.
+        found: usize,
+        /// The limit.
+        max: usize,
+    },
     /// A coordinate is NaN or infinite.
     #[error("vertex {vertex} has a coordinate that is not a finite number")]
     NotFinite {

@@ -160,13 +160,17 @@ fn ply(bytes: &[u8]) -> Result<Soup, String> {
     for f in ply.payload.get("face").map(Vec::as_slice).unwrap_or(&[]) {
         let list =
             f.get("vertex_indices").or_else(|| f.get("vertex_index")).ok_or("PLY face without vertex_indices")?;
+        // A negative index is an error, not vertex 0 (it once was clamped there).
+        let signed = |l: &mut dyn Iterator<Item = i64>| -> Result<Vec<u32>, String> {
+            l.map(|i| u32::try_from(i).map_err(|_| format!("PLY face with the negative vertex index {i}"))).collect()
+        };
         let idx: Vec<u32> = match list {
-            Property::ListInt(l) => l.iter().map(|&i| i.max(0) as u32).collect(),
+            Property::ListInt(l) => signed(&mut l.iter().map(|&i| i64::from(i)))?,
             Property::ListUInt(l) => l.clone(),
-            Property::ListShort(l) => l.iter().map(|&i| i.max(0) as u32).collect(),
-            Property::ListUShort(l) => l.iter().map(|&i| i as u32).collect(),
-            Property::ListChar(l) => l.iter().map(|&i| i.max(0) as u32).collect(),
-            Property::ListUChar(l) => l.iter().map(|&i| i as u32).collect(),
+            Property::ListShort(l) => signed(&mut l.iter().map(|&i| i64::from(i)))?,
+            Property::ListUShort(l) => l.iter().map(|&i| u32::from(i)).collect(),
+            Property::ListChar(l) => signed(&mut l.iter().map(|&i| i64::from(i)))?,
+            Property::ListUChar(l) => l.iter().map(|&i| u32::from(i)).collect(),
             _ => return Err("PLY vertex_indices is not an integer list".into()),
         };
         fan(&idx, &mut triangles);

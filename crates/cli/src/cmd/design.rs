@@ -216,6 +216,9 @@ pub fn run_modify(args: ModifyArgs) -> anyhow::Result<Outcome> {
     Ok(result)
 }
 
+/// Time the report's uniqueness check may take past the run's time limit.
+const UNIQUENESS_GRACE: Duration = Duration::from_secs(2);
+
 /// Writes the outputs of one design or modify run into `--out`, as one set: nothing there
 /// changes until [`Writer::commit`] (or a hunt's every new best) replaces the folder whole.
 struct Writer<'a> {
@@ -282,7 +285,10 @@ impl<'a> Writer<'a> {
         report["level"] = json!(verified.level);
         report["piece_sizes"] = json!(written.piece_sizes());
         // Whether the pieces go together only one way (BurrTools' assembler question).
-        report["unique"] = json!(interlock_design::has_unique_assembly(&written));
+        // Decided within the run's time limit (at least a few seconds more): null when unknown.
+        let limit = Duration::from_secs_f64(self.search.time_limit);
+        let deadline = (self.start + limit).max(std::time::Instant::now() + UNIQUENESS_GRACE);
+        report["unique"] = json!(interlock_design::assembly_is_unique(&written, Some(deadline)));
         report["kernel_graph"] = json!({ "nodes": k.nodes, "edges": k.edges, "targets": k.targets });
         report["complete_graph"] =
             json!(analysis.complete_stats().map(|c| json!({ "nodes": c.nodes, "edges": c.edges })));
