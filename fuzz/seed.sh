@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Seed corpora for the fuzz targets, made from data/reference (shipped) with the interlock binary
-# (argument 1, default ../target/debug/interlock). Writes fuzz/corpus/<target>/ (not committed).
+# (argument 1, default ../target/release/interlock). Writes fuzz/corpus/<target>/ (not committed).
 set -euo pipefail
 cd "$(dirname "$0")"
-bin=${1:-../target/debug/interlock}
+bin=${1:-../target/release/interlock}
 ref=../data/reference
 mkdir -p corpus/{puz,xmpuzzle,obj,stl,ply,threemf,viewer_api}
 n=0

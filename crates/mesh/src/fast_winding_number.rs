@@ -180,6 +180,13 @@ impl FastWindingNumber {
 
     /// The winding number at `q`.
     pub fn evaluate(&self, q: Point) -> f64 {
+        self.evaluate_counted(q).0
+    }
+
+    /// The winding number at `q`, and how many triangles were summed exactly for it (the cost
+    /// of the query: the rest of the surface went through the expansion).
+    pub fn evaluate_counted(&self, q: Point) -> (f64, usize) {
+        let mut exact = 0;
         let mut total = 0.0;
         let mut stack = vec![0u32];
         while let Some(i) = stack.pop() {
@@ -206,6 +213,7 @@ impl FastWindingNumber {
                     stack.push(r);
                 }
                 NodeKind::Leaf(lo, hi) => {
+                    exact += (hi - lo) as usize;
                     for &t in &self.order[lo as usize..hi as usize] {
                         let [a, b, c] = self.corners[t as usize];
                         // The exact term is Ω/4π; the dipole term above is already divided by
@@ -215,6 +223,6 @@ impl FastWindingNumber {
                 }
             }
         }
-        total / (4.0 * std::f64::consts::PI)
+        (total / (4.0 * std::f64::consts::PI), exact)
     }
 }

@@ -282,6 +282,47 @@ mod winding {
         }
     }
 
+    /// A cylinder as CAD programs export it: each side a long, thin triangle from bottom to top.
+    fn cad_cylinder(segments: usize) -> TriMesh {
+        let mut p = Vec::new();
+        for i in 0..segments {
+            let a = 2.0 * std::f64::consts::PI * i as f64 / segments as f64;
+            p.push([a.cos(), a.sin(), -1.0]);
+            p.push([a.cos(), a.sin(), 1.0]);
+        }
+        p.push([0.0, 0.0, -1.0]);
+        p.push([0.0, 0.0, 1.0]);
+        let (bottom, top) = (2 * segments as u32, 2 * segments as u32 + 1);
+        let mut t = Vec::new();
+        for i in 0..segments as u32 {
+            let j = (i + 1) % segments as u32;
+            let (b0, t0, b1, t1) = (2 * i, 2 * i + 1, 2 * j, 2 * j + 1);
+            t.extend([[b0, b1, t1], [b0, t1, t0], [bottom, b1, b0], [top, t0, t1]]);
+        }
+        TriMesh::new(p, t).expect("valid cylinder")
+    }
+
+    /// Long thin triangles once defeated the hierarchy (their bounding balls are huge, so every
+    /// query summed them all exactly: a 4,000-triangle CAD cylinder voxelised as slowly as the
+    /// brute-force sum). Split for the hierarchy, they are summed exactly only near the query,
+    /// and the result still agrees with the exact sum.
+    #[test]
+    fn long_thin_triangles_go_through_the_expansion() {
+        let mesh = cad_cylinder(1000);
+        assert!(mesh.topology().is_closed_manifold() && mesh.volume() > 0.0);
+        let fast = FastWindingNumber::new(&mesh, FastWindingNumber::DEFAULT_BETA);
+        let (mut summed, mut worst) = (0usize, 0.0f64);
+        let pts = points(200);
+        for q in &pts {
+            let (f, exact_terms) = fast.evaluate_counted(*q);
+            worst = worst.max((f - winding_number(&mesh, *q)).abs());
+            summed += exact_terms;
+        }
+        let per_query = summed as f64 / pts.len() as f64;
+        assert!(per_query < 0.25 * mesh.triangles.len() as f64, "{per_query:.0} exact terms per query");
+        assert!(worst < 0.05, "largest difference to the exact sum {worst}");
+    }
+
     #[test]
     fn fast_agrees_with_exact_on_a_real_mesh() {
         let moai = read_mesh(&reference_mesh("Moai")).expect("Moai");

@@ -18,8 +18,10 @@ fn resident_bytes() -> usize {
 }
 
 fn main() {
-    println!("| configurations | cavity | loose | seconds | configurations/s | bytes/configuration |");
-    println!("|---:|---:|---:|---:|---:|---:|");
+    println!(
+        "| configurations | links | cavity | loose | seconds | configurations/s | links/s | bytes/configuration |"
+    );
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
     for (cavity, loose) in sizes() {
         let puzzle = loose_cubes_in_box(cavity, loose);
         let before = resident_bytes();
@@ -29,11 +31,12 @@ fn main() {
             .kernel_graph()
             .expect("fits the budget");
         let seconds = start.elapsed().as_secs_f64();
-        let nodes = graph.graph().len();
+        let (nodes, links) = (graph.graph().len(), graph.graph().num_edges());
         let bytes = resident_bytes().saturating_sub(before);
         println!(
-            "| {nodes} | {cavity} | {loose} | {seconds:.2} | {:.0} | {:.0} |",
+            "| {nodes} | {links} | {cavity} | {loose} | {seconds:.2} | {:.0} | {:.0} | {:.0} |",
             nodes as f64 / seconds,
+            links as f64 / seconds,
             bytes as f64 / nodes as f64
         );
         drop(graph);

@@ -2,7 +2,7 @@
 //
 //   node test.mjs [path/to/interlock] [puzzle-or-folder]
 //
-// Defaults: ../../../target/debug/interlock and the reference Moai puzzle (it has smooth
+// Defaults: ../../../target/release/interlock and the reference Moai puzzle (it has smooth
 // pieces). Set SCREENSHOT_DIR to keep screenshots (never in the repository). Exit 0 when every
 // check passes, 1 otherwise.
 
@@ -14,7 +14,7 @@ import { chromium } from 'playwright-core';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '../../..');
-const binary = process.argv[2] ?? path.join(root, 'target/debug/interlock');
+const binary = process.argv[2] ?? path.join(root, 'target/release/interlock');
 const target = process.argv[3] ?? path.resolve(root, 'data/reference/puzzles/fig_13_results_smooth/Moai_8x6x9_K3_L7');
 const shots = process.env.SCREENSHOT_DIR;
 if (shots) mkdirSync(shots, { recursive: true });
