@@ -11,7 +11,7 @@ fuzz_target!(|data: &[u8]| {
     let again = parse_puzzle(puzzle_to_string(&p).as_bytes()).expect("a written puzzle parses");
     assert_eq!((again.labels(), again.dims()), (p.labels(), p.dims()));
     if p.num_pieces() <= 6 && p.labels().len() <= 512 {
-        if let Ok(mut s) = Solver::new(&p, SolverOptions { max_configs: 2_000 }) {
+        if let Ok(mut s) = Solver::new(&p, SolverOptions::with_budget(2_000)) {
             let _ = s.analyze();
         }
     }
