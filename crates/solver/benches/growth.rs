@@ -1,6 +1,12 @@
-//! How the kernel-graph search scales: configurations per second and bytes per configuration
+//! How the kernel-graph search scales: links examined per second and bytes per configuration
 //! as the graph grows from 10^4 to 10^7 (loose cubes in a closed box, the worst case: every
-//! subset of pieces movable, nothing ever removed). Both should stay flat.
+//! subset of pieces movable, nothing ever removed).
+//!
+//! The work of a search is one expansion per configuration and one hash lookup per link, so
+//! links per second is its throughput; configurations per second also falls with the number of
+//! links per configuration and the size of the grid (each expansion tests collisions over it).
+//! A breadth-first search creates most configurations early, so a progress counter of created
+//! configurations slows down towards the end even at a constant throughput.
 //!
 //! `cargo bench -p interlock-solver --bench growth` prints one line per size; memory is the
 //! growth of the resident set while the graph is alive (Linux `/proc/self/statm`).
