@@ -17,6 +17,7 @@
 
 use std::collections::{HashSet, VecDeque};
 
+use crate::stop::Stop;
 use interlock_model::{Cell, Dims, Direction, Puzzle};
 use interlock_solver::SearchGraph;
 use rand::Rng;
@@ -57,8 +58,10 @@ fn occupied_by_other(puzzle: &Puzzle, offsets: &[[i16; 3]], cell: Cell) -> bool 
 
 impl CarvePlan {
     /// The options for carving a new piece out of the last piece of `puzzle`, whose kernel
-    /// graph (no targets) is `graph`; `None` graph for the single-piece shape (the key).
-    pub(crate) fn new(puzzle: &Puzzle, graph: Option<&SearchGraph>) -> CarvePlan {
+    /// graph (no targets) is `graph`; `None` graph for the single-piece shape (the key). Over a
+    /// large graph this is the longest step of a construction stage, so it ends early (with
+    /// the options found so far) when `stop` says the run is over.
+    pub(crate) fn new(puzzle: &Puzzle, graph: Option<&SearchGraph>, stop: &Stop) -> CarvePlan {
         let rest = puzzle.num_pieces() - 1;
         let rest_cells = puzzle.piece_cells(rest);
         let mut options = Vec::new();
@@ -94,10 +97,16 @@ impl CarvePlan {
         for t in far {
             let offsets = g.offsets(t).to_vec();
             for d in Direction::ALL {
+                if stop.now() {
+                    return CarvePlan { options };
+                }
                 // Candidate cells: empty in C_t, next to a rest cell along d; with the earlier
                 // configurations (BFS index < t) that fill them.
                 let mut cells: Vec<(Cell, Vec<u32>)> = Vec::new();
-                for &s in &rest_cells {
+                for (k, &s) in rest_cells.iter().enumerate() {
+                    if k % 256 == 255 && stop.now() {
+                        return CarvePlan { options };
+                    }
                     let e = add(s, d);
                     if rest_set.contains(&e) || occupied_by_other(puzzle, &offsets, e) {
                         continue;
@@ -297,7 +306,7 @@ mod tests {
         let mut labels = vec![1u8; 125];
         labels[62] = 0;
         let cube = Puzzle::new(Dims::new(5, 5, 5), [1.0; 3], labels).expect("valid");
-        let plan = CarvePlan::new(&cube, None);
+        let plan = CarvePlan::new(&cube, None, &Stop::default());
         assert!(!plan.is_empty());
         let cuts = (0..50).filter_map(|i| plan.carve(&cube, 31, &mut stream(1, &[i]))).count();
         assert!(cuts > 10, "{cuts} of 50 attempts cut a key");

@@ -71,7 +71,7 @@ pub(crate) fn construct(
     stop: &Stop,
     evaluations: &AtomicU64,
 ) -> Vec<(Puzzle, Score)> {
-    let mut beam = vec![Partial { puzzle: shape.clone(), plan: CarvePlan::new(shape, None) }];
+    let mut beam = vec![Partial { puzzle: shape.clone(), plan: CarvePlan::new(shape, None, stop) }];
     for stage in 0..pieces - 1 {
         let final_stage = stage + 2 == pieces;
         let mut seen = HashSet::new();
@@ -101,7 +101,7 @@ pub(crate) fn construct(
         beam = scored
             .into_par_iter()
             .map(|(puzzle, i)| {
-                let plan = CarvePlan::new(&puzzle, Some(i.kernel.graph()));
+                let plan = CarvePlan::new(&puzzle, Some(i.kernel.graph()), stop);
                 Partial { puzzle, plan }
             })
             .filter(|p| !p.plan.is_empty())

@@ -258,7 +258,7 @@ impl Run<'_> {
 /// Whether a key piece could start to move in `shape` at all: it needs a hole or a concavity
 /// to slide into (see [`DesignError::NoRoomForKey`]).
 pub fn has_room_for_key(shape: &Puzzle) -> bool {
-    !carve::CarvePlan::new(shape, None).is_empty()
+    !carve::CarvePlan::new(shape, None, &stop::Stop::default()).is_empty()
 }
 
 /// Whether the pieces of `puzzle` go together in exactly one way (up to rotations of the whole,

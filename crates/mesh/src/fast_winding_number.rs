@@ -31,19 +31,6 @@ const LEAF_SIZE: usize = 8;
 /// surface, so splitting changes nothing but the speed.
 const SPLIT_FRACTION: f64 = 32.0;
 
-/// The length of the diagonal of `mesh`'s bounding box.
-fn bounding_diagonal(mesh: &TriMesh) -> f64 {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in &mesh.positions {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    if lo[0] > hi[0] { 0.0 } else { norm(sub(hi, lo)) }
-}
-
 /// Pushes `t` onto `out`, halved at the middle of its longest edge until no edge exceeds
 /// `longest` (a triangle already that small, or a degenerate bound, is pushed as it is).
 fn split_long(t: [Point; 3], longest: f64, out: &mut Vec<[Point; 3]>) {
@@ -109,7 +96,8 @@ impl FastWindingNumber {
     /// Builds the hierarchy of `mesh` with accuracy `beta` (far-field use when the distance
     /// exceeds β node radii: larger is more accurate and slower).
     pub fn new(mesh: &TriMesh, beta: f64) -> FastWindingNumber {
-        let longest = bounding_diagonal(mesh) / SPLIT_FRACTION;
+        let (lo, hi) = mesh.bounds();
+        let longest = norm(sub(hi, lo)) / SPLIT_FRACTION;
         let mut corners: Vec<[Point; 3]> = Vec::with_capacity(mesh.triangles.len());
         for t in &mesh.triangles {
             split_long(t.map(|i| mesh.positions[i as usize]), longest, &mut corners);

@@ -168,7 +168,7 @@ try {
     for (let mask = 1; mask < (1 << K) - 1; mask++) {
       const group = [...Array(K).keys()].filter((i) => mask & (1 << i));
       for (const d of ['+x', '-x', '+y', '-y', '+z', '-z']) {
-        const r = await fetch('/api/move', { method: 'POST', body: JSON.stringify({ offsets: play.offsets, pieces: group, direction: d, distance: 1 }) });
+        const r = await fetch('/api/move', { method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify({ offsets: play.offsets, pieces: group, direction: d, distance: 1 }) });
         if (r.status === 200 && (await r.json()).outcome === 'removed') return { group, d };
       }
     }
