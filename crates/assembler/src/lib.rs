@@ -116,6 +116,14 @@ pub enum AssembleError {
     TooManyPlacementCells(usize, usize),
 }
 
+impl AssembleError {
+    /// The error for placements over `cells`, with the memory that many would take (about 40
+    /// bytes a cell in the exact cover).
+    pub(crate) fn over_cell_budget(cells: usize) -> AssembleError {
+        AssembleError::TooManyPlacementCells(cells, cells.saturating_mul(40) >> 20)
+    }
+}
+
 /// The exact-cover search with a deadline: once it has passed, the search reports itself
 /// exhausted at the next step (its state is not used again).
 struct TimedSearch {
@@ -129,7 +137,7 @@ impl TimedSearch {
     /// Whether to stop now; the clock is read every 4096 steps.
     fn must_stop(&mut self) -> bool {
         self.steps = self.steps.wrapping_add(1);
-        if !self.stopped && self.steps % 4096 == 0 {
+        if !self.stopped && self.steps & 4095 == 0 {
             self.stopped = self.deadline.is_some_and(|d| Instant::now() >= d);
         }
         self.stopped
@@ -180,8 +188,7 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
     // Every piece is turned 24 ways before it is placed: bound that before computing them.
     let turned = problem.pieces.iter().map(Vec::len).fold(0usize, |a, n| a.saturating_add(n.saturating_mul(24)));
     if turned > options.max_placement_cells {
-        let cells = options.max_placement_cells;
-        return Err(AssembleError::TooManyPlacementCells(cells, cells * 40 >> 20));
+        return Err(AssembleError::over_cell_budget(options.max_placement_cells));
     }
     let table = placements::Table::new(problem, options.max_placements, options.max_placement_cells)?;
     let symmetry = placements::Symmetry::of(problem);

@@ -81,10 +81,7 @@ impl Table {
                                 row[1..].sort_unstable();
                                 cells_held += row.len();
                                 if cells_held > cell_budget {
-                                    return Err(AssembleError::TooManyPlacementCells(
-                                        cell_budget,
-                                        cell_budget * 40 >> 20,
-                                    ));
+                                    return Err(AssembleError::over_cell_budget(cell_budget));
                                 }
                                 options.push(row);
                                 if options.len() > budget {

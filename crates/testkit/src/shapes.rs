@@ -158,26 +158,6 @@ pub fn generated_shape(seed: u64, index: usize) -> (&'static str, Puzzle) {
     (family, c.into_puzzle())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_family_gives_one_part_of_a_useful_size_and_is_reproducible() {
-        for seed in [1, 2, 3] {
-            for i in 0..30 {
-                let (family, p) = generated_shape(seed, i);
-                assert_eq!(p.shape_components(), 1, "{family} {seed}/{i} is one part");
-                let n = p.filled_voxels();
-                assert!((40..=600).contains(&n), "{family} {seed}/{i}: {n} voxels");
-                assert!(p.dims().as_array().iter().all(|&a| (3..=9).contains(&a)));
-                assert_eq!(generated_shape(seed, i).1, p);
-            }
-        }
-        assert_ne!(generated_shape(1, 0).1, generated_shape(2, 0).1, "another seed, another shape");
-    }
-}
-
 /// `loose` unit cubes in a closed box with a `cavity`³ hollow (the box is the last piece):
 /// nothing can ever come out, so the kernel graph is every placement of the distinct cubes in
 /// the hollow, `c³!/(c³−m)!` configurations (46 k for 6 and 2, 10^6 for 10 and 2, 10^7 for 6
@@ -199,4 +179,24 @@ pub fn loose_cubes_in_box(cavity: usize, loose: usize) -> Puzzle {
         }
     }
     Puzzle::new(dims, [1.0; 3], labels).expect("invariant: a valid box")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_family_gives_one_part_of_a_useful_size_and_is_reproducible() {
+        for seed in [1, 2, 3] {
+            for i in 0..30 {
+                let (family, p) = generated_shape(seed, i);
+                assert_eq!(p.shape_components(), 1, "{family} {seed}/{i} is one part");
+                let n = p.filled_voxels();
+                assert!((40..=600).contains(&n), "{family} {seed}/{i}: {n} voxels");
+                assert!(p.dims().as_array().iter().all(|&a| (3..=9).contains(&a)));
+                assert_eq!(generated_shape(seed, i).1, p);
+            }
+        }
+        assert_ne!(generated_shape(1, 0).1, generated_shape(2, 0).1, "another seed, another shape");
+    }
 }

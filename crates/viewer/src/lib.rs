@@ -4,7 +4,7 @@
 //!
 //! Everything the page needs is compiled into the binary ([`rust_embed`] over `assets/`,
 //! three.js bundled from npm as `assets/vendor/README.md` says), so it works without a network.
-//! The server ([`server`]) is a small JSON API over one [`PuzzleView`], prepared once at start.
+//! The server (module `server`) is a small JSON API over one [`PuzzleView`], prepared once at start.
 
 mod server;
 mod session;

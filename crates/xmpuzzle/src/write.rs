@@ -79,7 +79,7 @@ pub fn xml_text(xm: &XmPuzzle) -> String {
     s
 }
 
-/// The file's bytes: [`xml_text`], gzip-compressed.
+/// The file's bytes: the XML text, gzip-compressed.
 pub fn write_xmpuzzle(xm: &XmPuzzle) -> Vec<u8> {
     let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
     // Writing into a Vec cannot fail.

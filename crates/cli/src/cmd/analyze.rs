@@ -198,8 +198,8 @@ fn shown_names(files: &[PathBuf]) -> Vec<String> {
     let mut depth = vec![1usize; files.len()];
     loop {
         let mut count: HashMap<String, usize> = HashMap::new();
-        for i in 0..files.len() {
-            *count.entry(suffix(i, depth[i])).or_insert(0) += 1;
+        for (i, &d) in depth.iter().enumerate() {
+            *count.entry(suffix(i, d)).or_insert(0) += 1;
         }
         let mut grew = false;
         for i in 0..files.len() {
