@@ -20,16 +20,6 @@ const END: &str = "#9696FF";
 const BLUE: &str = "[color=\"#1E96FF\", penwidth=4.0]";
 const BLACK: &str = "[color=black]";
 
-/// Every node's neighbours, in the order the links were made.
-fn adjacency(g: &SearchGraph) -> Vec<Vec<NodeId>> {
-    let mut adjacency = vec![Vec::new(); g.len()];
-    for &[a, b] in g.edges() {
-        adjacency[a as usize].push(b);
-        adjacency[b as usize].push(a);
-    }
-    adjacency
-}
-
 /// Node IDs in BFS order from the root over the links in creation order, as the authors number
 /// them: `order[i]` is the node with ID `i`, and `id[node]` its ID.
 fn bfs_numbering(g: &SearchGraph, adjacency: &[Vec<NodeId>]) -> (Vec<NodeId>, Vec<u32>) {
@@ -84,7 +74,7 @@ fn path_edges(g: &SearchGraph, node: NodeId) -> HashSet<(NodeId, NodeId)> {
 /// The kernel graph of `analysis` as a Graphviz file.
 pub fn kernel_graph_dot(analysis: &Analysis) -> String {
     let g = analysis.kernel.graph();
-    let adjacency = adjacency(g);
+    let adjacency = g.adjacency();
     let (order, id) = bfs_numbering(g, &adjacency);
     let n = g.len() as u64;
     let chosen = analysis.kernel.nearest_target();
@@ -130,7 +120,7 @@ pub fn kernel_graph_dot(analysis: &Analysis) -> String {
 /// Graphviz file; just the kernel's real nodes when there is no removal.
 pub fn complete_graph_dot(analysis: &Analysis) -> String {
     let kernel = analysis.kernel.graph();
-    let (order, kid) = bfs_numbering(kernel, &adjacency(kernel));
+    let (order, kid) = bfs_numbering(kernel, &kernel.adjacency());
     let empty = Vec::new();
     let (parts, separations) = match &analysis.disassembly {
         Some(d) => (&d.parts, &d.separations),

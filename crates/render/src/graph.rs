@@ -4,7 +4,6 @@
 //! target followed by its "group removed" node. Colours as in the authors' files: the assembled
 //! state green, targets and removals red, the shortest path to the first removal blue.
 
-use std::collections::VecDeque;
 use std::fmt::Write;
 
 use interlock_solver::KernelGraph;
@@ -29,26 +28,12 @@ impl GraphLayout {
     pub fn new(kernel: &KernelGraph) -> GraphLayout {
         let g = kernel.graph();
         let n = g.len();
-        let mut adjacency = vec![Vec::new(); n];
-        for &[a, b] in g.edges() {
-            adjacency[a as usize].push(b as usize);
-            adjacency[b as usize].push(a as usize);
-        }
-        let mut depth = vec![usize::MAX; n];
-        depth[0] = 0;
-        let mut queue = VecDeque::from([0usize]);
-        while let Some(v) = queue.pop_front() {
-            for &w in &adjacency[v] {
-                if depth[w] == usize::MAX {
-                    depth[w] = depth[v] + 1;
-                    queue.push_back(w);
-                }
-            }
-        }
+        // Rows are the links from the assembled state (the search's own BFS depths).
+        let depth = g.distances_from([0]);
         // Real nodes, then one pseudo node per target one row below it.
         let targets: Vec<usize> = g.targets().map(|t| t as usize).collect();
         let total = n + targets.len();
-        let mut row: Vec<usize> = depth.iter().map(|&d| if d == usize::MAX { 0 } else { d }).collect();
+        let mut row: Vec<usize> = depth.iter().map(|d| d.map_or(0, |d| d as usize)).collect();
         let mut edges: Vec<(usize, usize, bool)> = Vec::new();
         let path: Vec<usize> =
             kernel.nearest_target().map(|t| g.path_to(t).into_iter().map(|v| v as usize).collect()).unwrap_or_default();

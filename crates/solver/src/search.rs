@@ -114,6 +114,40 @@ impl SearchGraph {
         (0..self.len() as NodeId).filter(|&v| self.removal[v as usize].is_some())
     }
 
+    /// Every node's neighbours along the links, in the order the links were made (the one
+    /// adjacency list that the graph files, pictures and the viewer all walk).
+    pub fn adjacency(&self) -> Vec<Vec<NodeId>> {
+        let mut adjacency = vec![Vec::new(); self.len()];
+        for &[a, b] in &self.edges {
+            adjacency[a as usize].push(b);
+            adjacency[b as usize].push(a);
+        }
+        adjacency
+    }
+
+    /// Fewest links from any of `sources` to every node (`None`: not connected to them).
+    pub fn distances_from(&self, sources: impl IntoIterator<Item = NodeId>) -> Vec<Option<u32>> {
+        let adjacency = self.adjacency();
+        let mut dist: Vec<Option<u32>> = vec![None; self.len()];
+        let mut queue = VecDeque::new();
+        for s in sources {
+            if dist[s as usize].is_none() {
+                dist[s as usize] = Some(0);
+                queue.push_back(s);
+            }
+        }
+        while let Some(v) = queue.pop_front() {
+            let d = dist[v as usize].unwrap_or(0);
+            for &w in &adjacency[v as usize] {
+                if dist[w as usize].is_none() {
+                    dist[w as usize] = Some(d + 1);
+                    queue.push_back(w);
+                }
+            }
+        }
+        dist
+    }
+
     /// The nodes from the root to `node` along creation links.
     pub fn path_to(&self, node: NodeId) -> Vec<NodeId> {
         let mut path = vec![node];

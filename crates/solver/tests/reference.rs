@@ -90,3 +90,22 @@ fn a_reused_solver_gives_the_same_results_as_a_fresh_one() {
         assert_eq!(a.disassembly.map(|d| d.plan), b.disassembly.map(|d| d.plan), "{}", row.name());
     }
 }
+
+/// Distances along the links, which the pictures and the viewer read from the graph: the
+/// distance to the nearest target plus one is the level at the root, and no configuration is
+/// further from the root in links than the depth at which the search created it.
+#[test]
+fn link_distances_agree_with_the_search() {
+    for row in expected_rows() {
+        let puzzle = read_puzzle(&row.path()).expect("reads");
+        let kernel = Solver::new(&puzzle, SolverOptions::default()).expect("solvable").kernel_graph().expect("fits");
+        let g = kernel.graph();
+        let from_root = g.distances_from([0]);
+        for v in 0..g.len() as u32 {
+            let d = from_root[v as usize].expect("every configuration is linked to the root");
+            assert!(d <= g.depth(v), "{}: node {v} at {d} links, created at depth {}", row.name(), g.depth(v));
+        }
+        let to_target = g.distances_from(g.targets());
+        assert_eq!(to_target[0].map(|d| d as usize + 1), kernel.level(), "{}", row.name());
+    }
+}

@@ -3,7 +3,7 @@
 //! folder has them, and what the play mode needs to answer a move at once (every kernel
 //! configuration and its distance to the nearest removal).
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -209,31 +209,11 @@ fn smooth_pieces(folder: &Path, pieces: usize) -> Option<Vec<TriMesh>> {
     })
 }
 
-/// Multi-source BFS from the targets over the kernel graph's links, plus one for the removal.
+/// Moves to the nearest removal from every configuration: links to the nearest target, plus one
+/// for the removal.
 fn distances_to_removal(kernel: &KernelGraph) -> Vec<Option<u32>> {
     let g = kernel.graph();
-    let n = g.len();
-    let mut adjacency = vec![Vec::new(); n];
-    for &[a, b] in g.edges() {
-        adjacency[a as usize].push(b);
-        adjacency[b as usize].push(a);
-    }
-    let mut dist: Vec<Option<u32>> = vec![None; n];
-    let mut queue = VecDeque::new();
-    for t in g.targets() {
-        dist[t as usize] = Some(1);
-        queue.push_back(t);
-    }
-    while let Some(v) = queue.pop_front() {
-        let d = dist[v as usize].unwrap_or(0);
-        for &w in &adjacency[v as usize] {
-            if dist[w as usize].is_none() {
-                dist[w as usize] = Some(d + 1);
-                queue.push_back(w);
-            }
-        }
-    }
-    dist
+    g.distances_from(g.targets()).into_iter().map(|d| d.map(|d| d + 1)).collect()
 }
 
 fn colour(p: usize) -> String {
