@@ -17,6 +17,7 @@ use faer::prelude::*;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, Side};
 use interlock_mesh::TriMesh;
+use interlock_mesh::vector::sub;
 use rayon::prelude::*;
 
 use crate::cotmatrix::CotWeights;
@@ -30,10 +31,6 @@ pub(crate) struct ArapSolver {
     pub rest: Vec<[f64; 3]>,
     pub lambda: f64,
     factor: faer::sparse::linalg::solvers::Llt<usize, f64>,
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 fn mul(r: &Rotation, v: [f64; 3]) -> [f64; 3] {

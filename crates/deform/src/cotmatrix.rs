@@ -2,6 +2,7 @@
 //! energy (Sorkine & Alexa 2007; libigl's `cotmatrix` without the sign, negatives clamped).
 
 use interlock_mesh::TriMesh;
+use interlock_mesh::vector::{cross, dot, sub};
 
 /// Per vertex, its neighbours with the weight w_ij = ½ (cot α_ij + cot β_ij) of the edge (the
 /// angles opposite it in its two triangles), clamped at 0 so the energy stays convex.
@@ -9,18 +10,6 @@ pub(crate) struct CotWeights {
     pub neighbours: Vec<Vec<(u32, f64)>>,
     /// One third of the area of the triangles around each vertex.
     pub areas: Vec<f64>,
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 }
 
 impl CotWeights {

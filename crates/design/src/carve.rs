@@ -91,7 +91,7 @@ impl CarvePlan {
             }
             return CarvePlan { options };
         };
-        let max_depth = (0..g.len() as u32).map(|v| g.depth(v)).max().unwrap_or(0);
+        let max_depth = g.max_depth();
         let far: Vec<u32> = (0..g.len() as u32).filter(|&v| g.depth(v) == max_depth).take(MAX_FAR_CONFIGS).collect();
         let rest_set: HashSet<Cell> = rest_cells.iter().copied().collect();
         for t in far {

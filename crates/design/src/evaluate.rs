@@ -46,7 +46,7 @@ pub(crate) fn intermediate(slot: &mut SolverSlot, puzzle: &Puzzle, budget: usize
         return None;
     }
     let g = kernel.graph();
-    let max_depth = (0..g.len() as u32).map(|v| g.depth(v)).max().unwrap_or(0);
+    let max_depth = g.max_depth();
     Some(Intermediate { kernel, max_depth })
 }
 

@@ -19,6 +19,7 @@
 //! §3 (their expansion to second order; the third-order term is left out).
 
 use crate::tri_mesh::{Point, TriMesh};
+use crate::vector::{cross, norm, sub};
 use crate::winding_number::solid_angle;
 
 const LEAF_SIZE: usize = 8;
@@ -71,18 +72,6 @@ pub struct FastWindingNumber {
     order: Vec<u32>,
     nodes: Vec<Node>,
     beta: f64,
-}
-
-fn sub(a: Point, b: Point) -> Point {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: Point, b: Point) -> Point {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-
-fn norm(a: Point) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
 impl FastWindingNumber {

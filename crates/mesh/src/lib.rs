@@ -14,6 +14,7 @@ mod fast_winding_number;
 mod files;
 mod read;
 mod tri_mesh;
+pub mod vector;
 mod voxel_mesh;
 mod winding_number;
 

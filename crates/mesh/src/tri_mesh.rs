@@ -3,6 +3,7 @@
 use std::collections::HashMap;
 
 use crate::MeshError;
+use crate::vector::{cross, dot, sub};
 
 /// A point or vector in 3D.
 pub type Point = [f64; 3];
@@ -43,18 +44,6 @@ impl Topology {
     pub fn is_clean(&self) -> bool {
         self.is_closed_manifold() && self.degenerate_triangles == 0
     }
-}
-
-fn sub(a: Point, b: Point) -> Point {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: Point, b: Point) -> Point {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-
-fn dot(a: Point, b: Point) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 impl TriMesh {

@@ -94,6 +94,11 @@ impl SearchGraph {
         self.depth[node as usize]
     }
 
+    /// The largest creation depth: how far the search got from the assembled state.
+    pub fn max_depth(&self) -> u32 {
+        self.depth.iter().copied().max().unwrap_or(0)
+    }
+
     /// The removable group found at `node` when it was expanded, if any.
     pub fn removal(&self, node: NodeId) -> Option<Removal> {
         self.removal[node as usize]
