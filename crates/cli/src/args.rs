@@ -265,7 +265,7 @@ pub struct ExportArgs {
     pub puzzle: PathBuf,
     /// The gap: every face not touching the same piece moves inward by this fraction of the
     /// voxel size (the paper's user study printed with 0.02). 0 ≤ T < 0.5.
-    #[arg(long, value_name = "T", default_value_t = 0.02, allow_negative_numbers = true)]
+    #[arg(long, value_name = "T", default_value_t = interlock_mesh::DEFAULT_TOLERANCE, allow_negative_numbers = true)]
     pub tolerance: f64,
     /// File format.
     #[arg(long, value_enum, default_value_t = MeshFormat::ThreeMf)]

@@ -23,5 +23,5 @@ pub use fast_winding_number::FastWindingNumber;
 pub use files::{write_3mf, write_obj, write_stl};
 pub use read::{MAX_UNPACKED, mesh_format, parse_mesh, read_mesh, read_mesh_parts};
 pub use tri_mesh::{MAX_TRIANGLES, Point, Topology, TriMesh};
-pub use voxel_mesh::piece_mesh;
+pub use voxel_mesh::{DEFAULT_TOLERANCE, piece_mesh};
 pub use winding_number::winding_number;

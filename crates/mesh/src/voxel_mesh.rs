@@ -251,6 +251,10 @@ impl Rect {
     }
 }
 
+/// The fabrication gap used unless asked otherwise: every face not touching the same piece moves
+/// inward by this fraction of the voxel size (the paper's user study printed with it).
+pub const DEFAULT_TOLERANCE: f64 = 0.02;
+
 /// The closed, 2-manifold mesh of piece `piece` (0-based) of `puzzle`, shrunk by `tolerance`
 /// (a fraction of the voxel size, `0 ≤ tolerance < 0.5`), in the frame of the authors' files
 /// (grid centred at the origin, x fastest, no axis flip).

@@ -185,7 +185,14 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
         let smooth = writer.dir().join("voxelize/optimized.obj");
         let print = writer.dir().join("print");
         let (exported, check) = in_pool(args.search.jobs, || {
-            super::export::export_into(puzzle, Some(&smooth), 0.02, crate::args::MeshFormat::ThreeMf, None, &print)
+            super::export::export_into(
+                puzzle,
+                Some(&smooth),
+                interlock_mesh::DEFAULT_TOLERANCE,
+                crate::args::MeshFormat::ThreeMf,
+                None,
+                &print,
+            )
         })??;
         if let Some(check) = check {
             writer.record("mechanical_check", check)?;

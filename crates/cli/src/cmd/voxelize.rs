@@ -104,7 +104,12 @@ pub fn voxelize_into(
     }
     let after = deformation.as_ref().map_or(v.stats, |d| d.stats);
     if after.ambiguous > 0 {
-        warnings.push(format!("{} voxels miss the targets (filled ≥ 0.25, empty ≤ 0.02 of material)", after.ambiguous));
+        warnings.push(format!(
+            "{} voxels miss the targets (filled ≥ {}, empty ≤ {} of material)",
+            after.ambiguous,
+            interlock_deform::MIN_FILLED,
+            interlock_deform::MAX_EMPTY
+        ));
     }
     if let Some(d) = deformation.as_ref().filter(|d| d.hausdorff > 0.5 * g.voxel_size) {
         warnings.push(format!(
