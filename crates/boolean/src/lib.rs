@@ -19,9 +19,12 @@ use manifold_rust::types::{BooleanEngine, Error as ManifoldError, MeshGL64};
 use rayon::prelude::*;
 
 /// Why a boolean failed.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum BooleanError {
+    /// An operand could not be made (a piece's mesh at a gap out of range).
+    #[error(transparent)]
+    Mesh(#[from] interlock_mesh::MeshError),
     /// An operand is not a closed, orientable surface, so inside and outside are undefined.
     #[error("{which} is not a closed orientable mesh ({detail})")]
     NotClosed {
@@ -106,7 +109,7 @@ pub fn smooth_pieces(
     let voxel = puzzle.voxel_size().iter().product::<f64>();
     (0..puzzle.num_pieces())
         .into_par_iter()
-        .map(|p| backend.intersect(&piece_mesh(puzzle, p, tolerance), mesh).map(|m| without_specks(&m, SPECK * voxel)))
+        .map(|p| backend.intersect(&piece_mesh(puzzle, p, tolerance)?, mesh).map(|m| without_specks(&m, SPECK * voxel)))
         .collect()
 }
 

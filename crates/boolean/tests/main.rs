@@ -90,9 +90,9 @@ fn specks_are_dropped_and_parts_kept() {
     use interlock_model::{Dims, Puzzle};
     // Two separate unit cubes as one mesh, plus a speck: a cube a thousandth across.
     let puzzle = Puzzle::new(Dims::new(3, 1, 1), [1.0; 3], vec![1, 0, 1]).expect("puzzle");
-    let two = interlock_mesh::piece_mesh(&puzzle, 0, 0.0);
+    let two = interlock_mesh::piece_mesh(&puzzle, 0, 0.0).expect("a valid gap");
     let tiny = Puzzle::new(Dims::new(1, 1, 1), [1e-3; 3], vec![1]).expect("puzzle");
-    let speck = interlock_mesh::piece_mesh(&tiny, 0, 0.0);
+    let speck = interlock_mesh::piece_mesh(&tiny, 0, 0.0).expect("a valid gap");
     let n = two.positions.len() as u32;
     let mut both = two.clone();
     both.positions.extend(speck.positions.iter().map(|p| p.map(|c| c + 5.0)));

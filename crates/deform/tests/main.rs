@@ -135,7 +135,7 @@ fn voxel_meshes_of_generated_shapes_voxelise_back_to_their_shapes() {
         let lo = [0, 1, 2].map(|a| cells.iter().map(|c| c[a]).min().expect("cells"));
         let hi = [0, 1, 2].map(|a| cells.iter().map(|c| c[a]).max().expect("cells"));
         let dims = [0, 1, 2].map(|a| (hi[a] - lo[a] + 1) as usize);
-        let mesh = interlock_mesh::piece_mesh(&shape, 0, 0.0);
+        let mesh = interlock_mesh::piece_mesh(&shape, 0, 0.0).expect("a valid gap");
         let v = voxelize(&mesh, &VoxelizeOptions::new(GridSize::Dims(dims))).expect("voxelises");
         assert!(v.empty_outer_layers.is_empty(), "shape {i}: {:?}", v.empty_outer_layers);
         let mut expected = vec![0u8; dims.iter().product()];
@@ -152,7 +152,7 @@ fn voxel_meshes_of_generated_shapes_voxelise_back_to_their_shapes() {
 #[test]
 fn a_grid_the_mesh_cannot_span_is_refused_with_dims_that_fit() {
     let (_, shape) = interlock_testkit::generated_shape(3, 4);
-    let mesh = interlock_mesh::piece_mesh(&shape, 0, 0.0);
+    let mesh = interlock_mesh::piece_mesh(&shape, 0, 0.0).expect("a valid gap");
     let (lo, hi) = mesh.bounds();
     let extent = [0, 1, 2].map(|a| hi[a] - lo[a]);
     let longest = (0..3).fold(0, |b, a| if extent[a] > extent[b] { a } else { b });

@@ -1,12 +1,15 @@
 //! What can be wrong with a mesh or a mesh file.
 
 /// A mesh that cannot be used, or a mesh file that cannot be read or written.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum MeshError {
     /// No triangles: nothing to voxelise or print.
     #[error("the mesh has no triangles")]
     Empty,
+    /// A fabrication gap outside `0 ≤ t < 0.5` of the voxel size (at 0.5 a piece vanishes).
+    #[error("gap {0} is outside 0 ≤ t < 0.5 of the voxel size")]
+    BadTolerance(f64),
     /// More triangles than [`crate::MAX_TRIANGLES`].
     #[error("{found} triangles (at most {max}); simplify the mesh first (a decimation in MeshLab or Blender)")]
     TooManyTriangles {

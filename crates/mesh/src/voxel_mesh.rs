@@ -15,6 +15,7 @@ use std::collections::{HashMap, HashSet};
 
 use interlock_model::{Axis, Direction, Puzzle};
 
+use crate::MeshError;
 use crate::tri_mesh::{Point, TriMesh};
 
 /// The cells of the fine grid a piece's eroded shape occupies.
@@ -258,8 +259,15 @@ pub const DEFAULT_TOLERANCE: f64 = 0.02;
 /// The closed, 2-manifold mesh of piece `piece` (0-based) of `puzzle`, shrunk by `tolerance`
 /// (a fraction of the voxel size, `0 ≤ tolerance < 0.5`), in the frame of the authors' files
 /// (grid centred at the origin, x fastest, no axis flip).
-pub fn piece_mesh(puzzle: &Puzzle, piece: usize, tolerance: f64) -> TriMesh {
-    let grid = FineGrid::new(puzzle, piece, tolerance.clamp(0.0, 0.49));
+///
+/// # Errors
+/// [`MeshError::BadTolerance`] for a gap outside `0 ≤ tolerance < 0.5` (it was once clamped
+/// silently).
+pub fn piece_mesh(puzzle: &Puzzle, piece: usize, tolerance: f64) -> Result<TriMesh, MeshError> {
+    if !(0.0..0.5).contains(&tolerance) {
+        return Err(MeshError::BadTolerance(tolerance));
+    }
+    let grid = FineGrid::new(puzzle, piece, tolerance);
     let rects = merged_faces(&grid);
     let mut fans = Fans { grid: &grid, memo: HashMap::new() };
     let mut corners: HashSet<VertexKey> = HashSet::new();
@@ -313,7 +321,7 @@ pub fn piece_mesh(puzzle: &Puzzle, piece: usize, tolerance: f64) -> TriMesh {
             }
         }
     }
-    TriMesh { positions, triangles }
+    Ok(TriMesh { positions, triangles })
 }
 
 /// The boundary faces of the grid's cells, merged per plane into maximal rectangles (greedy).

@@ -14,7 +14,7 @@ fn every_reference_piece_is_a_closed_manifold_of_the_right_volume() {
         for (piece, &size) in sizes.iter().enumerate() {
             let exact = size as f64 * sx * sy * sz;
             for tolerance in [0.0, 0.02, 0.1] {
-                let m = piece_mesh(&p, piece, tolerance);
+                let m = piece_mesh(&p, piece, tolerance).expect("a valid gap");
                 let topo = m.topology();
                 let v = m.volume();
                 let ok_volume = if tolerance == 0.0 {
@@ -44,7 +44,7 @@ fn coplanar_faces_are_merged() {
         *l = 2;
     }
     let p = Puzzle::new(Dims::new(3, 3, 4), [1.0; 3], labels).expect("valid");
-    let m = piece_mesh(&p, 0, 0.0);
+    let m = piece_mesh(&p, 0, 0.0).expect("a valid gap");
     assert!(m.topology().is_closed_manifold());
     assert!((m.volume() - 27.0).abs() < 1e-12);
     // The face against piece 2 is one rectangle too; no internal faces.
@@ -58,25 +58,25 @@ fn pieces_touching_along_an_edge_or_a_corner_stay_manifold() {
     labels[0] = 1;
     labels[3] = 1; // (1,1,0): edge contact with (0,0,0)
     let edge = Puzzle::new(Dims::new(2, 2, 2), [1.0; 3], labels).expect("valid");
-    let m = piece_mesh(&edge, 0, 0.0);
+    let m = piece_mesh(&edge, 0, 0.0).expect("a valid gap");
     assert!(m.topology().is_closed_manifold(), "{:?}", m.topology());
     assert!((m.volume() - 2.0).abs() < 1e-12);
     let mut labels = vec![2u8; 8];
     labels[0] = 1;
     labels[7] = 1; // (1,1,1): corner contact
     let corner = Puzzle::new(Dims::new(2, 2, 2), [1.0; 3], labels).expect("valid");
-    let m = piece_mesh(&corner, 0, 0.0);
+    let m = piece_mesh(&corner, 0, 0.0).expect("a valid gap");
     assert!(m.topology().is_closed_manifold(), "{:?}", m.topology());
     for t in [0.02, 0.2] {
-        assert!(piece_mesh(&edge, 0, t).topology().is_closed_manifold());
-        assert!(piece_mesh(&corner, 0, t).topology().is_closed_manifold());
+        assert!(piece_mesh(&edge, 0, t).expect("a valid gap").topology().is_closed_manifold());
+        assert!(piece_mesh(&corner, 0, t).expect("a valid gap").topology().is_closed_manifold());
     }
 }
 
 #[test]
 fn files_are_written() {
     let p = read_puzzle(&expected_rows()[0].path()).expect("reads");
-    let meshes: Vec<TriMesh> = (0..p.num_pieces()).map(|i| piece_mesh(&p, i, 0.02)).collect();
+    let meshes: Vec<TriMesh> = (0..p.num_pieces()).map(|i| piece_mesh(&p, i, 0.02).expect("a valid gap")).collect();
     let named: Vec<(String, &TriMesh)> =
         meshes.iter().enumerate().map(|(i, m)| (format!("piece{}", i + 1), m)).collect();
     let obj = write_obj(&named);
@@ -112,7 +112,7 @@ mod files {
         let tmp = tempfile::tempdir().expect("tempdir");
         let dir = tmp.path().to_path_buf();
         let p = read_puzzle(&expected_rows()[0].path()).expect("reads");
-        let m = piece_mesh(&p, 0, 0.02);
+        let m = piece_mesh(&p, 0, 0.02).expect("a valid gap");
         let named = [("piece1".to_string(), &m)];
         for (name, bytes) in [
             ("a.obj", write_obj(&named).into_bytes()),
@@ -134,7 +134,7 @@ mod files {
         let tmp = tempfile::tempdir().expect("tempdir");
         let dir = tmp.path().to_path_buf();
         let p = read_puzzle(&expected_rows()[0].path()).expect("reads");
-        let meshes: Vec<TriMesh> = (0..p.num_pieces()).map(|i| piece_mesh(&p, i, 0.0)).collect();
+        let meshes: Vec<TriMesh> = (0..p.num_pieces()).map(|i| piece_mesh(&p, i, 0.0).expect("a valid gap")).collect();
         let named: Vec<(String, &TriMesh)> =
             meshes.iter().enumerate().map(|(i, m)| (format!("piece{}", i + 1), m)).collect();
         for (name, bytes) in [("all.obj", write_obj(&named).into_bytes()), ("all.3mf", write_3mf(&named).expect("3mf"))]
@@ -185,7 +185,8 @@ mod files {
             &interlock_model::Puzzle::new(interlock_model::Dims::new(1, 1, 1), [1.0; 3], vec![1]).expect("cube"),
             0,
             0.0,
-        );
+        )
+        .expect("a valid gap");
         for (name, bytes) in
             [("c.obj", write_obj(&[("c".to_string(), &cube)]).into_bytes()), ("c.stl", write_stl(&cube).expect("stl"))]
         {
@@ -397,4 +398,14 @@ fn a_3mf_that_would_unpack_to_gigabytes_is_refused_before_unpacking() {
     // The same archive with an honest size gets past the guard and fails as a bad model.
     let e = interlock_mesh::parse_mesh(&zip_claiming(4), "3mf").expect_err("not a model");
     assert!(!e.to_string().contains("unpacks to"), "{e}");
+}
+
+/// A gap outside `0 ≤ t < 0.5` is refused (it was clamped to 0.49 without a word).
+#[test]
+fn a_gap_out_of_range_is_refused() {
+    let p = Puzzle::new(Dims::new(2, 1, 1), [1.0; 3], vec![1, 2]).expect("valid");
+    for t in [0.5, 0.7, -0.01, f64::NAN] {
+        assert!(matches!(piece_mesh(&p, 0, t), Err(interlock_mesh::MeshError::BadTolerance(_))), "{t}");
+    }
+    assert!(piece_mesh(&p, 0, 0.49).expect("in range").topology().is_closed_manifold());
 }

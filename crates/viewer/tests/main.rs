@@ -240,7 +240,8 @@ fn a_design_folder_shows_its_smooth_pieces_from_the_3mf() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let puzzle = read_puzzle(&expected_rows()[0].path()).expect("reads");
     std::fs::write(tmp.path().join("puzzle.puz"), interlock_model::puzzle_to_string(&puzzle)).expect("write");
-    let meshes: Vec<TriMesh> = (0..puzzle.num_pieces()).map(|p| piece_mesh(&puzzle, p, 0.02)).collect();
+    let meshes: Vec<TriMesh> =
+        (0..puzzle.num_pieces()).map(|p| piece_mesh(&puzzle, p, 0.02).expect("a valid gap")).collect();
     let named: Vec<(String, &TriMesh)> = meshes.iter().enumerate().map(|(i, m)| (format!("p{i}"), m)).collect();
     std::fs::create_dir_all(tmp.path().join("print")).expect("mkdir");
     std::fs::write(tmp.path().join("print/smooth_pieces.3mf"), write_3mf(&named).expect("3mf")).expect("write");

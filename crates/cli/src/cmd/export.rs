@@ -44,8 +44,8 @@ pub fn export_into(
     let scale = voxel_mm.map_or(1.0, |mm| mm / puzzle.voxel_size()[0]);
     let meshes: Vec<TriMesh> = (0..puzzle.num_pieces())
         .into_par_iter()
-        .map(|p| piece_mesh(puzzle, p, tolerance).map_positions(|v| v.map(|c| c * scale)))
-        .collect();
+        .map(|p| piece_mesh(puzzle, p, tolerance).map(|m| m.map_positions(|v| v.map(|c| c * scale))))
+        .collect::<Result<_, _>>()?;
     let mut outcome = Outcome::Success;
     for (i, m) in meshes.iter().enumerate() {
         let topo = m.topology();
