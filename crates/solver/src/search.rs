@@ -166,6 +166,60 @@ impl SearchGraph {
     }
 }
 
+/// A configuration's key in the hash table when it is not packed (compared in the arena).
+const NOT_PACKED: u64 = u64::MAX;
+
+/// Packs the offsets of the movable pieces (all but the last, which no move of a search
+/// touches) into 63 bits when they fit, so that a probe of the hash table compares the key it
+/// holds instead of reading the configuration from the arena: at 10^7 configurations the arena
+/// read is a cache miss per link. Configurations that do not fit (many pieces, far offsets) keep
+/// [`NOT_PACKED`] and are compared in the arena as before.
+#[derive(Clone, Copy, Debug)]
+struct Packing {
+    /// Bits per coordinate (0: never packed).
+    bits: u32,
+    movable: usize,
+}
+
+impl Packing {
+    fn new(pieces: usize) -> Packing {
+        let movable = pieces.saturating_sub(1);
+        let coordinates = 3 * movable as u32;
+        let bits = if coordinates == 0 { 0 } else { (63 / coordinates).min(16) };
+        Packing { bits: if bits >= 4 { bits } else { 0 }, movable }
+    }
+
+    fn key(&self, offsets: &[[i16; 3]]) -> u64 {
+        if self.bits == 0 {
+            return if self.movable == 0 { 0 } else { NOT_PACKED };
+        }
+        let bias = 1i32 << (self.bits - 1);
+        let mut key = 0u64;
+        for o in &offsets[..self.movable] {
+            for &c in o {
+                let v = i32::from(c) + bias;
+                if !(0..1 << self.bits).contains(&v) {
+                    return NOT_PACKED;
+                }
+                key = key << self.bits | v as u64;
+            }
+        }
+        key
+    }
+}
+
+/// The hash of a configuration with `key` (see [`Packing`]) and `offsets`.
+fn hash_of(key: u64, offsets: &[[i16; 3]]) -> u64 {
+    if key == NOT_PACKED {
+        return hash_offsets(offsets);
+    }
+    // The splitmix64 finaliser: every bit of the key reaches the bits the table uses.
+    let mut z = key;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
 fn hash_offsets(offsets: &[[i16; 3]]) -> u64 {
     let mut h = FxHasher::default();
     for o in offsets {
@@ -178,7 +232,7 @@ fn hash_offsets(offsets: &[[i16; 3]]) -> u64 {
 /// it returns.
 #[derive(Default)]
 pub(crate) struct SearchScratch {
-    table: HashTable<NodeId>,
+    table: HashTable<(u64, NodeId)>,
     /// Per node: the last node whose expansion reached it (drops a repeated link).
     reached_by: Vec<NodeId>,
     /// Links recorded while expanding a node with a removal (whose move list is partial).
@@ -236,7 +290,8 @@ fn search_with(
     s.neighbour.extend_from_slice(&root);
 
     budget.spend(1)?;
-    add_node(&mut g, &mut s.table, &root, NO_PARENT, 0);
+    let packing = Packing::new(n);
+    add_node(&mut g, &mut s.table, packing, &root, NO_PARENT, 0);
     s.queued.push(true);
     s.reached_by.push(NO_PARENT);
     s.queue.push_back(0 as NodeId);
@@ -257,8 +312,12 @@ fn search_with(
                     }
                 }
             }
-            let hash = hash_offsets(&s.neighbour);
-            let found = s.table.find(hash, |&v| g.offsets(v) == s.neighbour.as_slice()).copied();
+            let key = packing.key(&s.neighbour);
+            let hash = hash_of(key, &s.neighbour);
+            let found = s
+                .table
+                .find(hash, |&(k, v)| k == key && (key != NOT_PACKED || g.offsets(v) == s.neighbour.as_slice()))
+                .map(|&(_, v)| v);
             let id = match found {
                 Some(v) => v,
                 None => {
@@ -266,7 +325,7 @@ fn search_with(
                     s.queued.push(false);
                     s.reached_by.push(NO_PARENT);
                     let depth = g.depth[c as usize] + 1;
-                    add_node(&mut g, &mut s.table, &s.neighbour, c, depth)
+                    add_node(&mut g, &mut s.table, packing, &s.neighbour, c, depth)
                 }
             };
             if s.reached_by[id as usize] == c {
@@ -311,7 +370,8 @@ fn search_with(
 
 fn add_node(
     g: &mut SearchGraph,
-    table: &mut HashTable<NodeId>,
+    table: &mut HashTable<(u64, NodeId)>,
+    packing: Packing,
     offsets: &[[i16; 3]],
     parent: NodeId,
     depth: u32,
@@ -324,6 +384,9 @@ fn add_node(
     g.expanded.push(false);
     let n = g.pieces.len();
     let all = &g.offsets;
-    table.insert_unique(hash_offsets(offsets), id, |&v| hash_offsets(&all[v as usize * n..(v as usize + 1) * n]));
+    let key = packing.key(offsets);
+    table.insert_unique(hash_of(key, offsets), (key, id), |&(k, v)| {
+        hash_of(k, &all[v as usize * n..(v as usize + 1) * n])
+    });
     id
 }
