@@ -185,7 +185,7 @@ impl Packing {
     fn new(pieces: usize) -> Packing {
         let movable = pieces.saturating_sub(1);
         let coordinates = 3 * movable as u32;
-        let bits = if coordinates == 0 { 0 } else { (63 / coordinates).min(16) };
+        let bits = 63u32.checked_div(coordinates).map_or(0, |b| b.min(16));
         Packing { bits: if bits >= 4 { bits } else { 0 }, movable }
     }
 

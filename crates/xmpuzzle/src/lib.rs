@@ -9,9 +9,11 @@
 //! field for, rides in the comment so that a round trip gives the identical file.
 
 mod convert;
+mod load;
 mod read;
 mod write;
 
+pub use load::{LoadError, is_xmpuzzle, load_puzzle, read_problem};
 pub use read::{MAX_COORDINATE, MAX_PIECE_COPIES, read_xmpuzzle};
 pub use write::write_xmpuzzle;
 

@@ -144,9 +144,14 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
 
 fn analyze_file(file: &Path, name: &str, args: &AnalyzeArgs, options: SolverOptions) -> Outputs {
     let shown = file.display().to_string();
-    let puzzle = match super::load::load_puzzle(file, args.problem) {
+    let puzzle = match interlock_xmpuzzle::load_puzzle(file, args.problem) {
         Ok(p) => p,
-        Err(msg) => return Outputs { report: FileReport::failed(&shown, None, msg, State::Error), files: Vec::new() },
+        Err(e) => {
+            return Outputs {
+                report: FileReport::failed(&shown, None, e.to_string(), State::Error),
+                files: Vec::new(),
+            };
+        }
     };
     if puzzle.num_pieces() < 2 {
         let msg = format!("{shown}: one piece only: nothing to take apart (a volume is input for `interlock design`)");

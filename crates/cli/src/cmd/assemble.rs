@@ -11,18 +11,18 @@ use interlock_solver::SolverOptions;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use super::load::{assembly_problem, is_xmpuzzle, load_puzzle, read_problem};
 use crate::Outcome;
 use crate::args::AssembleArgs;
+use interlock_xmpuzzle::{is_xmpuzzle, load_puzzle, read_problem};
 
 /// The assembly problem of a file: an `.xmpuzzle` problem as BurrTools states it (variable cells
 /// optional), or a puzzle's pieces into its own shape.
 fn problem_of(path: &Path, problem: usize) -> Result<AssemblyProblem, String> {
     if !is_xmpuzzle(path) {
-        return load_puzzle(path, problem).map(|p| AssemblyProblem::from_puzzle(&p));
+        return load_puzzle(path, problem).map(|p| AssemblyProblem::from_puzzle(&p)).map_err(|e| e.to_string());
     }
-    let (xm, index) = read_problem(path, problem)?;
-    assembly_problem(&xm, index).map_err(|e| format!("{}: {e}", path.display()))
+    let (xm, index) = read_problem(path, problem).map_err(|e| e.to_string())?;
+    xm.assembly_problem(index).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// One file's JSON object and outcome.

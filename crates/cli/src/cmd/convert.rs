@@ -5,9 +5,9 @@ use interlock_formats::write_atomic;
 use interlock_model::{Puzzle, puzzle_to_string, read_puzzle, read_volume};
 use interlock_xmpuzzle::{XmPuzzle, write_xmpuzzle};
 
-use super::load::load_puzzle;
 use crate::Outcome;
 use crate::args::ConvertArgs;
+use interlock_xmpuzzle::load_puzzle;
 
 fn extension(path: &std::path::Path) -> String {
     path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default()
@@ -17,7 +17,7 @@ pub fn run(args: ConvertArgs) -> anyhow::Result<Outcome> {
     let (from, to) = (extension(&args.input), extension(&args.output));
     let bytes = match (from.as_str(), to.as_str()) {
         ("xmpuzzle", "puz" | "vol") => {
-            let puzzle = load_puzzle(&args.input, args.problem).map_err(anyhow::Error::msg)?;
+            let puzzle = load_puzzle(&args.input, args.problem)?;
             let puzzle = if to == "vol" { shape_of(&puzzle)? } else { puzzle };
             puzzle_to_string(&puzzle).into_bytes()
         }

@@ -5,7 +5,6 @@ pub mod assemble;
 pub mod convert;
 pub mod design;
 pub mod export;
-pub mod load;
 pub mod render;
 pub mod view;
 pub mod voxelize;

@@ -9,8 +9,8 @@ use crate::args::ViewArgs;
 
 pub fn run(args: ViewArgs) -> anyhow::Result<Outcome> {
     let options = ViewOptions { max_configs: args.max_configs, ..ViewOptions::default() };
-    let view = if super::load::is_xmpuzzle(&args.path) {
-        let puzzle = super::load::load_puzzle(&args.path, args.problem).map_err(anyhow::Error::msg)?;
+    let view = if interlock_xmpuzzle::is_xmpuzzle(&args.path) {
+        let puzzle = interlock_xmpuzzle::load_puzzle(&args.path, args.problem)?;
         PuzzleView::for_file(&args.path, &puzzle, options)?
     } else {
         PuzzleView::load(&args.path, options)?

@@ -1,0 +1,162 @@
+//! A puzzle whatever file holds it: the authors' `.puz`/`.vol`, or one problem of a BurrTools
+//! `.xmpuzzle`, placed by its saved assembly or, without one, by the first assembly the
+//! assembler finds. Shared by every command, the viewer and (later) the studio and Python.
+
+use std::path::{Path, PathBuf};
+
+use interlock_assembler::{AssembleError, AssembleOptions, AssemblyProblem, assemble};
+use interlock_model::{Dims, FileError, FileErrorKind, ParseError, Puzzle, read_puzzle};
+
+use crate::{CellState, XmError, XmPuzzle, read_xmpuzzle};
+
+/// Why a puzzle file could not be loaded; every message starts with the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LoadError {
+    /// An authors' `.puz`/`.vol` that cannot be read or parsed.
+    #[error("{}", puz_message(.0))]
+    Puz(FileError),
+    /// A BurrTools file that cannot be read from disk.
+    #[error("{}: cannot read: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// A BurrTools file that is not valid, or a problem that cannot become a puzzle.
+    #[error("{}: {source}", path.display())]
+    Xm {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        source: XmError,
+    },
+    /// `problem` 0 was asked for.
+    #[error("{}: problems are numbered from 1", path.display())]
+    ProblemZero {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A problem with piece ranges and no saved assembly: which pieces to use is not decided.
+    #[error(
+        "{}: problem {problem} has piece ranges (min < max) and no saved assembly; solve it in BurrTools first",
+        path.display()
+    )]
+    Ranges {
+        /// The file.
+        path: PathBuf,
+        /// 1-based.
+        problem: usize,
+    },
+    /// The assembler could not look for an assembly.
+    #[error("{}: problem {problem}: {source}", path.display())]
+    Assemble {
+        /// The file.
+        path: PathBuf,
+        /// 1-based.
+        problem: usize,
+        /// Why.
+        source: AssembleError,
+    },
+    /// The pieces do not go into the result shape at all.
+    #[error("{}: problem {problem}: the pieces do not assemble into the result shape", path.display())]
+    NoAssembly {
+        /// The file.
+        path: PathBuf,
+        /// 1-based.
+        problem: usize,
+    },
+    /// The assembly found is not a valid puzzle.
+    #[error("{}: problem {problem}: {source}", path.display())]
+    Puzzle {
+        /// The file.
+        path: PathBuf,
+        /// 1-based.
+        problem: usize,
+        /// Why.
+        source: ParseError,
+    },
+}
+
+fn puz_message(e: &FileError) -> String {
+    match &e.kind {
+        FileErrorKind::Io(io) => format!("{}: cannot read: {io}", e.path.display()),
+        _ => e.to_string(),
+    }
+}
+
+/// Whether `path` names a BurrTools file.
+pub fn is_xmpuzzle(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("xmpuzzle"))
+}
+
+/// Reads `path`; `problem` (1-based) picks the problem of an `.xmpuzzle`.
+///
+/// # Errors
+/// [`LoadError`], its message naming the file.
+pub fn load_puzzle(path: &Path, problem: usize) -> Result<Puzzle, LoadError> {
+    if !is_xmpuzzle(path) {
+        return read_puzzle(path).map_err(LoadError::Puz);
+    }
+    let (xm, index) = read_problem(path, problem)?;
+    xm.problem_as_puzzle(index, path)
+}
+
+/// The `.xmpuzzle` at `path` and the 0-based index of its 1-based `problem`, checked.
+///
+/// # Errors
+/// [`LoadError::Read`], [`LoadError::Xm`], [`LoadError::ProblemZero`].
+pub fn read_problem(path: &Path, problem: usize) -> Result<(XmPuzzle, usize), LoadError> {
+    let xm_error = |source| LoadError::Xm { path: path.to_path_buf(), source };
+    let bytes = std::fs::read(path).map_err(|source| LoadError::Read { path: path.to_path_buf(), source })?;
+    let xm = read_xmpuzzle(&bytes).map_err(xm_error)?;
+    let index = problem.checked_sub(1).ok_or_else(|| LoadError::ProblemZero { path: path.to_path_buf() })?;
+    xm.problem(index).map_err(xm_error)?;
+    Ok((xm, index))
+}
+
+impl XmPuzzle {
+    /// Problem `index` (0-based) as BurrTools states it: its pieces into the result shape,
+    /// variable cells optional.
+    ///
+    /// # Errors
+    /// [`XmError`] for a missing problem or pieces with variable cells.
+    pub fn assembly_problem(&self, index: usize) -> Result<AssemblyProblem, XmError> {
+        let problem = self.problem(index)?;
+        let result = &self.shapes[problem.result];
+        Ok(AssemblyProblem {
+            dims: result.dims,
+            required: result.cells_in(CellState::Filled),
+            optional: result.cells_in(CellState::Variable),
+            pieces: self.pieces(problem)?,
+        })
+    }
+
+    /// Problem `index` (0-based) as a puzzle: by its saved assembly, or the first one the
+    /// assembler finds. `path` names the file in errors.
+    ///
+    /// # Errors
+    /// [`LoadError`].
+    pub fn problem_as_puzzle(&self, index: usize, path: &Path) -> Result<Puzzle, LoadError> {
+        let at = |source| LoadError::Xm { path: path.to_path_buf(), source };
+        let problem = self.problem(index).map_err(at)?;
+        if !problem.assemblies.is_empty() {
+            return self.to_puzzle(index, None).map_err(at);
+        }
+        let number = index + 1;
+        if problem.parts.iter().any(|p| p.min != p.max) {
+            return Err(LoadError::Ranges { path: path.to_path_buf(), problem: number });
+        }
+        let assembly_problem = self.assembly_problem(index).map_err(at)?;
+        let found = assemble(&assembly_problem, &AssembleOptions { max: Some(1), ..AssembleOptions::default() })
+            .map_err(|source| LoadError::Assemble { path: path.to_path_buf(), problem: number, source })?;
+        let first = found
+            .assemblies
+            .first()
+            .ok_or_else(|| LoadError::NoAssembly { path: path.to_path_buf(), problem: number })?;
+        let [w, h, d] = assembly_problem.dims;
+        Puzzle::new(Dims::new(w, h, d), self.voxel_size().unwrap_or([1.0; 3]), first.labels.clone())
+            .map_err(|source| LoadError::Puzzle { path: path.to_path_buf(), problem: number, source })
+    }
+}
