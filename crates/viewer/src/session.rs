@@ -88,7 +88,7 @@ impl PuzzleView {
     /// [`ViewError`] when nothing can be read or analysed.
     pub fn load(path: &Path, options: ViewOptions) -> Result<PuzzleView, ViewError> {
         let file = puzzle_file(path)?;
-        let puzzle = read_puzzle(&file).map_err(|e| ViewError::Puzzle(format!("{}: {e}", file.display())))?;
+        let puzzle = read_puzzle(&file)?;
         PuzzleView::for_file(&file, &puzzle, options)
     }
 
@@ -115,8 +115,8 @@ impl PuzzleView {
         options: ViewOptions,
     ) -> Result<PuzzleView, ViewError> {
         let solver_options = SolverOptions::with_budget(options.max_configs);
-        let mut solver = Solver::new(puzzle, solver_options).map_err(|e| ViewError::Solver(e.to_string()))?;
-        let analysis = solver.analyze().map_err(|e| ViewError::Solver(e.to_string()))?;
+        let mut solver = Solver::new(puzzle, solver_options)?;
+        let analysis = solver.analyze()?;
         let g = analysis.kernel.graph();
         let nodes: HashMap<Vec<[i16; 3]>, u32> = (0..g.len() as u32).map(|v| (g.offsets(v).to_vec(), v)).collect();
         let to_removal = distances_to_removal(&analysis.kernel);
@@ -172,17 +172,13 @@ impl PuzzleView {
 
 fn puzzle_file(path: &Path) -> Result<PathBuf, ViewError> {
     if !path.is_dir() {
-        return if path.exists() {
-            Ok(path.to_path_buf())
-        } else {
-            Err(ViewError::Puzzle(format!("{}: no such file or folder", path.display())))
-        };
+        return if path.exists() { Ok(path.to_path_buf()) } else { Err(ViewError::Missing(path.to_path_buf())) };
     }
     let own = path.join("puzzle.puz");
     if own.is_file() {
         return Ok(own);
     }
-    let entries = std::fs::read_dir(path).map_err(|e| ViewError::Puzzle(format!("{}: {e}", path.display())))?;
+    let entries = std::fs::read_dir(path).map_err(|source| ViewError::Folder { path: path.to_path_buf(), source })?;
     let mut puz: Vec<PathBuf> = entries
         .filter_map(Result::ok)
         .map(|e| e.path())
@@ -191,8 +187,8 @@ fn puzzle_file(path: &Path) -> Result<PathBuf, ViewError> {
     puz.sort();
     match puz.len() {
         1 => Ok(puz.remove(0)),
-        0 => Err(ViewError::Puzzle(format!("{}: no puzzle.puz or other .puz file in this folder", path.display()))),
-        n => Err(ViewError::Puzzle(format!("{}: {n} .puz files in this folder; name one", path.display()))),
+        0 => Err(ViewError::NoPuzzle(path.to_path_buf())),
+        count => Err(ViewError::SeveralPuzzles { path: path.to_path_buf(), count }),
     }
 }
 
