@@ -7,6 +7,8 @@
 //! voxels, not new winding numbers.
 
 use interlock_mesh::{FastWindingNumber, Point, TriMesh};
+
+use crate::{Grid, MAX_EMPTY, MIN_FILLED};
 use rayon::prelude::*;
 
 /// Inside flags of a regular lattice, with prefix sums for box queries.
@@ -96,4 +98,77 @@ impl InsideLattice {
             - p(x0, y0, z0);
         (inside as u64, count as u64)
     }
+}
+
+/// Occupancy of every voxel of `grid` with `samples³` stratified points per voxel (cell
+/// centres of a regular sub-grid), measured with fast winding numbers. A voxel that no
+/// triangle's bounding box reaches is wholly inside or outside a closed mesh, so its centre
+/// alone decides it (most voxels of a coarse grid; this halves the cost of every fit).
+pub fn sampled_occupancy(mesh: &TriMesh, grid: &Grid, samples: usize) -> Vec<f64> {
+    let fwn = FastWindingNumber::new(mesh, FastWindingNumber::DEFAULT_BETA);
+    let s = samples.max(1);
+    let touched = touched_voxels(mesh, grid);
+    (0..grid.cells())
+        .into_par_iter()
+        .map(|i| {
+            let (b0, _) = grid.cell_box(grid.cell(i));
+            let n = if touched[i] { s } else { 1 };
+            let inside = (0..n * n * n)
+                .filter(|&j| {
+                    let c = [j % n, (j / n) % n, j / (n * n)];
+                    let q = [0, 1, 2].map(|a| b0[a] + (c[a] as f64 + 0.5) / n as f64 * grid.voxel_size);
+                    fwn.evaluate(q) > 0.5
+                })
+                .count();
+            inside as f64 / (n * n * n) as f64
+        })
+        .collect()
+}
+
+/// The voxels that some triangle's bounding box overlaps.
+fn touched_voxels(mesh: &TriMesh, grid: &Grid) -> Vec<bool> {
+    let d = grid.dims;
+    let mut touched = vec![false; grid.cells()];
+    let cell = |x: f64, a: usize| ((x - grid.origin[a]) / grid.voxel_size).floor().clamp(-1.0, d[a] as f64) as i64;
+    for t in &mesh.triangles {
+        let p = t.map(|i| mesh.positions[i as usize]);
+        let lo = [0, 1, 2].map(|a| cell(p[0][a].min(p[1][a]).min(p[2][a]), a).max(0));
+        let hi = [0, 1, 2].map(|a| cell(p[0][a].max(p[1][a]).max(p[2][a]), a).min(d[a] as i64 - 1));
+        for z in lo[2]..=hi[2] {
+            for y in lo[1]..=hi[1] {
+                for x in lo[0]..=hi[0] {
+                    touched[x as usize + d[0] * (y as usize + d[1] * z as usize)] = true;
+                }
+            }
+        }
+    }
+    touched
+}
+
+pub(crate) fn occupancy_stats(occ: &[f64], labels: &[u8]) -> OccupancyStats {
+    let mut stats = OccupancyStats { min_filled: 1.0, max_empty: 0.0, ambiguous: 0, energy: 0.0 };
+    for (&o, &l) in occ.iter().zip(labels) {
+        stats.energy += o.min(1.0 - o);
+        if l > 0 {
+            stats.min_filled = stats.min_filled.min(o);
+            stats.ambiguous += usize::from(o < MIN_FILLED);
+        } else {
+            stats.max_empty = stats.max_empty.max(o);
+            stats.ambiguous += usize::from(o > MAX_EMPTY);
+        }
+    }
+    stats
+}
+
+/// Occupancy figures of a voxelisation, by direct sampling.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OccupancyStats {
+    /// Smallest fraction of material in a filled voxel (the target is ≥ 0.25).
+    pub min_filled: f64,
+    /// Largest fraction of material in an empty voxel (the target is ≤ 0.02).
+    pub max_empty: f64,
+    /// Voxels that miss those targets.
+    pub ambiguous: usize,
+    /// Σ min(occ, 1 − occ).
+    pub energy: f64,
 }

@@ -21,7 +21,8 @@ use rayon::prelude::*;
 use interlock_mesh::TriMesh;
 
 use crate::arap::ArapSolver;
-use crate::{DeformOptions, Deformation, Grid, MAX_EMPTY, MIN_FILLED, Voxelization, fit, shell};
+use crate::deform::fit;
+use crate::{DeformOptions, Deformation, Grid, MAX_EMPTY, MIN_FILLED, Voxelization, shell};
 
 /// Material (of the input mesh) an empty voxel needs before it is refilled, tried in turn.
 pub const REFILLS: [f64; 2] = [0.1, 0.2];
