@@ -24,6 +24,9 @@ use crate::winding_number::solid_angle;
 
 const LEAF_SIZE: usize = 8;
 
+/// Subtrees over more triangles than this are built on two threads.
+const PARALLEL_BUILD: usize = 4096;
+
 /// Triangles with an edge longer than the mesh's bounding diagonal over this are split (for the
 /// hierarchy only) before it is built. A long thin triangle, as CAD exports make by the
 /// thousand, has a bounding ball far larger than its area, so no node holding it is ever far
@@ -93,66 +96,8 @@ impl FastWindingNumber {
         }
         let mut fwn =
             FastWindingNumber { order: (0..corners.len() as u32).collect(), corners, nodes: Vec::new(), beta };
-        let n = fwn.order.len();
-        fwn.build(0, n);
+        fwn.nodes = build(&fwn.corners, &mut fwn.order, 0);
         fwn
-    }
-
-    /// Builds the node for `order[lo..hi]` and returns its index.
-    fn build(&mut self, lo: usize, hi: usize) -> u32 {
-        let mut area_vector = [0.0; 3];
-        let mut weighted = [0.0; 3];
-        let mut area = 0.0;
-        let mut lo_c = [f64::INFINITY; 3];
-        let mut hi_c = [f64::NEG_INFINITY; 3];
-        for &t in &self.order[lo..hi] {
-            let [a, b, c] = self.corners[t as usize];
-            let n = cross(sub(b, a), sub(c, a));
-            let ar = 0.5 * norm(n);
-            for k in 0..3 {
-                area_vector[k] += 0.5 * n[k];
-                let centre = (a[k] + b[k] + c[k]) / 3.0;
-                weighted[k] += ar * centre;
-                lo_c[k] = lo_c[k].min(centre);
-                hi_c[k] = hi_c[k].max(centre);
-            }
-            area += ar;
-        }
-        let centroid =
-            if area > 0.0 { weighted.map(|w| w / area) } else { [0, 1, 2].map(|k| (lo_c[k] + hi_c[k]) / 2.0) };
-        let mut moment = [0.0; 9];
-        for &t in &self.order[lo..hi] {
-            let [a, b, c] = self.corners[t as usize];
-            let n = cross(sub(b, a), sub(c, a));
-            for i in 0..3 {
-                for j in 0..3 {
-                    let centre = (a[j] + b[j] + c[j]) / 3.0;
-                    moment[i * 3 + j] += 0.5 * n[i] * (centre - centroid[j]);
-                }
-            }
-        }
-        let radius = self.order[lo..hi]
-            .iter()
-            .flat_map(|&t| self.corners[t as usize])
-            .map(|p| norm(sub(p, centroid)))
-            .fold(0.0, f64::max);
-        let index = self.nodes.len() as u32;
-        self.nodes.push(Node { centroid, area_vector, moment, radius, kind: NodeKind::Leaf(lo as u32, hi as u32) });
-        if hi - lo > LEAF_SIZE {
-            // Median split along the longest axis of the triangle centres.
-            let axis = (0..3).max_by(|&i, &j| (hi_c[i] - lo_c[i]).total_cmp(&(hi_c[j] - lo_c[j]))).unwrap_or(0);
-            let corners = &self.corners;
-            let key = |t: &u32| {
-                let [a, b, c] = corners[*t as usize];
-                a[axis] + b[axis] + c[axis]
-            };
-            let mid = (lo + hi) / 2;
-            self.order[lo..hi].select_nth_unstable_by(mid - lo, |x, y| key(x).total_cmp(&key(y)));
-            let left = self.build(lo, mid);
-            let right = self.build(mid, hi);
-            self.nodes[index as usize].kind = NodeKind::Inner(left, right);
-        }
-        index
     }
 
     /// The winding number at `q`.
@@ -202,4 +147,72 @@ impl FastWindingNumber {
         }
         (total / (4.0 * std::f64::consts::PI), exact)
     }
+}
+
+/// The subtree over the triangles `order` (which start at `base` in the whole order), root
+/// first, children as indices into the returned nodes.
+fn build(corners: &[[Point; 3]], order: &mut [u32], base: usize) -> Vec<Node> {
+    let mut area_vector = [0.0; 3];
+    let mut weighted = [0.0; 3];
+    let mut area = 0.0;
+    let mut lo_c = [f64::INFINITY; 3];
+    let mut hi_c = [f64::NEG_INFINITY; 3];
+    for &t in &*order {
+        let [a, b, c] = corners[t as usize];
+        let n = cross(sub(b, a), sub(c, a));
+        let ar = 0.5 * norm(n);
+        for k in 0..3 {
+            area_vector[k] += 0.5 * n[k];
+            let centre = (a[k] + b[k] + c[k]) / 3.0;
+            weighted[k] += ar * centre;
+            lo_c[k] = lo_c[k].min(centre);
+            hi_c[k] = hi_c[k].max(centre);
+        }
+        area += ar;
+    }
+    let centroid = if area > 0.0 { weighted.map(|w| w / area) } else { [0, 1, 2].map(|k| (lo_c[k] + hi_c[k]) / 2.0) };
+    let mut moment = [0.0; 9];
+    for &t in &*order {
+        let [a, b, c] = corners[t as usize];
+        let n = cross(sub(b, a), sub(c, a));
+        for i in 0..3 {
+            for j in 0..3 {
+                let centre = (a[j] + b[j] + c[j]) / 3.0;
+                moment[i * 3 + j] += 0.5 * n[i] * (centre - centroid[j]);
+            }
+        }
+    }
+    let radius = order.iter().flat_map(|&t| corners[t as usize]).map(|p| norm(sub(p, centroid))).fold(0.0, f64::max);
+    let (lo, hi) = (base, base + order.len());
+    let mut nodes = vec![Node { centroid, area_vector, moment, radius, kind: NodeKind::Leaf(lo as u32, hi as u32) }];
+    if hi - lo > LEAF_SIZE {
+        // Median split along the longest axis of the triangle centres.
+        let axis = (0..3).max_by(|&i, &j| (hi_c[i] - lo_c[i]).total_cmp(&(hi_c[j] - lo_c[j]))).unwrap_or(0);
+        let corners = &corners;
+        let key = |t: &u32| {
+            let [a, b, c] = corners[*t as usize];
+            a[axis] + b[axis] + c[axis]
+        };
+        let mid = (lo + hi) / 2;
+        order.select_nth_unstable_by(mid - lo, |x, y| key(x).total_cmp(&key(y)));
+        let (left_order, right_order) = order.split_at_mut(mid - lo);
+        // The two halves are independent: built in parallel when large, then laid out in
+        // the same pre-order (root, left subtree, right subtree) as a sequential build.
+        let (left, right) = if hi - lo > PARALLEL_BUILD {
+            rayon::join(|| build(corners, left_order, lo), || build(corners, right_order, mid))
+        } else {
+            (build(corners, left_order, lo), build(corners, right_order, mid))
+        };
+        let (l, r) = (1u32, 1 + left.len() as u32);
+        nodes[0].kind = NodeKind::Inner(l, r);
+        for (shift, subtree) in [(l, left), (r, right)] {
+            nodes.extend(subtree.into_iter().map(|mut n| {
+                if let NodeKind::Inner(a, b) = n.kind {
+                    n.kind = NodeKind::Inner(a + shift, b + shift);
+                }
+                n
+            }));
+        }
+    }
+    nodes
 }
