@@ -9,12 +9,19 @@ fn cow() -> String {
     arg(&reference_mesh("Cow_after_optimization"))
 }
 
+/// Voxelises the Cow at `size` (`--dims …` or `--resolution …`) into `dir/out`: the run, which
+/// must succeed, and the volume it wrote.
+fn voxelize_cow(dir: &std::path::Path, size: [&str; 2], out: &str) -> (crate::util::Run, interlock_model::Puzzle) {
+    let run = interlock(dir, &["voxelize", &cow(), size[0], size[1], "--out", out]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let shape = interlock_model::read_puzzle(&dir.join(out).join("volume.vol")).expect("volume reads");
+    (run, shape)
+}
+
 #[test]
 fn voxelize_writes_a_volume_a_placed_mesh_and_a_report() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let run = interlock(dir.path(), &["voxelize", &cow(), "--dims", "4x7x8", "--out", "v"]);
-    assert_eq!(run.code, 0, "{}", run.stderr);
-    let shape = interlock_model::read_puzzle(&dir.path().join("v/volume.vol")).expect("volume reads");
+    let (run, shape) = voxelize_cow(dir.path(), ["--dims", "4x7x8"], "v");
     assert_eq!(shape.dims().as_array(), [4, 7, 8]);
     let r: Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("v/report.json")).expect("report"))
         .expect("JSON");
@@ -77,9 +84,7 @@ fn bad_voxelize_input_exits_2() {
 #[test]
 fn a_resolution_puts_that_many_voxels_along_the_longest_side_all_used() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let run = interlock(dir.path(), &["voxelize", &cow(), "--resolution", "6", "--out", "r"]);
-    assert_eq!(run.code, 0, "{}", run.stderr);
-    let shape = interlock_model::read_puzzle(&dir.path().join("r/volume.vol")).expect("volume reads");
+    let (_, shape) = voxelize_cow(dir.path(), ["--resolution", "6"], "r");
     let dims = shape.dims().as_array();
     // The Cow is longest along z.
     assert_eq!(dims[2], 6, "{dims:?}");

@@ -2,7 +2,7 @@
 //! the kernel graph (§2.6) and of every step of the complete disassembly (§2.7).
 //!
 //! Configurations are stored as flat `i16` offset triples in one arena and deduplicated with a
-//! hash table of arena indices, so a node costs `6·n` bytes plus its bookkeeping; the authors'
+//! hash table of (packed key, arena index) pairs, so a node costs `6·n` bytes plus its bookkeeping; the authors'
 //! code keeps heap objects and finds duplicates by a linear scan. The queue holds every node once
 //! (the authors queue duplicates and re-expand them, which changes nothing but time).
 //!
@@ -11,8 +11,9 @@
 //! end is then not expanded yet). The exception is a node where a group can be removed: its
 //! expansion stops at the removal ([`expand`]), so it may not have met all its links; the few
 //! links recorded from such nodes are kept in a set and checked. A per-node stamp drops a second
-//! move from one node to the same neighbour. This keeps the bytes and the time per configuration flat as the graph grows
-//! (`cargo bench -p interlock-solver --bench growth`).
+//! move from one node to the same neighbour. Small configurations are found by a key packed into
+//! the hash table ([`Packing`]). Memory per configuration stays flat as the graph grows; the time
+//! per link grows with it (`cargo bench -p interlock-solver --bench growth`).
 
 use std::collections::VecDeque;
 use std::hash::Hasher;
@@ -291,7 +292,8 @@ fn search_with(
 
     budget.spend(1)?;
     let packing = Packing::new(n);
-    add_node(&mut g, &mut s.table, packing, &root, NO_PARENT, 0);
+    let root_key = packing.key(&root);
+    add_node(&mut g, &mut s.table, (root_key, hash_of(root_key, &root)), &root, NO_PARENT, 0);
     s.queued.push(true);
     s.reached_by.push(NO_PARENT);
     s.queue.push_back(0 as NodeId);
@@ -325,25 +327,25 @@ fn search_with(
                     s.queued.push(false);
                     s.reached_by.push(NO_PARENT);
                     let depth = g.depth[c as usize] + 1;
-                    add_node(&mut g, &mut s.table, packing, &s.neighbour, c, depth)
+                    add_node(&mut g, &mut s.table, (key, hash), &s.neighbour, c, depth)
                 }
             };
             if s.reached_by[id as usize] == c {
                 continue;
             }
             s.reached_by[id as usize] = c;
-            let key = (c.min(id) as u64) << 32 | c.max(id) as u64;
+            let link = (c.min(id) as u64) << 32 | c.max(id) as u64;
             let recorded = if !g.expanded[id as usize] {
                 false
             } else if g.removal[id as usize].is_some() {
-                s.from_removal_nodes.contains(&key)
+                s.from_removal_nodes.contains(&link)
             } else {
                 true
             };
             if !recorded {
                 g.edges.push([c, id]);
                 if removal.is_some() {
-                    s.from_removal_nodes.insert(key);
+                    s.from_removal_nodes.insert(link);
                 }
             }
             s.reached.push(id);
@@ -371,7 +373,7 @@ fn search_with(
 fn add_node(
     g: &mut SearchGraph,
     table: &mut HashTable<(u64, NodeId)>,
-    packing: Packing,
+    (key, hash): (u64, u64),
     offsets: &[[i16; 3]],
     parent: NodeId,
     depth: u32,
@@ -384,9 +386,6 @@ fn add_node(
     g.expanded.push(false);
     let n = g.pieces.len();
     let all = &g.offsets;
-    let key = packing.key(offsets);
-    table.insert_unique(hash_of(key, offsets), (key, id), |&(k, v)| {
-        hash_of(k, &all[v as usize * n..(v as usize + 1) * n])
-    });
+    table.insert_unique(hash, (key, id), |&(k, v)| hash_of(k, &all[v as usize * n..(v as usize + 1) * n]));
     id
 }
