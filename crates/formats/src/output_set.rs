@@ -67,7 +67,12 @@ impl OutputSet {
         let path = self.staging.join(relative);
         let dir = parent_of(&path);
         std::fs::create_dir_all(dir).map_err(|e| OutputError::write(dir, e))?;
-        std::fs::write(&path, bytes).map_err(|e| OutputError::write(&self.target.join(relative), e))
+        // Synced, so that the swap never publishes a file the disk does not hold yet.
+        let written = std::fs::File::create(&path).and_then(|mut f| {
+            std::io::Write::write_all(&mut f, bytes)?;
+            f.sync_all()
+        });
+        written.map_err(|e| OutputError::write(&self.target.join(relative), e))
     }
 
     /// Makes what is written so far the target's content, and keeps writing into a copy of it

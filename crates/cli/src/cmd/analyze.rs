@@ -4,9 +4,8 @@
 use std::collections::HashMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-
 use std::sync::Arc;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
@@ -24,13 +23,13 @@ struct ProgressBar {
     files: usize,
     done: AtomicUsize,
     /// Stops the thread that refreshes the bar.
-    stop: Arc<std::sync::atomic::AtomicBool>,
+    stop: Arc<AtomicBool>,
 }
 
 impl ProgressBar {
     fn new(configs: &Arc<AtomicUsize>, files: usize) -> ProgressBar {
         use std::io::IsTerminal;
-        let stop = Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let stop = Arc::new(AtomicBool::new(false));
         if !std::io::stderr().is_terminal() {
             return ProgressBar { bar: None, files, done: AtomicUsize::new(0), stop };
         }

@@ -230,6 +230,8 @@ const UNIQUENESS_GRACE: Duration = Duration::from_secs(2);
 /// changes until [`Writer::commit`] (or a hunt's every new best) replaces the folder whole.
 struct Writer<'a> {
     set: Mutex<OutputSet>,
+    /// The report last written, so later records amend it without reading it back.
+    report: Mutex<serde_json::Value>,
     search: &'a SearchArgs,
     opts: &'a DesignOptions,
     input: &'a Path,
@@ -247,7 +249,15 @@ impl<'a> Writer<'a> {
     ) -> anyhow::Result<Self> {
         // `design` and `modify` write the same set, so either may replace the other's folder.
         let set = OutputSet::begin(&search.out, "design")?;
-        Ok(Writer { set: Mutex::new(set), search, opts, input, command, start: std::time::Instant::now() })
+        Ok(Writer {
+            set: Mutex::new(set),
+            report: Mutex::new(serde_json::Value::Null),
+            search,
+            opts,
+            input,
+            command,
+            start: std::time::Instant::now(),
+        })
     }
 
     /// The folder the files go to until the set is published.
@@ -318,19 +328,23 @@ impl<'a> Writer<'a> {
         report["found_at_seconds"] = json!(self.start.elapsed().as_secs_f64());
         let written = self.write_puzzle(&shape, puzzle, &mut report)?;
         anyhow::ensure!(written == level, "the hunt's best has level {written} on file, not {level}");
-        self.write("report.json", &serde_json::to_string_pretty(&report)?)?;
+        self.write_report(&report)?;
         Ok(self.set.lock().unwrap_or_else(|e| e.into_inner()).publish()?)
+    }
+
+    /// Writes `report` as report.json and keeps it for [`Writer::record`].
+    fn write_report(&self, report: &serde_json::Value) -> anyhow::Result<()> {
+        self.write("report.json", &serde_json::to_string_pretty(report)?)?;
+        *self.report.lock().unwrap_or_else(|e| e.into_inner()) = report.clone();
+        Ok(())
     }
 
     /// Adds `key` to the written report.json (for what runs after the design, like the
     /// mechanical check of the printed pieces).
     fn record(&self, key: &str, value: serde_json::Value) -> anyhow::Result<()> {
-        let path = self.dir().join("report.json");
-        let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-        let mut report: serde_json::Value =
-            serde_json::from_str(&text).with_context(|| format!("reading {}", path.display()))?;
+        let mut report = self.report.lock().unwrap_or_else(|e| e.into_inner()).clone();
         report[key] = value;
-        self.write("report.json", &serde_json::to_string_pretty(&report)?)
+        self.write_report(&report)
     }
 
     /// Verifies the best puzzle from its written text, writes every output, and says how it went.
@@ -352,7 +366,7 @@ impl<'a> Writer<'a> {
             report["reached"] = json!(false);
             report["level"] = json!(null);
             report["message"] = json!("no valid puzzle was found within the time limit");
-            self.write("report.json", &serde_json::to_string_pretty(&report)?)?;
+            self.write_report(&report)?;
             eprintln!(
                 "interlock: no valid puzzle was found within {} s; see {}",
                 self.search.time_limit,
@@ -367,7 +381,7 @@ impl<'a> Writer<'a> {
         if !reached {
             report["message"] = json!(format!("time limit reached; best level {level} of {}", self.opts.target_level));
         }
-        self.write("report.json", &serde_json::to_string_pretty(&report)?)?;
+        self.write_report(&report)?;
         let target = if self.hunting() { "max".to_string() } else { self.opts.target_level.to_string() };
         let (k, sizes) = (&report["kernel_graph"], &report["piece_sizes"]);
         println!(

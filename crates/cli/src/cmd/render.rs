@@ -1,7 +1,7 @@
 //! `interlock render`: PNG pictures of a puzzle and its disassembly.
 
 use anyhow::Context;
-use interlock_formats::{OutputSet, write_atomic};
+use interlock_formats::OutputSet;
 use interlock_model::read_puzzle;
 use interlock_render::{Frame, GraphLayout, Scene, disassembly_gif, plan_frames, render_png};
 use interlock_solver::{Solver, SolverOptions};
@@ -29,8 +29,9 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
             pictures.push((format!("step_{:03}.png", i + 1), f));
         }
     }
+    let steps: Vec<&Frame> = pictures.iter().filter(|(n, _)| n.starts_with("step_")).map(|(_, f)| f).collect();
     if args.gif {
-        let frames_wanted = pictures.iter().filter(|(n, _)| n.starts_with("step_")).count() + 1;
+        let frames_wanted = steps.len() + 1;
         let pixels = frames_wanted as u64 * u64::from(w) * u64::from(h);
         if pixels > MAX_GIF_PIXELS {
             anyhow::bail!(
@@ -40,32 +41,24 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
             );
         }
     }
-    let dir = set.dir();
     let encoded: Vec<(String, Option<Vec<u8>>)> =
         pictures.par_iter().map(|(name, f)| (name.clone(), render_png(&puzzle, f, w, h))).collect();
     for (name, png) in &encoded {
         let png = png.as_ref().with_context(|| format!("rendering {name}"))?;
-        let out = dir.join(name);
-        write_atomic(&out, png).with_context(|| format!("writing {}", out.display()))?;
+        set.write(name, png)?;
     }
     let layout = GraphLayout::new(&analysis.kernel);
-    let graph_svg = dir.join("kernel_graph.svg");
-    write_atomic(&graph_svg, layout.svg(w, h).as_bytes())
-        .with_context(|| format!("writing {}", graph_svg.display()))?;
-    let graph_png = dir.join("kernel_graph.png");
-    let png = layout.png(w, h).context("rendering the kernel graph")?;
-    write_atomic(&graph_png, &png).with_context(|| format!("writing {}", graph_png.display()))?;
+    set.write("kernel_graph.svg", layout.svg(w, h).as_bytes())?;
+    set.write("kernel_graph.png", &layout.png(w, h).context("rendering the kernel graph")?)?;
     if args.gif {
-        let mut frames: Vec<Frame> =
-            pictures.iter().filter(|(n, _)| n.starts_with("step_")).map(|(_, f)| f.clone()).collect();
+        let mut frames: Vec<Frame> = steps.into_iter().cloned().collect();
         if let Some(first) = frames.first() {
             let start = Frame { scene: Scene::assembled(&puzzle), bounds: first.bounds };
             frames.insert(0, start);
         }
         let gif = disassembly_gif(&puzzle, &frames, w.min(u16::MAX as u32) as u16, h.min(u16::MAX as u32) as u16, 700)
             .context("encoding disassembly.gif")?;
-        let out = dir.join("disassembly.gif");
-        write_atomic(&out, &gif).with_context(|| format!("writing {}", out.display()))?;
+        set.write("disassembly.gif", &gif)?;
     }
     set.commit()?;
     println!("{} pictures ({}x{}) -> {}", encoded.len(), w, h, args.out.display());
