@@ -77,9 +77,7 @@ pub struct Assembly {
 pub struct Assemblies {
     /// The distinct assemblies, in the order found.
     pub assemblies: Vec<Assembly>,
-    /// Whether the search ran to the end (false when it stopped at `max` or the deadline).
-    pub complete: bool,
-    /// Why it did not, if it did not.
+    /// Why the search ended before it had seen everything; `None` when it ran to the end.
     pub stopped: Option<Stopped>,
     /// Exact covers visited, symmetric copies included.
     pub covers: u64,
@@ -90,9 +88,14 @@ pub struct Assemblies {
 }
 
 impl Assemblies {
+    /// Whether the search ran to the end (not stopped at `max` or the deadline).
+    pub fn is_complete(&self) -> bool {
+        self.stopped.is_none()
+    }
+
     /// Exactly one assembly, and the search was complete.
     pub fn is_unique(&self) -> bool {
-        self.complete && self.assemblies.len() == 1
+        self.is_complete() && self.assemblies.len() == 1
     }
 }
 
@@ -206,7 +209,6 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
     let mut seen = FxHashSet::default();
     let mut out = Assemblies {
         assemblies: Vec::new(),
-        complete: true,
         stopped: None,
         covers: 0,
         symmetries: symmetry.len(),
@@ -228,14 +230,12 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
         if seen.insert(symmetry.canonical(&labels, &classes, problem.dims)) {
             out.assemblies.push(Assembly { labels });
             if options.max.is_some_and(|m| out.assemblies.len() >= m) {
-                out.complete = false;
                 out.stopped = Some(Stopped::AtMax);
                 break;
             }
         }
     }
     if search.stopped {
-        out.complete = false;
         out.stopped = Some(Stopped::TimeLimit);
     }
     Ok(out)

@@ -52,10 +52,10 @@ fn small_cases_have_the_counts_worked_out_by_hand() {
     assert!(!a.is_unique());
     // --max stops early and says so.
     let a = assemble(&problem, &AssembleOptions { max: Some(1), ..AssembleOptions::default() }).expect("ok");
-    assert_eq!((a.assemblies.len(), a.complete), (1, false));
+    assert_eq!((a.assemblies.len(), a.is_complete()), (1, false));
     // Pieces that do not fill the shape: none.
     let a = assemble(&line(vec![single.clone()], 2), &AssembleOptions::default()).expect("ok");
-    assert!(a.assemblies.is_empty() && a.complete);
+    assert!(a.assemblies.is_empty() && a.is_complete());
     // An optional cell may stay empty: a domino in 1×3 with the last cell optional fits twice,
     // which the shape's symmetry no longer identifies.
     let p = AssemblyProblem {

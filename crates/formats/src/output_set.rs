@@ -163,8 +163,8 @@ fn swap_in(staging: &Path, target: &Path) -> Result<(), OutputError> {
     }
     if exchange(staging, target).is_err() {
         // No atomic exchange here: move the old folder aside, then the new one in.
-        let aside = new_staging(target, "aside")?;
-        std::fs::remove_dir_all(&aside).map_err(|e| OutputError::write(target, e))?;
+        let aside =
+            parent_of(target).join(format!("{}{}.aside{TEMP_SUFFIX}", staging_start(target), std::process::id()));
         std::fs::rename(target, &aside).map_err(|e| OutputError::write(target, e))?;
         if let Err(e) = std::fs::rename(staging, target) {
             let _ = std::fs::rename(&aside, target);

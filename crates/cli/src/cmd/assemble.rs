@@ -62,7 +62,7 @@ fn count(path: &Path, args: &AssembleArgs) -> (Value, Outcome) {
         "assemblies": found.assemblies.len(),
         // Proven unique only by a search that ran to the end ("complete" says whether it did).
         "unique": found.is_unique(),
-        "complete": found.complete,
+        "complete": found.is_complete(),
         "stopped_at_time_limit": timed_out,
         "solutions": solutions,
         "per_assembly": per_assembly,
