@@ -38,6 +38,12 @@ const SPLIT_FRACTION: f64 = 32.0;
 /// Pushes `t` onto `out`, halved at the middle of its longest edge until no edge exceeds
 /// `longest` (a triangle already that small, or a degenerate bound, is pushed as it is).
 fn split_long(t: [Point; 3], longest: f64, out: &mut Vec<[Point; 3]>) {
+    let longest_edge = |[a, b, c]: [Point; 3]| norm(sub(b, a)).max(norm(sub(c, b))).max(norm(sub(a, c)));
+    if !(longest > 0.0 && longest_edge(t) > longest) {
+        // Most triangles: nothing to split, and no work list to allocate.
+        out.push(t);
+        return;
+    }
     let mut pending = vec![t];
     while let Some([a, b, c]) = pending.pop() {
         let edges = [norm(sub(b, a)), norm(sub(c, b)), norm(sub(a, c))];
