@@ -20,6 +20,20 @@ fn filled_with(dims: [usize; 3], piece: &[[i32; 3]]) -> AssemblyProblem {
     AssemblyProblem { dims, required: cells, pieces: vec![piece.to_vec(); n], ..AssemblyProblem::default() }
 }
 
+/// A 4³ cage with a 2³ hollow holding four dominoes, and a 4×4 lid on top; with `grouped` the
+/// cage and its dominoes form one BurrTools group (they may stay together), so the lid lifts
+/// off; without it nothing comes apart.
+fn caged_dominoes(grouped: bool) -> AssemblyProblem {
+    let inner = |c: &[i32; 3]| c.iter().all(|&v| (1..=2).contains(&v));
+    let cage: Vec<[i32; 3]> = box_cells([4, 4, 4]).into_iter().filter(|c| !inner(c)).collect();
+    let lid: Vec<[i32; 3]> = box_cells([4, 4, 1]).into_iter().map(|[x, y, _]| [x, y, 4]).collect();
+    let domino = vec![[0, 0, 0], [1, 0, 0]];
+    let mut pieces = vec![cage, lid];
+    pieces.extend(std::iter::repeat_n(domino, 4));
+    let groups = if grouped { vec![1, 0, 1, 1, 1, 1] } else { Vec::new() };
+    AssemblyProblem { dims: [4, 4, 5], required: box_cells([4, 4, 5]), pieces, groups, ..AssemblyProblem::default() }
+}
+
 fn best<T>(mut f: impl FnMut() -> T) -> (f64, T) {
     let mut best = f64::INFINITY;
     let mut out = None;
@@ -50,6 +64,8 @@ fn main() {
     };
     cases.push(("20 six-piece burrs".into(), burrs(0)));
     cases.push(("20 holey six-piece burrs (4 holes)".into(), burrs(4)));
+    cases.push(("cage of 4 dominoes and a lid, no groups".into(), vec![caged_dominoes(false)]));
+    cases.push(("cage of 4 dominoes and a lid, grouped".into(), vec![caged_dominoes(true)]));
     cases.push((
         "52 published puzzles".into(),
         expected_rows().iter().map(|r| AssemblyProblem::from_puzzle(&read_puzzle(&r.path()).expect("reads"))).collect(),

@@ -1,11 +1,12 @@
 //! The hard cases of `interlock_testkit` (built here): high-level serpentine locks and open
-//! boxes of loose cubes, analysed three ways — the whole kernel graph first (what `analyze
-//! --kernel-budget max` does), the search to the first removal with its plan (`analyze`'s
-//! default when the kernel graph is over its budget), and the level alone in three fronts.
+//! boxes of loose cubes (up to 19, where the closure enumeration of groups counts), analysed
+//! three ways — the whole kernel graph first (what `analyze --kernel-budget max` does), the
+//! search to the first removal with its plan (`analyze`'s default when the kernel graph is over
+//! its budget), and the level alone in three fronts.
 //!
 //! `cargo bench -p interlock-solver --bench hard_cases` prints the README's table: seconds and
-//! configurations per second for each way (the best of three runs, one when over a second), or `over budget` where the
-//! whole graph exceeds 10^7 configurations.
+//! configurations per second for each way (the best of three runs, one when over a second), or
+//! `over budget` where the whole graph exceeds 10^7 configurations.
 
 use std::time::Instant;
 
@@ -36,31 +37,39 @@ fn cell(seconds: f64, configs: usize) -> String {
 }
 
 fn main() {
-    let cases: Vec<(String, Puzzle)> = vec![
-        ("serpentine 25 rows".into(), serpentine_lock(25, 8)),
-        ("serpentine 50 rows (level 99)".into(), serpentine_lock(50, 10)),
-        ("serpentine 60 rows".into(), serpentine_lock(60, 20)),
-        ("open box 6³, 2 cubes".into(), open_box_with_cubes(6, 2)),
-        ("open box 6³, 3 cubes".into(), open_box_with_cubes(6, 3)),
-        ("open box 8³, 3 cubes".into(), open_box_with_cubes(8, 3)),
+    // (name, puzzle, whether to build the whole kernel graph too: not for the many-piece
+    // boxes, whose graphs are astronomically over any budget)
+    let cases: Vec<(String, Puzzle, bool)> = vec![
+        ("serpentine 25 rows".into(), serpentine_lock(25, 8), true),
+        ("serpentine 50 rows (level 99)".into(), serpentine_lock(50, 10), true),
+        ("serpentine 60 rows".into(), serpentine_lock(60, 20), true),
+        ("open box 6³, 2 cubes".into(), open_box_with_cubes(6, 2), true),
+        ("open box 6³, 3 cubes".into(), open_box_with_cubes(6, 3), true),
+        ("open box 8³, 3 cubes".into(), open_box_with_cubes(8, 3), true),
+        ("open box 3³, 12 cubes".into(), open_box_with_cubes(3, 12), false),
+        ("open box 3³, 19 cubes".into(), open_box_with_cubes(3, 19), false),
     ];
     println!(
         "| case | K | level | whole kernel graph | to the first removal, with plan | level alone (3 fronts, peak held) |"
     );
     println!("|---|---:|---:|---|---|---|");
-    for (name, p) in cases {
-        let (full_s, full) =
-            best_of_three(|| Solver::new(&p, SolverOptions::with_budget(BUDGET)).expect("ok").analyze());
+    for (name, p, whole) in cases {
+        let (full_s, full) = if whole {
+            best_of_three(|| Some(Solver::new(&p, SolverOptions::with_budget(BUDGET)).expect("ok").analyze()))
+        } else {
+            (0.0, None)
+        };
         let full_cell = match &full {
-            Ok(a) => cell(full_s, a.kernel.graph().len()),
-            Err(e) => format!("over budget ({e}) after {full_s:.2} s"),
+            Some(Ok(a)) => cell(full_s, a.kernel.graph().len()),
+            Some(Err(e)) => format!("over budget ({e}) after {full_s:.2} s"),
+            None => "not tried".into(),
         };
         let options = SolverOptions { kernel_budget: Some(0), ..SolverOptions::with_budget(BUDGET) };
         let (quick_s, quick) = best_of_three(|| Solver::new(&p, options.clone()).expect("ok").analyze().expect("fits"));
         let (alone_s, alone) =
             best_of_three(|| Solver::new(&p, SolverOptions::with_budget(BUDGET)).expect("ok").level().expect("fits"));
         assert_eq!(quick.level, alone.level, "{name}");
-        if let Ok(a) = &full {
+        if let Some(Ok(a)) = &full {
             assert_eq!(a.level, quick.level, "{name}");
         }
         println!(

@@ -31,9 +31,11 @@
 //!   is a [`SolveError::GraphTooLarge`], never an out-of-memory crash.
 //!
 //! # Limits
-//! At most [`MAX_SOLVER_PIECES`] pieces (groups are enumerated as bit masks: `2^(K−1)` per
-//! configuration) and [`MAX_SOLVER_DIM`] cells per axis.
+//! At most [`MAX_SOLVER_PIECES`] pieces (groups are bit masks; past the first `2^10` they are
+//! enumerated by closure, so a configuration costs its movable groups rather than all
+//! `2^(K−1)` subsets) and [`MAX_SOLVER_DIM`] cells per axis.
 
+mod closure;
 mod disassembly;
 mod error;
 mod expand;
