@@ -43,7 +43,8 @@ use crate::session::{MoveError, MoveRequest, PuzzleView};
 #[folder = "assets/"]
 struct Assets;
 
-fn json_text(status: StatusCode, body: String) -> Response {
+/// A JSON answer that is never cached.
+pub fn json_text(status: StatusCode, body: String) -> Response {
     (status, [(header::CONTENT_TYPE, "application/json"), (header::CACHE_CONTROL, "no-store")], body).into_response()
 }
 
@@ -57,7 +58,8 @@ const MAX_BODY: usize = 64 << 10;
 /// Longest error message sent back, so that nothing the client sent is echoed at length.
 const MAX_MESSAGE: usize = 300;
 
-fn error(status: StatusCode, message: &str) -> Response {
+/// `{"error": message}` with `status`, the message cut to a line or so.
+pub fn error(status: StatusCode, message: &str) -> Response {
     let mut end = message.len().min(MAX_MESSAGE);
     while !message.is_char_boundary(end) {
         end -= 1;
@@ -66,24 +68,41 @@ fn error(status: StatusCode, message: &str) -> Response {
     json_text(status, json!({ "error": shown }).to_string())
 }
 
-/// Who may talk to the server: the `Host` values naming it and the page origins it serves.
+/// Who may talk to a local server: the `Host` values naming it and the page origins it serves
+/// (the module text says why). The studio guards its own routes with it too.
 #[derive(Clone, Debug)]
-struct Allowed {
+pub struct Gate {
     hosts: Vec<String>,
     origins: Vec<String>,
+    /// Largest body announced in `Content-Length`.
+    max_body: u64,
+    /// Paths whose `POST` may carry raw bytes (`application/octet-stream`), not only JSON.
+    binary_paths: Vec<&'static str>,
 }
 
-impl Allowed {
-    fn for_address(addr: SocketAddr) -> Allowed {
+impl Gate {
+    /// The gate of a server bound at `addr`, taking bodies of at most `max_body` bytes.
+    pub fn for_address(addr: SocketAddr, max_body: usize) -> Gate {
         let port = addr.port();
         let hosts = vec![format!("127.0.0.1:{port}"), format!("localhost:{port}")];
         let origins = hosts.iter().map(|h| format!("http://{h}")).collect();
-        Allowed { hosts, origins }
+        Gate { hosts, origins, max_body: max_body as u64, binary_paths: Vec::new() }
+    }
+
+    /// Lets `POST`s to `path` send `application/octet-stream` (an upload).
+    pub fn with_binary_path(mut self, path: &'static str) -> Gate {
+        self.binary_paths.push(path);
+        self
+    }
+
+    /// `router` behind this gate.
+    pub fn guard<S: Clone + Send + Sync + 'static>(self, router: Router<S>) -> Router<S> {
+        router.layer(axum::middleware::from_fn_with_state(Arc::new(self), guard))
     }
 }
 
 /// Refuses requests from anywhere but the server's own page (see the module text).
-async fn guard(State(allowed): State<Arc<Allowed>>, request: Request, next: Next) -> Response {
+async fn guard(State(allowed): State<Arc<Gate>>, request: Request, next: Next) -> Response {
     match refusal(&allowed, &request) {
         Some(refused) => refused,
         None => next.run(request).await,
@@ -91,7 +110,7 @@ async fn guard(State(allowed): State<Arc<Allowed>>, request: Request, next: Next
 }
 
 /// Why `request` is refused, if it is.
-fn refusal(allowed: &Allowed, request: &Request) -> Option<Response> {
+fn refusal(allowed: &Gate, request: &Request) -> Option<Response> {
     let header_text = |name: header::HeaderName| request.headers().get(name).and_then(|v| v.to_str().ok());
     let host = header_text(header::HOST);
     if !host.is_some_and(|h| allowed.hosts.iter().any(|a| a.eq_ignore_ascii_case(h))) {
@@ -101,18 +120,25 @@ fn refusal(allowed: &Allowed, request: &Request) -> Option<Response> {
         ));
     }
     let announced = header_text(header::CONTENT_LENGTH).and_then(|l| l.trim().parse::<u64>().ok());
-    if announced.is_some_and(|l| l > MAX_BODY as u64) {
-        return Some(error(StatusCode::PAYLOAD_TOO_LARGE, &format!("a request body is at most {MAX_BODY} bytes")));
+    if announced.is_some_and(|l| l > allowed.max_body) {
+        return Some(error(
+            StatusCode::PAYLOAD_TOO_LARGE,
+            &format!("a request body is at most {} bytes", allowed.max_body),
+        ));
     }
     if request.method() != Method::GET && request.method() != Method::HEAD {
         let origin = header_text(header::ORIGIN);
         if !origin.is_some_and(|o| allowed.origins.iter().any(|a| a.eq_ignore_ascii_case(o))) {
-            return Some(error(StatusCode::FORBIDDEN, "changes are accepted only from the viewer's own page"));
+            return Some(error(StatusCode::FORBIDDEN, "changes are accepted only from the server's own page"));
         }
-        let json_body = header_text(header::CONTENT_TYPE)
-            .is_some_and(|t| t.split(';').next().is_some_and(|m| m.trim().eq_ignore_ascii_case("application/json")));
-        if !json_body {
-            return Some(error(StatusCode::UNSUPPORTED_MEDIA_TYPE, "send the request as application/json"));
+        let media = header_text(header::CONTENT_TYPE)
+            .and_then(|t| t.split(';').next())
+            .map(|m| m.trim().to_ascii_lowercase())
+            .unwrap_or_default();
+        let binary_ok = allowed.binary_paths.contains(&request.uri().path());
+        if media != "application/json" && !(binary_ok && media == "application/octet-stream") {
+            let wanted = if binary_ok { "application/json or application/octet-stream" } else { "application/json" };
+            return Some(error(StatusCode::UNSUPPORTED_MEDIA_TYPE, &format!("send the request as {wanted}")));
         }
     }
     None
@@ -152,7 +178,8 @@ pub async fn serve_on(
     axum::serve(TimedListener(listener, idle), router).with_graceful_shutdown(shutdown).await
 }
 
-fn not_found() -> Response {
+/// A 404 with a JSON message.
+pub fn not_found() -> Response {
     error(StatusCode::NOT_FOUND, "not found")
 }
 
@@ -168,7 +195,8 @@ fn content_type(name: &str) -> &'static str {
     }
 }
 
-fn asset(name: &str) -> Response {
+/// The viewer's embedded file `name` (404 for anything else).
+pub fn asset(name: &str) -> Response {
     let suspicious = name.is_empty()
         || name.starts_with('/')
         || name.contains('\\')
@@ -180,49 +208,76 @@ fn asset(name: &str) -> Response {
     }
 }
 
-async fn move_piece(State(view): State<Arc<PuzzleView>>, body: Bytes) -> Response {
+/// Where the viewer's API finds the puzzle it shows: the viewer's one fixed puzzle, or the
+/// studio's current one (which changes with every edit, and may not exist yet).
+pub trait ViewSource: Clone + Send + Sync + 'static {
+    /// The puzzle to show now.
+    fn current(&self) -> Option<Arc<PuzzleView>>;
+}
+
+impl ViewSource for Arc<PuzzleView> {
+    fn current(&self) -> Option<Arc<PuzzleView>> {
+        Some(self.clone())
+    }
+}
+
+fn with_view<S: ViewSource>(source: &S, answer: impl FnOnce(&PuzzleView) -> Response) -> Response {
+    match source.current() {
+        Some(view) => answer(&view),
+        None => error(StatusCode::CONFLICT, "there is no puzzle yet: make or open one first"),
+    }
+}
+
+async fn move_piece<S: ViewSource>(State(source): State<S>, body: Bytes) -> Response {
     let request: MoveRequest = match serde_json::from_slice(&body) {
         Ok(r) => r,
         Err(e) => return error(StatusCode::BAD_REQUEST, &format!("bad move request: {e}")),
     };
-    match view.check_move(&request) {
+    with_view(&source, |view| match view.check_move(&request) {
         Ok(reply) => json_text(StatusCode::OK, reply.to_string()),
         Err(e @ MoveError::Direction(_)) => error(StatusCode::BAD_REQUEST, &e.to_string()),
         Err(e) => {
             json_text(StatusCode::UNPROCESSABLE_ENTITY, json!({ "error": e.to_string(), "legal": false }).to_string())
         }
-    }
+    })
+}
+
+/// The viewer's JSON API (`/api/puzzle`, `/api/plan`, `/api/graph`, `/api/smooth`,
+/// `/api/move`) over whatever puzzle `S` holds.
+pub fn view_api<S: ViewSource>() -> Router<S> {
+    Router::new()
+        .route(
+            "/api/puzzle",
+            get(|State(s): State<S>| async move { with_view(&s, |v| json_text(StatusCode::OK, v.puzzle_json.clone())) }),
+        )
+        .route(
+            "/api/plan",
+            get(|State(s): State<S>| async move { with_view(&s, |v| json_text(StatusCode::OK, v.plan_json.clone())) }),
+        )
+        .route(
+            "/api/graph",
+            get(|State(s): State<S>| async move { with_view(&s, |v| json_text(StatusCode::OK, v.graph_json.clone())) }),
+        )
+        .route(
+            "/api/smooth",
+            get(|State(s): State<S>| async move {
+                with_view(&s, |v| v.smooth_json.clone().map_or_else(not_found, |j| json_text(StatusCode::OK, j)))
+            }),
+        )
+        .route("/api/move", post(move_piece::<S>))
 }
 
 /// The viewer's routes over `view`, answering only to requests addressed to `addr` (where it
 /// is bound).
 pub fn router(view: Arc<PuzzleView>, addr: SocketAddr) -> Router {
-    Router::new()
+    let routes = Router::new()
         .route("/", get(|| async { asset("index.html") }))
         .route("/assets/{*path}", get(|Path(p): Path<String>| async move { asset(&p) }))
-        .route(
-            "/api/puzzle",
-            get(|State(v): State<Arc<PuzzleView>>| async move { json_text(StatusCode::OK, v.puzzle_json.clone()) }),
-        )
-        .route(
-            "/api/plan",
-            get(|State(v): State<Arc<PuzzleView>>| async move { json_text(StatusCode::OK, v.plan_json.clone()) }),
-        )
-        .route(
-            "/api/graph",
-            get(|State(v): State<Arc<PuzzleView>>| async move { json_text(StatusCode::OK, v.graph_json.clone()) }),
-        )
-        .route(
-            "/api/smooth",
-            get(|State(v): State<Arc<PuzzleView>>| async move {
-                v.smooth_json.clone().map_or_else(not_found, |s| json_text(StatusCode::OK, s))
-            }),
-        )
-        .route("/api/move", post(move_piece))
+        .merge(view_api::<Arc<PuzzleView>>())
         .fallback(|| async { not_found() })
         .with_state(view)
-        .layer(DefaultBodyLimit::max(MAX_BODY))
-        .layer(axum::middleware::from_fn_with_state(Arc::new(Allowed::for_address(addr)), guard))
+        .layer(DefaultBodyLimit::max(MAX_BODY));
+    Gate::for_address(addr, MAX_BODY).guard(routes)
 }
 
 /// Serves `view` on 127.0.0.1:`port` (0: a free port) until Ctrl-C; `ready` gets the address

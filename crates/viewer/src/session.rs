@@ -165,6 +165,16 @@ impl PuzzleView {
         })
     }
 
+    /// What `GET /api/puzzle` answers: name, dims, pieces, level, graph sizes.
+    pub fn puzzle_json(&self) -> &str {
+        &self.puzzle_json
+    }
+
+    /// What `GET /api/plan` answers: the disassembly plan with every piece's offsets.
+    pub fn plan_json(&self) -> &str {
+        &self.plan_json
+    }
+
     /// Pieces of the puzzle.
     pub fn num_pieces(&self) -> usize {
         self.num_pieces

@@ -1,0 +1,259 @@
+//! Files in and out: uploads (and the file named on the command line) read by the CLI's own
+//! readers, and the downloads of the current puzzle.
+//!
+//! An upload is written to the session's private work folder under a name the server makes
+//! (`upload-<n>.<ext>`, the extension taken from a fixed list), never a path from the client,
+//! then read back like any file the CLI opens; messages name the client's file, not the
+//! temporary one. Meshes are voxelised at once without optimisation (a preview in the page),
+//! and again with optimisation as a job when the page asks.
+
+use std::path::Path;
+
+use interlock_deform::{GridSize, voxelize_mesh};
+use interlock_mesh::{TriMesh, piece_mesh, read_mesh, write_3mf, write_stl};
+use interlock_model::{Puzzle, puzzle_to_string, read_puzzle};
+use interlock_render::{Frame, Scene, render_png};
+use serde_json::{Value, json};
+
+use crate::verdict::set_current;
+use crate::{Refusal, Studio, lock};
+
+/// Extensions the studio opens, by kind.
+const PUZZLE_EXTENSIONS: [&str; 2] = ["puz", "vol"];
+const MESH_EXTENSIONS: [&str; 7] = ["obj", "stl", "ply", "3mf", "obj.gz", "stl.gz", "ply.gz"];
+
+/// Voxels along a mesh's longest side when the page has not chosen.
+pub(crate) const DEFAULT_RESOLUTION: usize = 8;
+
+/// The extension of `name` that the studio knows, lower case.
+fn known_extension(name: &str) -> Option<&'static str> {
+    let lower = name.to_ascii_lowercase();
+    let all = PUZZLE_EXTENSIONS.iter().chain(["xmpuzzle"].iter()).chain(MESH_EXTENSIONS.iter());
+    // The longest match first, so that `cow.obj.gz` is `obj.gz`.
+    let mut found: Vec<&'static str> = all.copied().filter(|e| lower.ends_with(&format!(".{e}"))).collect();
+    found.sort_by_key(|e| std::cmp::Reverse(e.len()));
+    found.first().copied()
+}
+
+/// The base name of `name` as shown in messages: no folders, at most 80 characters.
+fn shown_name(name: &str) -> String {
+    let base = name.rsplit(['/', '\\']).next().unwrap_or(name);
+    base.chars().filter(|c| !c.is_control()).take(80).collect()
+}
+
+/// The stem of a file name (`cow.obj.gz` → `cow`).
+fn stem(name: &str) -> String {
+    let base = shown_name(name);
+    base.split('.').next().filter(|s| !s.is_empty()).unwrap_or("puzzle").to_string()
+}
+
+/// Opens the uploaded `bytes`, named `name` by the client; `resolution` is the mesh grid size.
+pub(crate) fn open_upload(studio: &Studio, name: &str, bytes: &[u8], resolution: usize) -> Result<Value, Refusal> {
+    let Some(ext) = known_extension(name) else {
+        return Err(Refusal::unprocessable(format!(
+            "{}: open a .vol, .puz or .xmpuzzle puzzle, or an OBJ, STL, PLY or 3MF mesh",
+            shown_name(name)
+        )));
+    };
+    let n = studio.uploads.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    let path = studio.work.path().join(format!("upload-{n}.{ext}"));
+    std::fs::write(&path, bytes).map_err(|e| Refusal::unprocessable(format!("saving the upload: {e}")))?;
+    let result = open_file(studio, &path, ext, &stem(name), resolution);
+    let _ = std::fs::remove_file(&path);
+    let temp = path.display().to_string();
+    result.map_err(|mut r| {
+        r.message = r.message.replace(&temp, &shown_name(name));
+        r
+    })
+}
+
+/// Opens `path` (the command line's file or folder).
+pub(crate) fn open_path(studio: &Studio, path: &Path) -> Result<Value, Refusal> {
+    let file = if path.is_dir() { path.join("puzzle.puz") } else { path.to_path_buf() };
+    let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let Some(ext) = known_extension(&name) else {
+        return Err(Refusal::unprocessable(format!(
+            "{}: open a .vol, .puz or .xmpuzzle puzzle, or an OBJ, STL, PLY or 3MF mesh",
+            file.display()
+        )));
+    };
+    open_file(studio, &file, ext, &stem(&name), DEFAULT_RESOLUTION)
+}
+
+fn open_file(studio: &Studio, path: &Path, ext: &str, name: &str, resolution: usize) -> Result<Value, Refusal> {
+    let unprocessable = |e: &dyn std::fmt::Display| Refusal::unprocessable(e.to_string());
+    let puzzle = if PUZZLE_EXTENSIONS.contains(&ext) {
+        read_puzzle(path).map_err(|e| unprocessable(&e))?
+    } else if ext == "xmpuzzle" {
+        interlock_xmpuzzle::load_puzzle(path, 0).map_err(|e| unprocessable(&e))?
+    } else {
+        let mesh = read_mesh(path).map_err(|e| unprocessable(&e))?;
+        *lock(&studio.mesh) = Some((mesh, name.to_string()));
+        return voxelize_current_mesh(studio, resolution);
+    };
+    check_size(studio, &puzzle)?;
+    *lock(&studio.mesh) = None;
+    set_current(studio, puzzle, name, None)
+}
+
+fn check_size(studio: &Studio, puzzle: &Puzzle) -> Result<(), Refusal> {
+    let cells = puzzle.dims().cells();
+    if cells > studio.options.max_cells {
+        let [w, h, d] = puzzle.dims().as_array();
+        return Err(Refusal::unprocessable(format!(
+            "grid {w}×{h}×{d} has {cells} cells; the studio takes at most {}",
+            studio.options.max_cells
+        )));
+    }
+    Ok(())
+}
+
+/// The grid size the page asked for: voxels along the longest side, 1 to 64.
+pub(crate) fn check_resolution(resolution: usize) -> Result<GridSize, Refusal> {
+    if !(1..=interlock_solver::MAX_SOLVER_DIM).contains(&resolution) {
+        return Err(Refusal::unprocessable(format!(
+            "{resolution} voxels along the longest side: give 1 to {}",
+            interlock_solver::MAX_SOLVER_DIM
+        )));
+    }
+    Ok(GridSize::Resolution(resolution))
+}
+
+/// Voxelises the last opened mesh at `resolution` without optimisation (the quick preview)
+/// and makes it the current shape, the mesh shown over it.
+pub(crate) fn voxelize_current_mesh(studio: &Studio, resolution: usize) -> Result<Value, Refusal> {
+    voxelize_mesh_into(studio, resolution, false, 1, &|_| {})
+}
+
+/// [`voxelize_current_mesh`] with the grid search and deformation when `optimize` (slow: run
+/// as a job, `stage` reporting).
+pub(crate) fn voxelize_mesh_into(
+    studio: &Studio,
+    resolution: usize,
+    optimize: bool,
+    seed: u64,
+    stage: &dyn Fn(interlock_deform::Stage),
+) -> Result<Value, Refusal> {
+    let size = check_resolution(resolution)?;
+    let Some((mesh, name)) = lock(&studio.mesh).clone() else {
+        return Err(Refusal::unprocessable("open a mesh first"));
+    };
+    let v = voxelize_mesh(&mesh, &name, size, optimize, seed, stage).map_err(|e| Refusal::unprocessable(e.to_string()))?;
+    check_size(studio, &v.shape)?;
+    let mut verdict = set_current(studio, v.shape, &name, Some(v.placed_mesh))?;
+    verdict["voxelize"] = serde_json::to_value(&v.report).unwrap_or(Value::Null);
+    Ok(verdict)
+}
+
+/// Voxel meshes with `gap` (a fraction of a voxel taken off every side) at `voxel_mm` per voxel.
+fn piece_meshes(puzzle: &Puzzle, gap: f64, voxel_mm: f64) -> Result<Vec<TriMesh>, Refusal> {
+    if !(0.0..0.5).contains(&gap) {
+        return Err(Refusal::bad(format!("gap {gap}: give a fraction of the voxel from 0 up to 0.5")));
+    }
+    if !(1e-3..=1e5).contains(&voxel_mm) {
+        return Err(Refusal::bad(format!("voxel size {voxel_mm} mm: give 0.001 to 100000")));
+    }
+    let scale = voxel_mm / puzzle.voxel_size()[0];
+    (0..puzzle.num_pieces())
+        .map(|p| {
+            piece_mesh(puzzle, p, gap)
+                .map(|m| m.map_positions(|v| v.map(|c| c * scale)))
+                .map_err(|e| Refusal::unprocessable(e.to_string()))
+        })
+        .collect()
+}
+
+/// A download: its file name, media type and bytes.
+pub(crate) struct Download {
+    pub(crate) file_name: String,
+    pub(crate) media_type: &'static str,
+    pub(crate) bytes: Vec<u8>,
+}
+
+/// What the export options of the page ask for.
+#[derive(Clone, Copy, Debug, serde::Deserialize)]
+pub(crate) struct ExportQuery {
+    #[serde(default = "default_gap")]
+    pub(crate) gap: f64,
+    #[serde(default = "default_voxel_mm")]
+    pub(crate) voxel_mm: f64,
+    /// The piece of an STL (1-based).
+    #[serde(default)]
+    pub(crate) piece: Option<usize>,
+}
+
+fn default_gap() -> f64 {
+    0.05
+}
+
+fn default_voxel_mm() -> f64 {
+    10.0
+}
+
+/// The current puzzle as `kind`: `puz`, `xmpuzzle`, `report` (JSON), `png`, `3mf` (every
+/// piece), `stl` (one piece).
+pub(crate) fn export(studio: &Studio, kind: &str, query: ExportQuery) -> Result<Download, Refusal> {
+    let guard = lock(&studio.current);
+    let Some(current) = guard.as_ref() else {
+        return Err(Refusal { status: 409, message: "there is no puzzle yet: make or open one first".into() });
+    };
+    let puzzle = &current.puzzle;
+    let name = &current.name;
+    let download = |ext: &str, media_type, bytes| Download { file_name: format!("{name}.{ext}"), media_type, bytes };
+    Ok(match kind {
+        "puz" => download("puz", "text/plain; charset=utf-8", puzzle_to_string(puzzle).into_bytes()),
+        "xmpuzzle" => {
+            let xm = interlock_xmpuzzle::XmPuzzle::from_puzzle(puzzle, name);
+            download("xmpuzzle", "application/xml", interlock_xmpuzzle::write_xmpuzzle(&xm))
+        }
+        "report" => {
+            let plan: Value = serde_json::from_str(current.view.plan_json()).unwrap_or(Value::Null);
+            let report = json!({ "verdict": current.verdict, "plan": plan });
+            download("json", "application/json", interlock_formats::report_json(&report).into_bytes())
+        }
+        "png" => {
+            let frame = Frame::fitted(puzzle, Scene::assembled(puzzle));
+            let png = render_png(puzzle, &frame, 900, 700)
+                .ok_or_else(|| Refusal::unprocessable("the picture could not be drawn"))?;
+            download("png", "image/png", png)
+        }
+        "3mf" => {
+            let meshes = piece_meshes(puzzle, query.gap, query.voxel_mm)?;
+            let named: Vec<(String, &TriMesh)> =
+                meshes.iter().enumerate().map(|(i, m)| (format!("piece{}", i + 1), m)).collect();
+            let bytes = write_3mf(&named).map_err(|e| Refusal::unprocessable(e.to_string()))?;
+            download("3mf", "model/3mf", bytes)
+        }
+        "stl" => {
+            let k = puzzle.num_pieces();
+            let piece = query.piece.unwrap_or(1);
+            if !(1..=k).contains(&piece) {
+                return Err(Refusal::bad(format!("piece {piece}: the puzzle has pieces 1 to {k}")));
+            }
+            let meshes = piece_meshes(puzzle, query.gap, query.voxel_mm)?;
+            let bytes = write_stl(&meshes[piece - 1]).map_err(|e| Refusal::unprocessable(e.to_string()))?;
+            Download { file_name: format!("{name}-piece{piece}.stl"), media_type: "model/stl", bytes }
+        }
+        other => {
+            return Err(Refusal { status: 404, message: format!("no export {other:?}: puz, xmpuzzle, report, png, 3mf, stl") });
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn extensions_are_taken_from_a_fixed_list_and_names_lose_their_folders() {
+        assert_eq!(known_extension("Cow.OBJ.gz"), Some("obj.gz"));
+        assert_eq!(known_extension("a.puz"), Some("puz"));
+        assert_eq!(known_extension("x.xmpuzzle"), Some("xmpuzzle"));
+        assert_eq!(known_extension("evil.sh"), None);
+        assert_eq!(known_extension("puz"), None);
+        assert_eq!(shown_name("../../etc/passwd"), "passwd");
+        assert_eq!(shown_name("C:\\x\\y.vol"), "y.vol");
+        assert_eq!(stem("cow.obj.gz"), "cow");
+        assert_eq!(stem(".hidden"), "puzzle");
+    }
+}

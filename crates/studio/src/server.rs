@@ -1,0 +1,392 @@
+//! The studio's routes, behind the viewer's loopback [`Gate`] (Host must name this server,
+//! state-changing requests must come from its own page, bodies at most
+//! [`StudioOptions::max_upload`](crate::StudioOptions)).
+//!
+//! | route | answer |
+//! |---|---|
+//! | `GET /` | the studio page; `GET /studio/{path}` its files |
+//! | `GET /view`, `GET /assets/{path}` | the viewer's page and files, shown in a frame over the current puzzle |
+//! | `GET /api/puzzle`, `/api/plan`, `/api/graph`, `/api/smooth`, `POST /api/move` | the viewer's API over the current puzzle (409 before there is one) |
+//! | `GET /api/state` | the current verdict (`{"empty": true}` before anything) and the limits |
+//! | `POST /api/open?name=F&resolution=N` | an uploaded file (raw bytes): puzzle, volume or mesh (voxelised at once) |
+//! | `POST /api/voxelize` | `{resolution, optimize}`: the last mesh again; with `optimize`, as a job |
+//! | `POST /api/verdict` | a [`GridInput`]: made current, with the solver's verdict; 422 when a piece would split |
+//! | `POST /api/design` | starts a design or modify job: `{job}` |
+//! | `GET /api/job/events?id=N` | the job's events as Server-Sent Events (resumes after `Last-Event-ID`) |
+//! | `POST /api/job/cancel` | stops the running job |
+//! | `GET /api/export/{kind}` | the current puzzle as `puz`, `xmpuzzle`, `report`, `png`, `3mf` or `stl` |
+//!
+//! Every refusal is JSON `{"error": …}` with 400 (malformed), 404, 409 (nothing open), 413
+//! (too large), 415 (wrong type) or 422 (a file or edit the studio cannot take).
+
+use std::convert::Infallible;
+use std::net::{Ipv4Addr, SocketAddr};
+use std::sync::Arc;
+use std::time::Duration;
+
+use axum::Router;
+use axum::body::Bytes;
+use axum::extract::{DefaultBodyLimit, Path, Query, State};
+use axum::http::{HeaderMap, StatusCode, header};
+use axum::response::sse::{Event, KeepAlive, Sse};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use interlock_design::{DesignOptions, HUNT};
+use interlock_viewer::{Gate, PuzzleView, ViewSource, asset, error, json_text, not_found, view_api};
+use serde::Deserialize;
+use serde_json::{Value, json};
+
+use crate::files::{DEFAULT_RESOLUTION, ExportQuery, export, open_upload, voxelize_current_mesh, voxelize_mesh_into};
+use crate::grid::{GridInput, edit_refusal};
+use crate::jobs::{JobProgress, Watching};
+use crate::verdict::set_current;
+use crate::{Refusal, Studio, StudioError, lock};
+
+/// How long a connection may stay silent. Longer than the viewer's: an event stream only
+/// receives, and the page reconnects after `Last-Event-ID` if it is cut anyway.
+pub const STUDIO_IDLE: Duration = Duration::from_secs(120);
+
+#[derive(rust_embed::Embed)]
+#[folder = "assets/"]
+struct Assets;
+
+/// The router's state: the session.
+#[derive(Clone)]
+pub struct StudioState(Arc<Studio>);
+
+impl ViewSource for StudioState {
+    fn current(&self) -> Option<Arc<PuzzleView>> {
+        lock(&self.0.current).as_ref().map(|c| c.view.clone())
+    }
+}
+
+fn refused(r: Refusal) -> Response {
+    error(StatusCode::from_u16(r.status).unwrap_or(StatusCode::UNPROCESSABLE_ENTITY), &r.message)
+}
+
+fn answer(result: Result<Value, Refusal>) -> Response {
+    match result {
+        Ok(v) => json_text(StatusCode::OK, v.to_string()),
+        Err(r) => refused(r),
+    }
+}
+
+fn parse<T: serde::de::DeserializeOwned>(body: &[u8], what: &str) -> Result<T, Refusal> {
+    serde_json::from_slice(body).map_err(|e| Refusal::bad(format!("bad {what} request: {e}")))
+}
+
+fn studio_asset(name: &str) -> Response {
+    let suspicious = name.is_empty() || name.contains('\\') || name.split('/').any(|s| s == ".." || s.is_empty());
+    match Assets::get(name).filter(|_| !suspicious) {
+        Some(file) => {
+            let media = match name.rsplit('.').next().unwrap_or("") {
+                "html" => "text/html; charset=utf-8",
+                "js" => "text/javascript; charset=utf-8",
+                "css" => "text/css; charset=utf-8",
+                _ => "text/plain; charset=utf-8",
+            };
+            ([(header::CONTENT_TYPE, media)], file.data.into_owned()).into_response()
+        }
+        None => not_found(),
+    }
+}
+
+async fn state(State(s): State<StudioState>) -> Response {
+    let o = s.0.options;
+    let limits = json!({ "max_upload": o.max_upload, "max_cells": o.max_cells, "max_seconds": o.max_seconds,
+        "max_dim": interlock_solver::MAX_SOLVER_DIM, "max_pieces": interlock_solver::MAX_SOLVER_PIECES });
+    let body = match s.0.verdict() {
+        Some(v) => json!({ "verdict": v, "limits": limits }),
+        None => json!({ "empty": true, "limits": limits }),
+    };
+    json_text(StatusCode::OK, body.to_string())
+}
+
+#[derive(Deserialize)]
+struct OpenQuery {
+    name: String,
+    #[serde(default)]
+    resolution: Option<usize>,
+}
+
+/// Runs blocking work (the solver, readers) off the async threads.
+async fn blocking(work: impl FnOnce() -> Result<Value, Refusal> + Send + 'static) -> Response {
+    answer(tokio::task::spawn_blocking(work).await.unwrap_or_else(|_| Err(Refusal::unprocessable("internal error"))))
+}
+
+async fn open(State(s): State<StudioState>, Query(q): Query<OpenQuery>, body: Bytes) -> Response {
+    blocking(move || open_upload(&s.0, &q.name, &body, q.resolution.unwrap_or(DEFAULT_RESOLUTION))).await
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct VoxelizeRequest {
+    resolution: usize,
+    #[serde(default)]
+    optimize: bool,
+    #[serde(default)]
+    seed: Option<u64>,
+}
+
+async fn voxelize(State(s): State<StudioState>, body: Bytes) -> Response {
+    let request: VoxelizeRequest = match parse(&body, "voxelize") {
+        Ok(r) => r,
+        Err(r) => return refused(r),
+    };
+    if !request.optimize {
+        return blocking(move || voxelize_current_mesh(&s.0, request.resolution)).await;
+    }
+    if lock(&s.0.mesh).is_none() {
+        return refused(Refusal::unprocessable("open a mesh first"));
+    }
+    let studio = s.0.clone();
+    let job = s.0.jobs.start(move |job| {
+        let stage = |st: interlock_deform::Stage| job.push("stage", json!({ "stage": format!("{st:?}") }));
+        voxelize_mesh_into(&studio, request.resolution, true, request.seed.unwrap_or(1), &stage)
+            .map(|verdict| json!({ "verdict": verdict }))
+            .map_err(|r| r.message)
+    });
+    json_text(StatusCode::ACCEPTED, json!({ "job": job.id }).to_string())
+}
+
+async fn verdict(State(s): State<StudioState>, body: Bytes) -> Response {
+    let grid: GridInput = match parse(&body, "verdict") {
+        Ok(g) => g,
+        Err(r) => return refused(r),
+    };
+    blocking(move || {
+        let puzzle = grid.to_puzzle(&s.0.options)?;
+        if let Some(r) = edit_refusal(&puzzle) {
+            return Err(r);
+        }
+        let name = grid.name.as_deref().map(str::trim).filter(|n| !n.is_empty()).unwrap_or("puzzle").to_string();
+        // A grid drawn over a mesh keeps the mesh as long as its size is the mesh's grid's.
+        let mesh = lock(&s.0.current)
+            .as_ref()
+            .filter(|c| c.puzzle.dims() == puzzle.dims())
+            .and_then(|c| c.mesh.clone());
+        set_current(&s.0, puzzle, &name, mesh)
+    })
+    .await
+}
+
+/// A design or modify job as the page asks for it.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DesignRequest {
+    /// The shape (any non-zero label is filled); for `modify`, the current puzzle is used.
+    #[serde(default)]
+    shape: Option<GridInput>,
+    #[serde(default)]
+    modify: bool,
+    /// K (design only).
+    #[serde(default)]
+    pieces: usize,
+    /// L; `None`: as high as possible within `seconds`.
+    #[serde(default)]
+    level: Option<usize>,
+    #[serde(default)]
+    unique: bool,
+    #[serde(default = "one")]
+    seed: u64,
+    /// Time limit.
+    #[serde(default)]
+    seconds: Option<f64>,
+}
+
+fn one() -> u64 {
+    1
+}
+
+async fn design(State(s): State<StudioState>, body: Bytes) -> Response {
+    let request: DesignRequest = match parse(&body, "design") {
+        Ok(r) => r,
+        Err(r) => return refused(r),
+    };
+    match start_design(&s.0, request) {
+        Ok(id) => json_text(StatusCode::ACCEPTED, json!({ "job": id }).to_string()),
+        Err(r) => refused(r),
+    }
+}
+
+/// Checks a design request and starts its job.
+fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Refusal> {
+    let max_seconds = studio.options.max_seconds;
+    let seconds = request.seconds.unwrap_or(if request.level.is_none() { 30.0 } else { max_seconds });
+    if !(seconds > 0.0 && seconds <= max_seconds) {
+        return Err(Refusal::unprocessable(format!("time limit {seconds} s: give more than 0 and at most {max_seconds}")));
+    }
+    if request.level == Some(0) {
+        return Err(Refusal::unprocessable("target level 0: give a level of 1 or more, or none for as high as possible"));
+    }
+    let (start, mesh, name) = if request.modify {
+        let guard = lock(&studio.current);
+        let Some(c) = guard.as_ref().filter(|c| c.puzzle.num_pieces() >= 2) else {
+            return Err(Refusal::unprocessable("modify needs a puzzle of two or more pieces: design one first"));
+        };
+        (c.puzzle.clone(), c.mesh.clone(), c.name.clone())
+    } else {
+        let Some(grid) = request.shape.as_ref() else {
+            return Err(Refusal::bad("a design request needs the shape"));
+        };
+        let filled = GridInput { labels: grid.labels.iter().map(|&l| u8::from(l > 0)).collect(), ..grid.clone() };
+        let shape = filled.to_puzzle(&studio.options)?;
+        let max = interlock_solver::MAX_SOLVER_PIECES;
+        if !(2..=max).contains(&request.pieces) {
+            return Err(Refusal::unprocessable(format!("{} pieces: give K from 2 to {max}", request.pieces)));
+        }
+        if request.pieces > shape.filled_voxels() {
+            return Err(Refusal::unprocessable(format!(
+                "{} pieces from a shape of {} voxels: draw more voxels or ask for fewer pieces",
+                request.pieces,
+                shape.filled_voxels()
+            )));
+        }
+        let mesh = lock(&studio.current).as_ref().filter(|c| c.puzzle.dims() == shape.dims()).and_then(|c| c.mesh.clone());
+        (shape, mesh, grid.name.clone().unwrap_or_else(|| "puzzle".into()))
+    };
+    let pieces = if request.modify { start.num_pieces() } else { request.pieces };
+    let target = request.level.unwrap_or(HUNT);
+    let studio = studio.clone();
+    let job = studio.clone().jobs.start(move |job| {
+        let mut options = DesignOptions::new(pieces, target);
+        options.seed = request.seed;
+        options.time_limit = Some(Duration::from_secs_f64(seconds));
+        options.cancel = Some(job.cancel.clone());
+        options.unique = request.unique;
+        let progress = JobProgress::new(job.clone());
+        let run = if request.modify { interlock_design::modify } else { interlock_design::design };
+        let outcome = run(&start, &options, &progress).map_err(|e| e.to_string())?;
+        let cancelled = job.cancel.load(std::sync::atomic::Ordering::SeqCst);
+        let Some(puzzle) = outcome.puzzle else {
+            return Err(if cancelled {
+                "cancelled before a valid puzzle was found".to_string()
+            } else {
+                format!("no valid {pieces}-piece puzzle found in {seconds:.0} s: try fewer pieces or more time")
+            });
+        };
+        let verdict = set_current(&studio, puzzle, &name, mesh).map_err(|r| r.message)?;
+        Ok(json!({
+            "verdict": verdict,
+            "level": outcome.level,
+            "reached": outcome.reached,
+            "cancelled": cancelled,
+            "trials": outcome.trials,
+            "evaluations": outcome.evaluations,
+            "seconds": outcome.seconds,
+            "history": outcome.history,
+        }))
+    });
+    Ok(job.id)
+}
+
+#[derive(Deserialize)]
+struct JobQuery {
+    #[serde(default)]
+    id: Option<u64>,
+}
+
+async fn job_events(State(s): State<StudioState>, Query(q): Query<JobQuery>, headers: HeaderMap) -> Response {
+    let Some(job) = s.0.jobs.get(q.id) else {
+        return error(StatusCode::NOT_FOUND, "no such job: start one first");
+    };
+    // A reconnecting page resumes after the last event it saw.
+    let from = headers
+        .get("last-event-id")
+        .and_then(|v| v.to_str().ok())
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        .map_or(0, |last| last + 1);
+    let watching = Watching::new(job.clone());
+    let rx = job.subscribe();
+    let stream = futures_util::stream::unfold((watching, from, rx), |(watching, from, mut rx)| async move {
+        loop {
+            let done = watching.0.is_done();
+            let (events, _) = watching.0.events_from(from);
+            if let Some((kind, data)) = events.into_iter().next() {
+                let event = Event::default().event(kind).id(from.to_string()).data(data.to_string());
+                return Some((Ok::<Event, Infallible>(event), (watching, from + 1, rx)));
+            }
+            if done || rx.changed().await.is_err() {
+                return None;
+            }
+        }
+    });
+    Sse::new(stream).keep_alive(KeepAlive::new().interval(Duration::from_secs(5))).into_response()
+}
+
+async fn cancel(State(s): State<StudioState>) -> Response {
+    json_text(StatusCode::OK, json!({ "cancelled": s.0.jobs.cancel() }).to_string())
+}
+
+async fn download(State(s): State<StudioState>, Path(kind): Path<String>, Query(q): Query<ExportQuery>) -> Response {
+    let result = tokio::task::spawn_blocking(move || export(&s.0, &kind, q)).await;
+    match result.unwrap_or_else(|_| Err(Refusal::unprocessable("internal error"))) {
+        Ok(d) => {
+            let disposition = format!("attachment; filename=\"{}\"", d.file_name.replace(['"', '\\'], "_"));
+            (
+                [
+                    (header::CONTENT_TYPE, d.media_type.to_string()),
+                    (header::CONTENT_DISPOSITION, disposition),
+                    (header::CACHE_CONTROL, "no-store".to_string()),
+                ],
+                d.bytes,
+            )
+                .into_response()
+        }
+        Err(r) => refused(r),
+    }
+}
+
+/// The studio's routes over `studio`, answering only to requests addressed to `addr`.
+pub fn router(studio: Arc<Studio>, addr: SocketAddr) -> Router {
+    let max_body = studio.options.max_upload;
+    let routes = Router::new()
+        .route("/", get(|| async { studio_asset("studio.html") }))
+        .route("/studio/{*path}", get(|Path(p): Path<String>| async move { studio_asset(&p) }))
+        .route("/view", get(|| async { asset("index.html") }))
+        .route("/assets/{*path}", get(|Path(p): Path<String>| async move { asset(&p) }))
+        .merge(view_api::<StudioState>())
+        .route("/api/state", get(state))
+        .route("/api/open", post(open))
+        .route("/api/voxelize", post(voxelize))
+        .route("/api/verdict", post(verdict))
+        .route("/api/design", post(design))
+        .route("/api/job/events", get(job_events))
+        .route("/api/job/cancel", post(cancel))
+        .route("/api/export/{kind}", get(download))
+        .fallback(|| async { not_found() })
+        .with_state(StudioState(studio))
+        .layer(DefaultBodyLimit::max(max_body));
+    Gate::for_address(addr, max_body).with_binary_path("/api/open").guard(routes)
+}
+
+/// Serves `router` on `listener` until `shutdown` (the tests' entry).
+///
+/// # Errors
+/// The server's I/O errors.
+pub async fn serve_on(
+    listener: tokio::net::TcpListener,
+    router: Router,
+    shutdown: impl Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
+    interlock_viewer::serve_on(listener, router, STUDIO_IDLE, shutdown).await
+}
+
+/// Serves `studio` on 127.0.0.1:`port` (0: a free port) until Ctrl-C; `ready` gets the
+/// address once the socket is bound.
+///
+/// # Errors
+/// [`StudioError::Io`] when the port cannot be bound or the runtime cannot start.
+pub fn serve(studio: Studio, port: u16, ready: impl FnOnce(SocketAddr)) -> Result<(), StudioError> {
+    let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build()?;
+    runtime.block_on(async move {
+        let listener = tokio::net::TcpListener::bind((Ipv4Addr::LOCALHOST, port)).await?;
+        let addr = listener.local_addr()?;
+        ready(addr);
+        serve_on(listener, router(Arc::new(studio), addr), async {
+            let _ = tokio::signal::ctrl_c().await;
+        })
+        .await?;
+        Ok(())
+    })
+}

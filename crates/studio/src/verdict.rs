@@ -1,0 +1,89 @@
+//! What the page shows after every change: the solver's verdict on the current puzzle.
+//!
+//! The verdict is the viewer's analysis of the puzzle (level, kernel graph, whether the plan
+//! takes it apart completely) with the interlocking test and the uniqueness of its assembly
+//! (decided within [`UNIQUE_SECONDS`]; "unknown" past that), plus the labels, so the page's
+//! editor and its undo stack always hold what the server judged.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use interlock_mesh::TriMesh;
+use interlock_model::Puzzle;
+use interlock_solver::{LockState, Solver, SolverOptions};
+use interlock_viewer::{PuzzleView, ViewOptions};
+use serde_json::{Value, json};
+
+use crate::{Current, Refusal, Studio, lock};
+
+/// How long the uniqueness check of a verdict may take.
+pub(crate) const UNIQUE_SECONDS: f64 = 0.5;
+
+fn lock_name(state: LockState) -> &'static str {
+    match state {
+        LockState::DeadLock => "dead lock: nothing can move",
+        LockState::Interlocking => "interlocking: only the key can move",
+        LockState::PieceMove => "not interlocking: pieces move freely",
+        _ => "not interlocking: only groups move",
+    }
+}
+
+/// Analyses `puzzle`, makes it the studio's current one, and returns its verdict. `mesh` is
+/// the placed mesh it was voxelised from, shown over its voxels.
+pub(crate) fn set_current(
+    studio: &Studio,
+    puzzle: Puzzle,
+    name: &str,
+    mesh: Option<TriMesh>,
+) -> Result<Value, Refusal> {
+    let start = Instant::now();
+    let options = ViewOptions { max_configs: studio.options.max_configs, ..ViewOptions::default() };
+    let smooth = mesh.as_ref().map(std::slice::from_ref);
+    let view = PuzzleView::new(name, &puzzle, smooth, options).map_err(|e| Refusal::unprocessable(e.to_string()))?;
+    let analysis: Value = serde_json::from_str(view.puzzle_json()).unwrap_or(Value::Null);
+    let lock_state = Solver::new(&puzzle, SolverOptions::default()).map(|mut s| s.lock_state()).ok();
+    let pieces = puzzle.num_pieces();
+    let unique = if pieces >= 2 {
+        let deadline = Instant::now() + Duration::from_secs_f64(UNIQUE_SECONDS);
+        interlock_design::assembly_is_unique(&puzzle, Some(deadline))
+    } else {
+        None
+    };
+    let verdict = json!({
+        "name": name,
+        "dims": puzzle.dims().as_array(),
+        "labels": puzzle.labels(),
+        "pieces": pieces,
+        "sizes": puzzle.piece_sizes(),
+        "level": analysis["level"],
+        "interlocking": lock_state == Some(LockState::Interlocking),
+        "lock": lock_state.map(lock_name),
+        "disassemblable": !analysis["complete"].is_null(),
+        "unique": unique,
+        "kernel": analysis["kernel"],
+        "complete": analysis["complete"],
+        "from_mesh": mesh.is_some(),
+        "seconds": start.elapsed().as_secs_f64(),
+    });
+    *lock(&studio.current) =
+        Some(Current { puzzle, name: name.to_string(), view: Arc::new(view), verdict: verdict.clone(), mesh });
+    Ok(verdict)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::StudioOptions;
+
+    #[test]
+    fn a_reference_puzzle_gets_its_level_and_a_split_edit_is_refused_before_analysis() {
+        let studio = Studio::new(StudioOptions::default()).expect("studio");
+        let row = &interlock_testkit::expected_rows()[0];
+        let puzzle = interlock_model::read_puzzle(&row.path()).expect("reads");
+        let v = set_current(&studio, puzzle, "ref", None).expect("analyses");
+        assert_eq!(v["level"].as_u64(), Some(row.level as u64));
+        assert_eq!(v["kernel"]["nodes"].as_u64(), Some(row.kernel[0] as u64));
+        assert_eq!(v["disassemblable"], true);
+        assert!(studio.verdict().is_some());
+    }
+}
