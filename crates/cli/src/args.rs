@@ -89,6 +89,30 @@ pub enum Command {
     /// Exit status: 0 every file counted, 1 a count stopped at a budget, 2 a file could not be
     /// read.
     Assemble(AssembleArgs),
+    /// Make, design, edit and print a puzzle in the browser: draw a shape layer by layer or
+    /// open a file, design it with live progress, edit pieces with the solver's verdict after
+    /// every edit, play it, and download `.puz`, `.xmpuzzle`, the report, a picture and 3MF/STL.
+    ///
+    /// Serves on 127.0.0.1 only (a free port unless --port), prints the URL and opens the
+    /// browser unless --no-open; stops with Ctrl-C. Works offline: the page is in the binary.
+    Studio(StudioArgs),
+}
+
+/// Flags of `interlock studio`.
+#[derive(clap::Args, Debug)]
+pub struct StudioArgs {
+    /// A `.vol`, `.puz` or `.xmpuzzle`, a mesh (OBJ, STL, PLY, 3MF), or a folder holding
+    /// `puzzle.puz`, to start with; without it the page starts with an empty grid.
+    pub path: Option<PathBuf>,
+    /// Port on 127.0.0.1 (0: any free port).
+    #[arg(long, default_value_t = 0)]
+    pub port: u16,
+    /// Do not open a browser; only print the URL.
+    #[arg(long)]
+    pub no_open: bool,
+    /// Most configurations the analysis behind each verdict may create.
+    #[arg(long, value_name = "N", default_value_t = interlock_studio::StudioOptions::default().max_configs)]
+    pub max_configs: usize,
 }
 
 /// Flags of `interlock convert`.

@@ -35,6 +35,7 @@ fn main() -> ExitCode {
         args::Command::View(a) => cmd::view::run(a),
         args::Command::Convert(a) => cmd::convert::run(a),
         args::Command::Assemble(a) => cmd::assemble::run(a),
+        args::Command::Studio(a) => cmd::studio::run(a),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

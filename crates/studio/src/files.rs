@@ -85,7 +85,7 @@ fn open_file(studio: &Studio, path: &Path, ext: &str, name: &str, resolution: us
     let puzzle = if PUZZLE_EXTENSIONS.contains(&ext) {
         read_puzzle(path).map_err(|e| unprocessable(&e))?
     } else if ext == "xmpuzzle" {
-        interlock_xmpuzzle::load_puzzle(path, 0).map_err(|e| unprocessable(&e))?
+        interlock_xmpuzzle::load_puzzle(path, 1).map_err(|e| unprocessable(&e))?
     } else {
         let mesh = read_mesh(path).map_err(|e| unprocessable(&e))?;
         *lock(&studio.mesh) = Some((mesh, name.to_string()));
@@ -138,7 +138,8 @@ pub(crate) fn voxelize_mesh_into(
     let Some((mesh, name)) = lock(&studio.mesh).clone() else {
         return Err(Refusal::unprocessable("open a mesh first"));
     };
-    let v = voxelize_mesh(&mesh, &name, size, optimize, seed, stage).map_err(|e| Refusal::unprocessable(e.to_string()))?;
+    let v =
+        voxelize_mesh(&mesh, &name, size, optimize, seed, stage).map_err(|e| Refusal::unprocessable(e.to_string()))?;
     check_size(studio, &v.shape)?;
     let mut verdict = set_current(studio, v.shape, &name, Some(v.placed_mesh))?;
     verdict["voxelize"] = serde_json::to_value(&v.report).unwrap_or(Value::Null);
@@ -204,7 +205,7 @@ pub(crate) fn export(studio: &Studio, kind: &str, query: ExportQuery) -> Result<
         "puz" => download("puz", "text/plain; charset=utf-8", puzzle_to_string(puzzle).into_bytes()),
         "xmpuzzle" => {
             let xm = interlock_xmpuzzle::XmPuzzle::from_puzzle(puzzle, name);
-            download("xmpuzzle", "application/xml", interlock_xmpuzzle::write_xmpuzzle(&xm))
+            download("xmpuzzle", "application/gzip", interlock_xmpuzzle::write_xmpuzzle(&xm))
         }
         "report" => {
             let plan: Value = serde_json::from_str(current.view.plan_json()).unwrap_or(Value::Null);
@@ -235,7 +236,10 @@ pub(crate) fn export(studio: &Studio, kind: &str, query: ExportQuery) -> Result<
             Download { file_name: format!("{name}-piece{piece}.stl"), media_type: "model/stl", bytes }
         }
         other => {
-            return Err(Refusal { status: 404, message: format!("no export {other:?}: puz, xmpuzzle, report, png, 3mf, stl") });
+            return Err(Refusal {
+                status: 404,
+                message: format!("no export {other:?}: puz, xmpuzzle, report, png, 3mf, stl"),
+            });
         }
     })
 }

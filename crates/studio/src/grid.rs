@@ -26,9 +26,7 @@ impl GridInput {
         let [w, h, d] = self.dims;
         let max_dim = interlock_solver::MAX_SOLVER_DIM;
         if [w, h, d].iter().any(|&n| n == 0 || n > max_dim) {
-            return Err(Refusal::unprocessable(format!(
-                "grid {w}×{h}×{d}: every side must be 1 to {max_dim} cells"
-            )));
+            return Err(Refusal::unprocessable(format!("grid {w}×{h}×{d}: every side must be 1 to {max_dim} cells")));
         }
         let cells = w * h * d;
         if cells > options.max_cells {
@@ -40,7 +38,8 @@ impl GridInput {
         if self.labels.len() != cells {
             return Err(Refusal::bad(format!("{} labels for a {w}×{h}×{d} grid of {cells} cells", self.labels.len())));
         }
-        Puzzle::new(Dims::new(w, h, d), [1.0; 3], self.labels.clone()).map_err(|e| Refusal::unprocessable(e.to_string()))
+        Puzzle::new(Dims::new(w, h, d), [1.0; 3], self.labels.clone())
+            .map_err(|e| Refusal::unprocessable(e.to_string()))
     }
 }
 

@@ -79,10 +79,7 @@ pub(crate) struct JobSlot {
 impl JobSlot {
     /// Cancels the running job and starts `work` on a new thread; `work` returns the `done`
     /// event's data or the `failed` message.
-    pub(crate) fn start(
-        &self,
-        work: impl FnOnce(&Arc<Job>) -> Result<Value, String> + Send + 'static,
-    ) -> Arc<Job> {
+    pub(crate) fn start(&self, work: impl FnOnce(&Arc<Job>) -> Result<Value, String> + Send + 'static) -> Arc<Job> {
         let id = self.next_id.fetch_add(1, Ordering::SeqCst) + 1;
         let (tx, _) = watch::channel(0);
         let job = Arc::new(Job {

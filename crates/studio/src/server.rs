@@ -161,10 +161,8 @@ async fn verdict(State(s): State<StudioState>, body: Bytes) -> Response {
         }
         let name = grid.name.as_deref().map(str::trim).filter(|n| !n.is_empty()).unwrap_or("puzzle").to_string();
         // A grid drawn over a mesh keeps the mesh as long as its size is the mesh's grid's.
-        let mesh = lock(&s.0.current)
-            .as_ref()
-            .filter(|c| c.puzzle.dims() == puzzle.dims())
-            .and_then(|c| c.mesh.clone());
+        let mesh =
+            lock(&s.0.current).as_ref().filter(|c| c.puzzle.dims() == puzzle.dims()).and_then(|c| c.mesh.clone());
         set_current(&s.0, puzzle, &name, mesh)
     })
     .await
@@ -214,10 +212,14 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
     let max_seconds = studio.options.max_seconds;
     let seconds = request.seconds.unwrap_or(if request.level.is_none() { 30.0 } else { max_seconds });
     if !(seconds > 0.0 && seconds <= max_seconds) {
-        return Err(Refusal::unprocessable(format!("time limit {seconds} s: give more than 0 and at most {max_seconds}")));
+        return Err(Refusal::unprocessable(format!(
+            "time limit {seconds} s: give more than 0 and at most {max_seconds}"
+        )));
     }
     if request.level == Some(0) {
-        return Err(Refusal::unprocessable("target level 0: give a level of 1 or more, or none for as high as possible"));
+        return Err(Refusal::unprocessable(
+            "target level 0: give a level of 1 or more, or none for as high as possible",
+        ));
     }
     let (start, mesh, name) = if request.modify {
         let guard = lock(&studio.current);
@@ -242,7 +244,8 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
                 shape.filled_voxels()
             )));
         }
-        let mesh = lock(&studio.current).as_ref().filter(|c| c.puzzle.dims() == shape.dims()).and_then(|c| c.mesh.clone());
+        let mesh =
+            lock(&studio.current).as_ref().filter(|c| c.puzzle.dims() == shape.dims()).and_then(|c| c.mesh.clone());
         (shape, mesh, grid.name.clone().unwrap_or_else(|| "puzzle".into()))
     };
     let pieces = if request.modify { start.num_pieces() } else { request.pieces };

@@ -248,7 +248,9 @@ pub fn view_api<S: ViewSource>() -> Router<S> {
     Router::new()
         .route(
             "/api/puzzle",
-            get(|State(s): State<S>| async move { with_view(&s, |v| json_text(StatusCode::OK, v.puzzle_json.clone())) }),
+            get(
+                |State(s): State<S>| async move { with_view(&s, |v| json_text(StatusCode::OK, v.puzzle_json.clone())) },
+            ),
         )
         .route(
             "/api/plan",

@@ -6,5 +6,6 @@ pub mod convert;
 pub mod design;
 pub mod export;
 pub mod render;
+pub mod studio;
 pub mod view;
 pub mod voxelize;

@@ -1,0 +1,143 @@
+// The Interlock studio page: make a shape (js/editor.js), design it (js/jobs.js), see the
+// solver's verdict after every edit, inspect and play in the viewer (the viewer's own page in a
+// frame, over the studio's current puzzle), and download. The server's routes are listed in
+// crates/studio/src/server.rs. `window.studio` exposes the state for the browser tests.
+
+import { $, api } from '/assets/js/api.js';
+import { createEditor } from './js/editor.js';
+import { createJobs, post } from './js/jobs.js';
+
+const page = { verdict: null, verdicts: 0, limits: {} };
+
+function say(text, kind = 'error') {
+  const m = $('message');
+  m.hidden = !text;
+  m.className = kind;
+  m.textContent = text ?? '';
+  if (text && kind === 'error') m.scrollIntoView({ block: 'nearest' });
+}
+
+function showVerdict(v) {
+  page.verdict = v;
+  page.verdicts += 1;
+  const yes = (b, good, bad) => [b ? good : bad, b ? 'good' : 'bad'];
+  const rows = [
+    ['puzzle', [`${v.name}: ${v.pieces} piece${v.pieces === 1 ? '' : 's'} (${v.sizes.join(', ')} voxels), ${v.dims.join(' × ')}`]],
+    ['level', v.level == null ? ['none (no piece can be taken out)', 'bad'] : [String(v.level), 'good']],
+    ['interlocking', yes(v.interlocking, 'yes: only the key moves', v.lock ?? 'no')],
+    ['disassembly', yes(v.disassemblable, 'comes fully apart', 'does not come fully apart')],
+    ['assembly', v.unique === true ? ['unique', 'good'] : v.unique === false ? ['not unique: the pieces go together another way too', 'bad'] : ['not checked (one piece, or over the time)']],
+    ['kernel graph', [`${v.kernel.nodes} configurations, ${v.kernel.edges} moves, ${v.kernel.targets} targets`]],
+  ];
+  $('verdict').innerHTML = rows.map(([k, [text, cls]]) => `<dt>${k}</dt><dd class="${cls ?? ''}" data-key="${k}">${text}</dd>`).join('');
+  $('run-modify').disabled = v.pieces < 2 || !v.disassemblable;
+  $('run-modify').title = v.disassemblable ? 'Raise the level of the current puzzle' : 'Modify needs a puzzle that comes fully apart';
+  $('stl-piece').innerHTML = Array.from({ length: v.pieces }, (_, i) => `<option value="${i + 1}">piece ${i + 1}</option>`).join('');
+  for (const a of document.querySelectorAll('#downloads a')) a.classList.remove('off');
+  $('mesh-row').hidden = !v.from_mesh;
+  $('viewer').src = `/view?v=${page.verdicts}`;
+  document.body.dataset.verdicts = String(page.verdicts);
+}
+
+/// Makes `v` the editor's grid too (a file opened, a design finished), with the server's colours.
+async function adopt(v) {
+  const puzzle = (await api('/api/puzzle')).body;
+  editor.load({ dims: v.dims, labels: v.labels }, { colours: puzzle.pieces?.map((p) => p.colour) });
+  $('w').value = v.dims[0]; $('h').value = v.dims[1]; $('d').value = v.dims[2];
+  showVerdict(v);
+}
+
+// After every edit: the server's verdict, or its refusal and the edit taken back.
+let pending = Promise.resolve();
+function edited(grid) {
+  if (!grid.labels.some((l) => l > 0)) {
+    $('verdict').innerHTML = '<dt>puzzle</dt><dd>draw some voxels: pick a layer, then click or drag over the cells</dd>';
+    return pending;
+  }
+  pending = pending.then(async () => {
+    const r = await post('/api/verdict', { dims: grid.dims, labels: Array.from(grid.labels), name: page.verdict?.name });
+    if (r.status === 200) {
+      say(null);
+      const puzzle = (await api('/api/puzzle')).body;
+      editor.setColours(puzzle.pieces.map((p) => p.colour));
+      showVerdict(r.body);
+    } else if (r.status === 422) {
+      editor.restore();
+      say(`Edit refused: ${r.body.error}`);
+    } else {
+      say(r.body.error);
+    }
+  });
+  return pending;
+}
+
+const editor = createEditor({ onChange: edited });
+const jobs = createJobs({
+  onDone: (d) => { say(null); adopt(d.verdict); },
+  onError: (e) => say(e),
+});
+
+function newGrid(fill) {
+  const dims = ['w', 'h', 'd'].map((id) => Math.max(1, Math.min(64, Number($(id).value) || 1)));
+  editor.load({ dims, labels: new Uint8Array(dims[0] * dims[1] * dims[2]).fill(fill ? 1 : 0) }, { colours: [] });
+  edited(editor.grid());
+}
+$('new-grid').onclick = () => newGrid(false);
+$('fill-all').onclick = () => newGrid(true);
+
+$('run-design').onclick = () => {
+  const g = editor.grid();
+  const hunt = $('hunt').checked;
+  jobs.start('/api/design', {
+    shape: { dims: g.dims, labels: Array.from(g.labels), name: page.verdict?.name ?? 'puzzle' },
+    pieces: Number($('k').value), level: hunt ? null : Number($('target').value),
+    unique: $('unique').checked, seed: Number($('seed').value) || 0, seconds: Number($('seconds').value),
+  }, 'Design');
+};
+$('run-modify').onclick = () => jobs.start('/api/design', {
+  modify: true, level: $('hunt').checked ? null : Number($('target').value),
+  unique: $('unique').checked, seed: Number($('seed').value) || 0, seconds: Number($('seconds').value),
+}, 'Modify');
+$('hunt').addEventListener('change', (e) => { $('target').disabled = e.target.checked; });
+
+// Files: the picker or a drop; the server reads them with the CLI's readers.
+async function upload(file) {
+  if (file.size > page.limits.max_upload) { say(`${file.name} is ${file.size} bytes; the studio takes at most ${page.limits.max_upload}`); return; }
+  say(`Opening ${file.name}…`, 'info');
+  const query = `name=${encodeURIComponent(file.name)}&resolution=${Number($('resolution').value) || 8}`;
+  const r = await api(`/api/open?${query}`, { method: 'POST', headers: { 'Content-Type': 'application/octet-stream' }, body: file });
+  if (r.status !== 200) { say(r.body.error); return; }
+  say(null);
+  await adopt(r.body);
+}
+$('file').addEventListener('change', (e) => { if (e.target.files[0]) upload(e.target.files[0]); e.target.value = ''; });
+const drop = $('drop');
+drop.addEventListener('dragover', (e) => { e.preventDefault(); drop.classList.add('over'); });
+drop.addEventListener('dragleave', () => drop.classList.remove('over'));
+drop.addEventListener('drop', (e) => { e.preventDefault(); drop.classList.remove('over'); if (e.dataTransfer.files[0]) upload(e.dataTransfer.files[0]); });
+$('revoxelize').onclick = async () => {
+  const r = await post('/api/voxelize', { resolution: Number($('resolution').value) });
+  if (r.status !== 200) { say(r.body.error); return; }
+  await adopt(r.body);
+};
+$('optimize').onclick = () => jobs.start('/api/voxelize', { resolution: Number($('resolution').value), optimize: true }, 'Optimise');
+
+// Downloads of the current puzzle, with the gap and voxel size of the page.
+for (const a of document.querySelectorAll('#downloads a')) {
+  a.classList.add('off');
+  a.addEventListener('click', () => {
+    const q = new URLSearchParams({ gap: $('gap').value, voxel_mm: $('voxel-mm').value });
+    if (a.dataset.kind === 'stl') q.set('piece', $('stl-piece').value || '1');
+    a.href = `/api/export/${a.dataset.kind}?${q}`;
+  });
+}
+
+const start = (await api('/api/state')).body;
+page.limits = start.limits;
+if (start.verdict) await adopt(start.verdict); else newGrid(false);
+window.studio = {
+  editor, jobs, page, edited, upload,
+  get verdict() { return page.verdict; },
+  ready: true,
+};
+document.body.dataset.ready = 'true';
