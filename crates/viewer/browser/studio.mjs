@@ -7,12 +7,12 @@
 //
 // SCREENSHOT_DIR keeps a screenshot of each step. Exit 0 when every check passes, 1 otherwise.
 
-import { execFileSync, spawn } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
+import { launchBrowser, startServer } from './harness.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '../../..');
@@ -27,26 +27,9 @@ function check(ok, what) {
   if (!ok) failures += 1;
 }
 
-const server = spawn(binary, ['studio', '--no-open'], { stdio: ['ignore', 'pipe', 'inherit'] });
-const url = await new Promise((resolve, reject) => {
-  let seen = '';
-  server.stdout.on('data', (d) => {
-    seen += d;
-    const m = seen.match(/http:\/\/127\.0\.0\.1:\d+\//);
-    if (m) resolve(m[0]);
-  });
-  server.on('exit', (code) => reject(new Error(`interlock studio exited with ${code}: ${seen}`)));
-  setTimeout(() => reject(new Error('no URL within 60 s')), 60000);
-});
+const { server, url } = await startServer(binary, ['studio', '--no-open']);
 console.log(`studio at ${url}`);
-
-// The server must not outlive the test, whatever happens to it.
-process.on('exit', () => server.kill());
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-quic',
-    '--no-first-run', '--disable-component-update', '--disable-sync', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-});
+const browser = await launchBrowser();
 const problems = [];
 try {
   const page = await browser.newPage({ viewport: { width: 1440, height: 900 }, acceptDownloads: true });

@@ -6,11 +6,10 @@
 // pieces). Set SCREENSHOT_DIR to keep screenshots (never in the repository). Exit 0 when every
 // check passes, 1 otherwise.
 
-import { spawn } from 'node:child_process';
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
+import { launchBrowser, startServer } from './harness.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '../../..');
@@ -25,25 +24,9 @@ function check(ok, what) {
   if (!ok) failures += 1;
 }
 
-// Start the server and read its URL from the first line it prints.
-const server = spawn(binary, ['view', target, '--no-open'], { stdio: ['ignore', 'pipe', 'inherit'] });
-const url = await new Promise((resolve, reject) => {
-  let seen = '';
-  server.stdout.on('data', (d) => {
-    seen += d;
-    const m = seen.match(/http:\/\/127\.0\.0\.1:\d+\//);
-    if (m) resolve(m[0]);
-  });
-  server.on('exit', (code) => reject(new Error(`interlock view exited with ${code}: ${seen}`)));
-  setTimeout(() => reject(new Error('no URL within 60 s')), 60000);
-});
+const { server, url } = await startServer(binary, ['view', target, '--no-open']);
 console.log(`serving at ${url}`);
-
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-quic',
-    '--no-first-run', '--disable-component-update', '--disable-sync', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-});
+const browser = await launchBrowser();
 const problems = [];
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
