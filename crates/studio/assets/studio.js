@@ -39,10 +39,9 @@ function showVerdict(v) {
   document.body.dataset.verdicts = String(page.verdicts);
 }
 
-/// Makes `v` the editor's grid too (a file opened, a design finished), with the server's colours.
-async function adopt(v) {
-  const puzzle = (await api('/api/puzzle')).body;
-  editor.load({ dims: v.dims, labels: v.labels }, { colours: puzzle.pieces?.map((p) => p.colour) });
+/// Makes `v` the editor's grid too (a file opened, a design finished), in the verdict's colours.
+function adopt(v) {
+  editor.load({ dims: v.dims, labels: v.labels }, { colours: v.colours });
   $('w').value = v.dims[0]; $('h').value = v.dims[1]; $('d').value = v.dims[2];
   showVerdict(v);
 }
@@ -58,8 +57,7 @@ function edited(grid) {
     const r = await post('/api/verdict', { dims: grid.dims, labels: Array.from(grid.labels), name: page.verdict?.name });
     if (r.status === 200) {
       say(null);
-      const puzzle = (await api('/api/puzzle')).body;
-      editor.setColours(puzzle.pieces.map((p) => p.colour));
+      editor.setColours(r.body.colours);
       showVerdict(r.body);
     } else if (r.status === 422) {
       editor.restore();
@@ -108,7 +106,7 @@ async function upload(file) {
   const r = await api(`/api/open?${query}`, { method: 'POST', headers: { 'Content-Type': 'application/octet-stream' }, body: file });
   if (r.status !== 200) { say(r.body.error); return; }
   say(null);
-  await adopt(r.body);
+  adopt(r.body);
 }
 $('file').addEventListener('change', (e) => { if (e.target.files[0]) upload(e.target.files[0]); e.target.value = ''; });
 const drop = $('drop');
@@ -118,7 +116,7 @@ drop.addEventListener('drop', (e) => { e.preventDefault(); drop.classList.remove
 $('revoxelize').onclick = async () => {
   const r = await post('/api/voxelize', { resolution: Number($('resolution').value) });
   if (r.status !== 200) { say(r.body.error); return; }
-  await adopt(r.body);
+  adopt(r.body);
 };
 $('optimize').onclick = () => jobs.start('/api/voxelize', { resolution: Number($('resolution').value), optimize: true }, 'Optimise');
 
@@ -134,7 +132,7 @@ for (const a of document.querySelectorAll('#downloads a')) {
 
 const start = (await api('/api/state')).body;
 page.limits = start.limits;
-if (start.verdict) await adopt(start.verdict); else newGrid(false);
+if (start.verdict) adopt(start.verdict); else newGrid(false);
 window.studio = {
   editor, jobs, page, edited, upload,
   get verdict() { return page.verdict; },

@@ -15,6 +15,7 @@ use interlock_model::{Puzzle, puzzle_to_string, read_puzzle};
 use interlock_render::{Frame, Scene, render_png};
 use serde_json::{Value, json};
 
+use crate::grid::check_cells;
 use crate::verdict::set_current;
 use crate::{Refusal, Studio, lock};
 
@@ -25,14 +26,21 @@ const MESH_EXTENSIONS: [&str; 7] = ["obj", "stl", "ply", "3mf", "obj.gz", "stl.g
 /// Voxels along a mesh's longest side when the page has not chosen.
 pub(crate) const DEFAULT_RESOLUTION: usize = 8;
 
-/// The extension of `name` that the studio knows, lower case.
+/// The extension of `name` that the studio knows, lower case (`cow.obj.gz` is `obj.gz`: a
+/// whole-suffix match, so `obj` cannot take it).
 fn known_extension(name: &str) -> Option<&'static str> {
     let lower = name.to_ascii_lowercase();
-    let all = PUZZLE_EXTENSIONS.iter().chain(["xmpuzzle"].iter()).chain(MESH_EXTENSIONS.iter());
-    // The longest match first, so that `cow.obj.gz` is `obj.gz`.
-    let mut found: Vec<&'static str> = all.copied().filter(|e| lower.ends_with(&format!(".{e}"))).collect();
-    found.sort_by_key(|e| std::cmp::Reverse(e.len()));
-    found.first().copied()
+    PUZZLE_EXTENSIONS
+        .iter()
+        .chain(&["xmpuzzle"])
+        .chain(&MESH_EXTENSIONS)
+        .copied()
+        .find(|e| lower.ends_with(&format!(".{e}")))
+}
+
+/// What the studio opens, for the refusal of anything else.
+fn unknown_kind(shown: &str) -> Refusal {
+    Refusal::unprocessable(format!("{shown}: open a .vol, .puz or .xmpuzzle puzzle, or an OBJ, STL, PLY or 3MF mesh"))
 }
 
 /// The base name of `name` as shown in messages: no folders, at most 80 characters.
@@ -50,10 +58,7 @@ fn stem(name: &str) -> String {
 /// Opens the uploaded `bytes`, named `name` by the client; `resolution` is the mesh grid size.
 pub(crate) fn open_upload(studio: &Studio, name: &str, bytes: &[u8], resolution: usize) -> Result<Value, Refusal> {
     let Some(ext) = known_extension(name) else {
-        return Err(Refusal::unprocessable(format!(
-            "{}: open a .vol, .puz or .xmpuzzle puzzle, or an OBJ, STL, PLY or 3MF mesh",
-            shown_name(name)
-        )));
+        return Err(unknown_kind(&shown_name(name)));
     };
     let n = studio.uploads.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
     let path = studio.work.path().join(format!("upload-{n}.{ext}"));
@@ -72,10 +77,7 @@ pub(crate) fn open_path(studio: &Studio, path: &Path) -> Result<Value, Refusal> 
     let file = if path.is_dir() { path.join("puzzle.puz") } else { path.to_path_buf() };
     let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let Some(ext) = known_extension(&name) else {
-        return Err(Refusal::unprocessable(format!(
-            "{}: open a .vol, .puz or .xmpuzzle puzzle, or an OBJ, STL, PLY or 3MF mesh",
-            file.display()
-        )));
+        return Err(unknown_kind(&file.display().to_string()));
     };
     open_file(studio, &file, ext, &stem(&name), DEFAULT_RESOLUTION)
 }
@@ -91,21 +93,9 @@ fn open_file(studio: &Studio, path: &Path, ext: &str, name: &str, resolution: us
         *lock(&studio.mesh) = Some((mesh, name.to_string()));
         return voxelize_current_mesh(studio, resolution);
     };
-    check_size(studio, &puzzle)?;
+    check_cells(puzzle.dims().as_array(), &studio.options)?;
     *lock(&studio.mesh) = None;
     set_current(studio, puzzle, name, None)
-}
-
-fn check_size(studio: &Studio, puzzle: &Puzzle) -> Result<(), Refusal> {
-    let cells = puzzle.dims().cells();
-    if cells > studio.options.max_cells {
-        let [w, h, d] = puzzle.dims().as_array();
-        return Err(Refusal::unprocessable(format!(
-            "grid {w}×{h}×{d} has {cells} cells; the studio takes at most {}",
-            studio.options.max_cells
-        )));
-    }
-    Ok(())
 }
 
 /// The grid size the page asked for: voxels along the longest side, 1 to 64.
@@ -140,7 +130,7 @@ pub(crate) fn voxelize_mesh_into(
     };
     let v =
         voxelize_mesh(&mesh, &name, size, optimize, seed, stage).map_err(|e| Refusal::unprocessable(e.to_string()))?;
-    check_size(studio, &v.shape)?;
+    check_cells(v.shape.dims().as_array(), &studio.options)?;
     let mut verdict = set_current(studio, v.shape, &name, Some(v.placed_mesh))?;
     verdict["voxelize"] = serde_json::to_value(&v.report).unwrap_or(Value::Null);
     Ok(verdict)

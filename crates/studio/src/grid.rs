@@ -28,19 +28,27 @@ impl GridInput {
         if [w, h, d].iter().any(|&n| n == 0 || n > max_dim) {
             return Err(Refusal::unprocessable(format!("grid {w}×{h}×{d}: every side must be 1 to {max_dim} cells")));
         }
+        check_cells(self.dims, options)?;
         let cells = w * h * d;
-        if cells > options.max_cells {
-            return Err(Refusal::unprocessable(format!(
-                "grid {w}×{h}×{d} has {cells} cells; the studio takes at most {}",
-                options.max_cells
-            )));
-        }
         if self.labels.len() != cells {
             return Err(Refusal::bad(format!("{} labels for a {w}×{h}×{d} grid of {cells} cells", self.labels.len())));
         }
         Puzzle::new(Dims::new(w, h, d), [1.0; 3], self.labels.clone())
             .map_err(|e| Refusal::unprocessable(e.to_string()))
     }
+}
+
+/// Refuses a grid of more cells than the studio takes (drawn, opened or voxelised alike).
+pub(crate) fn check_cells(dims: [usize; 3], options: &StudioOptions) -> Result<(), Refusal> {
+    let [w, h, d] = dims;
+    let cells = w * h * d;
+    if cells > options.max_cells {
+        return Err(Refusal::unprocessable(format!(
+            "grid {w}×{h}×{d} has {cells} cells; the studio takes at most {}",
+            options.max_cells
+        )));
+    }
+    Ok(())
 }
 
 /// Why an edited puzzle cannot stand: a piece in several parts (pieces must be one connected

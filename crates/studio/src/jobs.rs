@@ -52,11 +52,9 @@ impl Job {
         self.tx.send_modify(|_| {});
     }
 
-    /// Events from `from` on, and whether the job has finished.
-    pub(crate) fn events_from(&self, from: usize) -> (Vec<(&'static str, Value)>, bool) {
-        let done = self.done.load(Ordering::SeqCst);
-        let events = lock(&self.events);
-        (events.get(from..).unwrap_or_default().to_vec(), done)
+    /// Event number `i`, if it has happened.
+    pub(crate) fn event(&self, i: usize) -> Option<(&'static str, Value)> {
+        lock(&self.events).get(i).cloned()
     }
 
     /// A receiver that changes with every new event.
@@ -194,6 +192,10 @@ impl Progress for JobProgress {
 mod tests {
     use super::*;
 
+    fn kinds(job: &Job) -> Vec<&'static str> {
+        (0..).map_while(|i| job.event(i)).map(|e| e.0).collect()
+    }
+
     fn wait(job: &Job) {
         let start = Instant::now();
         while !job.is_done() && start.elapsed() < Duration::from_secs(10) {
@@ -216,11 +218,9 @@ mod tests {
         });
         wait(&first);
         wait(&second);
-        let (events, done) = first.events_from(0);
-        assert!(done);
-        assert_eq!(events.last().map(|e| e.0), Some("failed"));
-        let (events, _) = second.events_from(0);
-        assert_eq!(events.iter().map(|e| e.0).collect::<Vec<_>>(), ["stage", "done"]);
+        assert!(first.is_done());
+        assert_eq!(kinds(&first).last().copied(), Some("failed"));
+        assert_eq!(kinds(&second), ["stage", "done"]);
         assert_eq!(slot.get(None).map(|j| j.id), Some(second.id));
         assert!(slot.get(Some(first.id)).is_none());
         assert!(!slot.cancel(), "nothing left running");
@@ -232,7 +232,6 @@ mod tests {
         #[allow(clippy::panic)]
         let job = slot.start(|_| panic!("boom"));
         wait(&job);
-        let (events, _) = job.events_from(0);
-        assert_eq!(events.last().map(|e| e.0), Some("failed"));
+        assert_eq!(kinds(&job).last().copied(), Some("failed"));
     }
 }

@@ -114,6 +114,12 @@ impl Studio {
         Ok(studio)
     }
 
+    /// The mesh under the current puzzle, for a new grid of the same size (an edit, or a
+    /// design from that shape); another size no longer matches the mesh.
+    pub(crate) fn mesh_for(&self, dims: interlock_model::Dims) -> Option<TriMesh> {
+        lock(&self.current).as_ref().filter(|c| c.puzzle.dims() == dims).and_then(|c| c.mesh.clone())
+    }
+
     /// The current puzzle's verdict, as `/api/state` answers (`None` before anything is open).
     pub fn verdict(&self) -> Option<Value> {
         lock(&self.current).as_ref().map(|c| c.verdict.clone())

@@ -32,7 +32,7 @@ use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use interlock_design::{DesignOptions, HUNT};
-use interlock_viewer::{Gate, PuzzleView, ViewSource, asset, error, json_text, not_found, view_api};
+use interlock_viewer::{Gate, PuzzleView, ViewSource, asset, embedded, error, json_text, not_found, view_api};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
@@ -76,19 +76,7 @@ fn parse<T: serde::de::DeserializeOwned>(body: &[u8], what: &str) -> Result<T, R
 }
 
 fn studio_asset(name: &str) -> Response {
-    let suspicious = name.is_empty() || name.contains('\\') || name.split('/').any(|s| s == ".." || s.is_empty());
-    match Assets::get(name).filter(|_| !suspicious) {
-        Some(file) => {
-            let media = match name.rsplit('.').next().unwrap_or("") {
-                "html" => "text/html; charset=utf-8",
-                "js" => "text/javascript; charset=utf-8",
-                "css" => "text/css; charset=utf-8",
-                _ => "text/plain; charset=utf-8",
-            };
-            ([(header::CONTENT_TYPE, media)], file.data.into_owned()).into_response()
-        }
-        None => not_found(),
-    }
+    embedded::<Assets>(name)
 }
 
 async fn state(State(s): State<StudioState>) -> Response {
@@ -160,9 +148,7 @@ async fn verdict(State(s): State<StudioState>, body: Bytes) -> Response {
             return Err(r);
         }
         let name = grid.name.as_deref().map(str::trim).filter(|n| !n.is_empty()).unwrap_or("puzzle").to_string();
-        // A grid drawn over a mesh keeps the mesh as long as its size is the mesh's grid's.
-        let mesh =
-            lock(&s.0.current).as_ref().filter(|c| c.puzzle.dims() == puzzle.dims()).and_then(|c| c.mesh.clone());
+        let mesh = s.0.mesh_for(puzzle.dims());
         set_current(&s.0, puzzle, &name, mesh)
     })
     .await
@@ -244,8 +230,7 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
                 shape.filled_voxels()
             )));
         }
-        let mesh =
-            lock(&studio.current).as_ref().filter(|c| c.puzzle.dims() == shape.dims()).and_then(|c| c.mesh.clone());
+        let mesh = studio.mesh_for(shape.dims());
         (shape, mesh, grid.name.clone().unwrap_or_else(|| "puzzle".into()))
     };
     let pieces = if request.modify { start.num_pieces() } else { request.pieces };
@@ -303,9 +288,9 @@ async fn job_events(State(s): State<StudioState>, Query(q): Query<JobQuery>, hea
     let rx = job.subscribe();
     let stream = futures_util::stream::unfold((watching, from, rx), |(watching, from, mut rx)| async move {
         loop {
+            // Finished is read before the event, so a finished job's last event is never missed.
             let done = watching.0.is_done();
-            let (events, _) = watching.0.events_from(from);
-            if let Some((kind, data)) = events.into_iter().next() {
+            if let Some((kind, data)) = watching.0.event(from) {
                 let event = Event::default().event(kind).id(from.to_string()).data(data.to_string());
                 return Some((Ok::<Event, Infallible>(event), (watching, from + 1, rx)));
             }

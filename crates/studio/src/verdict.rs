@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use interlock_mesh::TriMesh;
 use interlock_model::Puzzle;
-use interlock_solver::{LockState, Solver, SolverOptions};
+use interlock_solver::LockState;
 use interlock_viewer::{PuzzleView, ViewOptions};
 use serde_json::{Value, json};
 
@@ -41,7 +41,12 @@ pub(crate) fn set_current(
     let smooth = mesh.as_ref().map(std::slice::from_ref);
     let view = PuzzleView::new(name, &puzzle, smooth, options).map_err(|e| Refusal::unprocessable(e.to_string()))?;
     let analysis: Value = serde_json::from_str(view.puzzle_json()).unwrap_or(Value::Null);
-    let lock_state = Solver::new(&puzzle, SolverOptions::default()).map(|mut s| s.lock_state()).ok();
+    let lock_state = view.lock_state();
+    // The page colours its grid as the viewer colours the pieces.
+    let colours: Vec<Value> = analysis["pieces"]
+        .as_array()
+        .map(|pieces| pieces.iter().map(|p| p["colour"].clone()).collect())
+        .unwrap_or_default();
     let pieces = puzzle.num_pieces();
     let unique = if pieces >= 2 {
         let deadline = Instant::now() + Duration::from_secs_f64(UNIQUE_SECONDS);
@@ -56,8 +61,9 @@ pub(crate) fn set_current(
         "pieces": pieces,
         "sizes": puzzle.piece_sizes(),
         "level": analysis["level"],
-        "interlocking": lock_state == Some(LockState::Interlocking),
-        "lock": lock_state.map(lock_name),
+        "colours": colours,
+        "interlocking": lock_state == LockState::Interlocking,
+        "lock": lock_name(lock_state),
         "disassemblable": !analysis["complete"].is_null(),
         "unique": unique,
         "kernel": analysis["kernel"],

@@ -10,7 +10,7 @@ mod server;
 mod session;
 
 pub use server::{
-    Gate, IDLE_TIMEOUT, ViewSource, asset, error, json_text, not_found, router, serve, serve_on, view_api,
+    Gate, IDLE_TIMEOUT, ViewSource, asset, embedded, error, json_text, not_found, router, serve, serve_on, view_api,
 };
 pub use session::{MoveError, MoveRequest, PuzzleView, ViewOptions};
 

@@ -195,17 +195,23 @@ fn content_type(name: &str) -> &'static str {
     }
 }
 
-/// The viewer's embedded file `name` (404 for anything else).
-pub fn asset(name: &str) -> Response {
+/// The file `name` of the embedded folder `E` with its media type (404 for anything else,
+/// suspicious names refused before the lookup). The studio serves its own folder with it.
+pub fn embedded<E: rust_embed::RustEmbed>(name: &str) -> Response {
     let suspicious = name.is_empty()
         || name.starts_with('/')
         || name.contains('\\')
         || name.contains(':')
         || name.split('/').any(|s| s == ".." || s == "." || s.is_empty());
-    match Assets::get(name).filter(|_| !suspicious) {
+    match E::get(name).filter(|_| !suspicious) {
         Some(file) => ([(header::CONTENT_TYPE, content_type(name))], file.data.into_owned()).into_response(),
         None => not_found(),
     }
+}
+
+/// The viewer's embedded file `name` (404 for anything else).
+pub fn asset(name: &str) -> Response {
+    embedded::<Assets>(name)
 }
 
 /// Where the viewer's API finds the puzzle it shows: the viewer's one fixed puzzle, or the

@@ -11,7 +11,7 @@ use interlock_formats::StepReport;
 use interlock_mesh::{TriMesh, read_mesh, read_mesh_parts};
 use interlock_model::{Direction, Puzzle, read_puzzle};
 use interlock_render::{GRAPH_PALETTE, GraphLayout, hex, piece_rgb, plan_frames};
-use interlock_solver::{Analysis, IllegalMove, KernelGraph, MoveOutcome, Solver, SolverOptions};
+use interlock_solver::{Analysis, IllegalMove, KernelGraph, LockState, MoveOutcome, Solver, SolverOptions};
 use serde_json::{Value, json};
 
 use crate::ViewError;
@@ -48,6 +48,7 @@ pub struct PuzzleView {
     /// Checks moves (one at a time: the solver reuses its buffers).
     solver: Mutex<Solver>,
     num_pieces: usize,
+    lock_state: LockState,
 }
 
 /// A move asked for by the page: `pieces` (0-based) slide `distance` cells along `direction`
@@ -130,6 +131,7 @@ impl PuzzleView {
             to_removal,
             solver: Mutex::new(solver),
             num_pieces: puzzle.num_pieces(),
+            lock_state: analysis.lock_state,
         })
     }
 
@@ -173,6 +175,11 @@ impl PuzzleView {
     /// What `GET /api/plan` answers: the disassembly plan with every piece's offsets.
     pub fn plan_json(&self) -> &str {
         &self.plan_json
+    }
+
+    /// The interlocking test of the assembled puzzle.
+    pub fn lock_state(&self) -> LockState {
+        self.lock_state
     }
 
     /// Pieces of the puzzle.

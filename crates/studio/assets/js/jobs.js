@@ -9,7 +9,7 @@ export function post(path, body) {
 }
 
 export function createJobs({ onDone, onError }) {
-  const state = { id: null, events: [], source: null, history: [], running: false };
+  const state = { id: null, events: [], source: null, history: [], seconds: 0, running: false };
   const plot = $('plot');
 
   function drawPlot() {
@@ -17,7 +17,7 @@ export function createJobs({ onDone, onError }) {
     const { width: w, height: h } = plot;
     g.clearRect(0, 0, w, h);
     const pts = state.history;
-    const tMax = Math.max(1, ...pts.map((p) => p[0]));
+    const tMax = Math.max(1, state.seconds, ...pts.map((p) => p[0]));
     const lMax = Math.max(1, ...pts.map((p) => p[1]));
     g.strokeStyle = '#ccc';
     g.strokeRect(28.5, 4.5, w - 34, h - 22);
@@ -48,7 +48,7 @@ export function createJobs({ onDone, onError }) {
 
   function follow(id, what) {
     state.source?.close();
-    Object.assign(state, { id, events: [], history: [] });
+    Object.assign(state, { id, events: [], history: [], seconds: 0 });
     setRunning(true);
     drawPlot();
     $('progress').textContent = `${what}: started…`;
@@ -59,7 +59,7 @@ export function createJobs({ onDone, onError }) {
       $('progress').textContent = `${what}: ${d.seconds.toFixed(1)} s · ${d.trials} trials · ${d.evaluations} evaluations`
         + ` (${Math.round(d.per_second)}/s) · best level ${d.best_level || '–'}`;
       if (d.best_level && (!state.history.length || state.history.at(-1)[1] < d.best_level)) state.history.push([d.seconds, d.best_level]);
-      state.history.tMax = d.seconds;
+      state.seconds = d.seconds;
       drawPlot();
     });
     on('improved', (d) => { $('progress').dataset.best = d.level; });
@@ -67,7 +67,7 @@ export function createJobs({ onDone, onError }) {
     on('done', (d) => {
       source.close();
       setRunning(false);
-      if (d.history) { state.history = d.history; drawPlot(); }
+      if (d.history) { state.history = d.history; state.seconds = d.seconds ?? state.seconds; drawPlot(); }
       const how = d.level === undefined ? 'done' : `level ${d.level}${d.reached ? ' (target reached)' : d.cancelled ? ' (cancelled; best so far)' : ' (best found in time)'}`;
       $('progress').textContent = `${what}: ${how}${d.seconds ? ` in ${d.seconds.toFixed(1)} s, ${d.evaluations} evaluations` : ''}.`;
       onDone(d);
