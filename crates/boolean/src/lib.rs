@@ -113,6 +113,37 @@ pub fn smooth_pieces(
         .collect()
 }
 
+/// Smooth pieces with their mechanical check, as `interlock export --mesh` and the studio
+/// write them.
+#[derive(Clone, Debug)]
+pub struct CheckedPieces {
+    /// The pieces, in the puzzle's frame and units.
+    pub pieces: Vec<TriMesh>,
+    /// The check of each.
+    pub checks: Vec<PieceCheck>,
+    /// The record of the check (check.json), naming the mesh as given.
+    pub record: PrintCheck,
+}
+
+/// [`smooth_pieces`] with the [`ManifoldBoolean`] and the [`mechanical_check`] at
+/// [`CHECK_SAMPLES`] and [`MIN_MATERIAL`]; `shown` names the mesh in the record.
+///
+/// # Errors
+/// [`BooleanError`] from the first piece that fails.
+pub fn checked_smooth_pieces(
+    puzzle: &Puzzle,
+    mesh: &TriMesh,
+    tolerance: f64,
+    shown: &str,
+) -> Result<CheckedPieces, BooleanError> {
+    let cut = smooth_pieces(puzzle, mesh, tolerance, &ManifoldBoolean)?;
+    let specks: Vec<usize> = cut.iter().map(|(_, s)| *s).collect();
+    let pieces: Vec<TriMesh> = cut.into_iter().map(|(m, _)| m).collect();
+    let checks = mechanical_check(puzzle, &pieces, CHECK_SAMPLES, MIN_MATERIAL);
+    let record = PrintCheck::new(shown.to_string(), tolerance, &checks, &specks);
+    Ok(CheckedPieces { pieces, checks, record })
+}
+
 /// `mesh` without its closed surfaces of less than `min_volume` (by absolute volume), and how
 /// many those were.
 pub fn without_specks(mesh: &TriMesh, min_volume: f64) -> (TriMesh, usize) {

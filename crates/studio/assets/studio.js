@@ -29,12 +29,17 @@ function showVerdict(v) {
     ['assembly', v.unique === true ? ['unique', 'good'] : v.unique === false ? ['not unique: the pieces go together another way too', 'bad'] : ['not checked (one piece, or over the time)']],
     ['kernel graph', [`${v.kernel.nodes} configurations, ${v.kernel.edges} moves, ${v.kernel.targets} targets`]],
   ];
+  if (v.pieces < 2) {
+    // One piece is a shape, not a puzzle: say what to do next rather than "dead lock".
+    rows.splice(1, 4, ['next', ['one piece so far: design it (2) or give voxels to other pieces (3)']]);
+  }
   $('verdict').innerHTML = rows.map(([k, [text, cls]]) => `<dt>${k}</dt><dd class="${cls ?? ''}" data-key="${k}">${text}</dd>`).join('');
   $('run-modify').disabled = v.pieces < 2 || !v.disassemblable;
   $('run-modify').title = v.disassemblable ? 'Raise the level of the current puzzle' : 'Modify needs a puzzle that comes fully apart';
   $('stl-piece').innerHTML = Array.from({ length: v.pieces }, (_, i) => `<option value="${i + 1}">piece ${i + 1}</option>`).join('');
   for (const a of document.querySelectorAll('#downloads a')) a.classList.remove('off');
   $('mesh-row').hidden = !v.from_mesh;
+  $('smooth-link').hidden = !v.from_mesh;
   $('viewer').src = `/view?v=${page.verdicts}`;
   document.body.dataset.verdicts = String(page.verdicts);
 }
@@ -120,14 +125,37 @@ $('revoxelize').onclick = async () => {
 };
 $('optimize').onclick = () => jobs.start('/api/voxelize', { resolution: Number($('resolution').value), optimize: true }, 'Optimise');
 
-// Downloads of the current puzzle, with the gap and voxel size of the page.
+// Downloads of the current puzzle, with the gap and voxel size of the page. Fetched rather than
+// followed, so a refusal (a gap out of range) or a failed mechanical check shows here, beside the
+// links, instead of arriving as a file.
+async function download(a) {
+  const note = $('download-note');
+  const q = new URLSearchParams({ gap: $('gap').value, voxel_mm: $('voxel-mm').value });
+  if (a.dataset.kind === 'stl') q.set('piece', $('stl-piece').value || '1');
+  note.className = 'help';
+  note.textContent = a.dataset.kind === 'smooth3mf' ? 'cutting the smooth pieces…' : 'preparing…';
+  const r = await fetch(`/api/export/${a.dataset.kind}?${q}`);
+  if (!r.ok) {
+    const body = await r.json().catch(() => ({ error: r.statusText }));
+    note.className = 'error';
+    note.textContent = body.error;
+    return;
+  }
+  const name = /filename="([^"]+)"/.exec(r.headers.get('content-disposition') ?? '')?.[1] ?? a.textContent;
+  const url = URL.createObjectURL(await r.blob());
+  const save = document.createElement('a');
+  save.href = url; save.download = name;
+  document.body.append(save); save.click(); save.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10000);
+  const check = r.headers.get('x-mechanical-check');
+  if (check === 'ok') { note.className = 'good'; note.textContent = `${name}: every smooth piece is one solid, fills its voxels and stays inside its cells`; }
+  else if (check) { note.className = 'error'; note.textContent = `${name} saved, but the printed pieces may not move as designed: ${check}`; }
+  else { note.className = 'help'; note.textContent = `${name} saved`; }
+}
 for (const a of document.querySelectorAll('#downloads a')) {
   a.classList.add('off');
-  a.addEventListener('click', () => {
-    const q = new URLSearchParams({ gap: $('gap').value, voxel_mm: $('voxel-mm').value });
-    if (a.dataset.kind === 'stl') q.set('piece', $('stl-piece').value || '1');
-    a.href = `/api/export/${a.dataset.kind}?${q}`;
-  });
+  a.href = '#';
+  a.addEventListener('click', (e) => { e.preventDefault(); if (!a.classList.contains('off')) download(a); });
 }
 
 const start = (await api('/api/state')).body;

@@ -154,11 +154,42 @@ fn piece_meshes(puzzle: &Puzzle, gap: f64, voxel_mm: f64) -> Result<Vec<TriMesh>
         .collect()
 }
 
+/// The smooth pieces of `puzzle` cut from `mesh` (its placed mesh) with the page's gap, in one
+/// 3MF at the page's voxel size, with the mechanical check of `interlock export --mesh`: a
+/// piece that fails still downloads (the user sees why and decides), the reasons in `check`.
+fn smooth_download(puzzle: &Puzzle, mesh: &TriMesh, name: &str, query: ExportQuery) -> Result<Download, Refusal> {
+    // Validates the gap and voxel size as the voxel pieces do.
+    piece_meshes(puzzle, query.gap, query.voxel_mm)?;
+    let cut = interlock_boolean::checked_smooth_pieces(puzzle, mesh, query.gap, name)
+        .map_err(|e| Refusal::unprocessable(format!("cutting smooth pieces: {e}")))?;
+    let scale = query.voxel_mm / puzzle.voxel_size()[0];
+    let scaled: Vec<TriMesh> = cut.pieces.into_iter().map(|m| m.map_positions(|v| v.map(|c| c * scale))).collect();
+    let named: Vec<(String, &TriMesh)> =
+        scaled.iter().enumerate().map(|(i, m)| (format!("smooth_piece{}", i + 1), m)).collect();
+    let bytes = write_3mf(&named).map_err(|e| Refusal::unprocessable(e.to_string()))?;
+    let failures: Vec<String> = cut
+        .record
+        .pieces
+        .iter()
+        .filter(|p| !p.passes)
+        .map(|p| format!("smooth piece {}: {}", p.piece, p.reasons.join(", ")))
+        .collect();
+    let check = if failures.is_empty() { "ok".to_string() } else { failures.join("; ") };
+    Ok(Download {
+        file_name: format!("{name}-smooth.3mf"),
+        media_type: "model/3mf",
+        bytes,
+        check: Some(check.chars().map(|c| if c.is_ascii() && !c.is_ascii_control() { c } else { '?' }).collect()),
+    })
+}
+
 /// A download: its file name, media type and bytes.
 pub(crate) struct Download {
     pub(crate) file_name: String,
     pub(crate) media_type: &'static str,
     pub(crate) bytes: Vec<u8>,
+    /// The mechanical check of smooth pieces: `ok`, or why a piece fails (ASCII, for a header).
+    pub(crate) check: Option<String>,
 }
 
 /// What the export options of the page ask for.
@@ -190,7 +221,8 @@ pub(crate) fn export(studio: &Studio, kind: &str, query: ExportQuery) -> Result<
     };
     let puzzle = &current.puzzle;
     let name = &current.name;
-    let download = |ext: &str, media_type, bytes| Download { file_name: format!("{name}.{ext}"), media_type, bytes };
+    let download =
+        |ext: &str, media_type, bytes| Download { file_name: format!("{name}.{ext}"), media_type, bytes, check: None };
     Ok(match kind {
         "puz" => download("puz", "text/plain; charset=utf-8", puzzle_to_string(puzzle).into_bytes()),
         "xmpuzzle" => {
@@ -223,12 +255,23 @@ pub(crate) fn export(studio: &Studio, kind: &str, query: ExportQuery) -> Result<
             }
             let meshes = piece_meshes(puzzle, query.gap, query.voxel_mm)?;
             let bytes = write_stl(&meshes[piece - 1]).map_err(|e| Refusal::unprocessable(e.to_string()))?;
-            Download { file_name: format!("{name}-piece{piece}.stl"), media_type: "model/stl", bytes }
+            Download { file_name: format!("{name}-piece{piece}.stl"), media_type: "model/stl", bytes, check: None }
+        }
+        "smooth3mf" => {
+            let Some(mesh) = current.mesh.as_ref() else {
+                return Err(Refusal {
+                    status: 409,
+                    message:
+                        "smooth pieces are cut from a mesh: open an OBJ, STL, PLY or 3MF and design from its voxels"
+                            .into(),
+                });
+            };
+            smooth_download(puzzle, mesh, name, query)?
         }
         other => {
             return Err(Refusal {
                 status: 404,
-                message: format!("no export {other:?}: puz, xmpuzzle, report, png, 3mf, stl"),
+                message: format!("no export {other:?}: puz, xmpuzzle, report, png, 3mf, stl, smooth3mf"),
             });
         }
     })

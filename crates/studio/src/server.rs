@@ -14,7 +14,7 @@
 //! | `POST /api/design` | starts a design or modify job: `{job}` |
 //! | `GET /api/job/events?id=N` | the job's events as Server-Sent Events (resumes after `Last-Event-ID`) |
 //! | `POST /api/job/cancel` | stops the running job |
-//! | `GET /api/export/{kind}` | the current puzzle as `puz`, `xmpuzzle`, `report`, `png`, `3mf` or `stl` |
+//! | `GET /api/export/{kind}` | the current puzzle as `puz`, `xmpuzzle`, `report`, `png`, `3mf`, `stl` or (from a mesh) `smooth3mf`, the mechanical check in `X-Mechanical-Check` |
 //!
 //! Every refusal is JSON `{"error": …}` with 400 (malformed), 404, 409 (nothing open), 413
 //! (too large), 415 (wrong type) or 422 (a file or edit the studio cannot take).
@@ -306,12 +306,15 @@ async fn cancel(State(s): State<StudioState>) -> Response {
     json_text(StatusCode::OK, json!({ "cancelled": s.0.jobs.cancel() }).to_string())
 }
 
+/// The header with the mechanical check of a smooth-pieces download.
+const MECHANICAL_CHECK: header::HeaderName = header::HeaderName::from_static("x-mechanical-check");
+
 async fn download(State(s): State<StudioState>, Path(kind): Path<String>, Query(q): Query<ExportQuery>) -> Response {
     let result = tokio::task::spawn_blocking(move || export(&s.0, &kind, q)).await;
     match result.unwrap_or_else(|_| Err(Refusal::unprocessable("internal error"))) {
         Ok(d) => {
             let disposition = format!("attachment; filename=\"{}\"", d.file_name.replace(['"', '\\'], "_"));
-            (
+            let mut response = (
                 [
                     (header::CONTENT_TYPE, d.media_type.to_string()),
                     (header::CONTENT_DISPOSITION, disposition),
@@ -319,7 +322,11 @@ async fn download(State(s): State<StudioState>, Path(kind): Path<String>, Query(
                 ],
                 d.bytes,
             )
-                .into_response()
+                .into_response();
+            if let Some(value) = d.check.and_then(|c| header::HeaderValue::from_str(&c).ok()) {
+                response.headers_mut().insert(MECHANICAL_CHECK, value);
+            }
+            response
         }
         Err(r) => refused(r),
     }

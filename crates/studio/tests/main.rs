@@ -28,6 +28,12 @@ fn start(options: StudioOptions) -> SocketAddr {
 
 /// A raw HTTP/1.1 request with exactly `headers`; status and body.
 fn raw(addr: SocketAddr, method: &str, target: &str, headers: &str, body: &[u8]) -> (u16, Vec<u8>) {
+    let (status, _, body) = raw_with_head(addr, method, target, headers, body);
+    (status, body)
+}
+
+/// [`raw`] with the response's head (status line and headers) as text.
+fn raw_with_head(addr: SocketAddr, method: &str, target: &str, headers: &str, body: &[u8]) -> (u16, String, Vec<u8>) {
     let mut s = TcpStream::connect(addr).expect("connect");
     s.set_read_timeout(Some(Duration::from_secs(60))).expect("timeout");
     let head =
@@ -39,7 +45,7 @@ fn raw(addr: SocketAddr, method: &str, target: &str, headers: &str, body: &[u8])
     let split = out.windows(4).position(|w| w == b"\r\n\r\n").map_or(out.len(), |i| i + 4);
     let text = String::from_utf8_lossy(&out[..split]).into_owned();
     let status = text.split(' ').nth(1).and_then(|c| c.parse().ok()).expect("status line");
-    (status, out[split..].to_vec())
+    (status, text, out[split..].to_vec())
 }
 
 /// A request as the studio's own page sends it.
@@ -174,6 +180,44 @@ fn an_opened_puzzle_is_analysed_edited_and_exported() {
     assert_eq!(get(addr, "/api/export/stl?piece=99").0, 400);
     assert_eq!(get(addr, "/api/export/3mf?gap=0.7").0, 400);
     assert_eq!(get(addr, "/api/export/exe").0, 404);
+    let (status, body) = get(addr, "/api/export/smooth3mf");
+    assert_eq!(status, 409, "a .puz has no mesh to cut: {body}");
+    assert!(body["error"].as_str().is_some_and(|e| e.contains("mesh")), "{body}");
+}
+
+#[test]
+fn a_mesh_is_voxelised_and_its_smooth_pieces_download_with_their_check() {
+    let addr = start(StudioOptions::default());
+    let bytes = std::fs::read(interlock_testkit::reference_mesh("Moai")).expect("the shipped Moai");
+    let (status, v) = own(addr, "POST", "/api/open?name=Moai.obj.gz&resolution=4", "application/octet-stream", &bytes);
+    assert_eq!(status, 200, "{v}");
+    assert_eq!(v["from_mesh"], true);
+    // A hand edit on the same grid keeps the mesh; two pieces when the shape splits cleanly.
+    let labels: Vec<u8> = serde_json::from_value(v["labels"].clone()).expect("labels");
+    let (status, edited) = post(addr, "/api/verdict", &json!({ "dims": v["dims"], "labels": labels, "name": "Moai" }));
+    assert_eq!(status, 200, "{edited}");
+    assert_eq!(edited["from_mesh"], true);
+    let port = addr.port();
+    let (status, head, body) = raw_with_head(
+        addr,
+        "GET",
+        "/api/export/smooth3mf?gap=0.05&voxel_mm=8",
+        &format!("Host: 127.0.0.1:{port}\r\n"),
+        b"",
+    );
+    assert_eq!(status, 200, "{}", String::from_utf8_lossy(&body));
+    assert!(body.starts_with(b"PK"), "a 3MF (zip)");
+    let check = head
+        .lines()
+        .find_map(|l| l.strip_prefix("x-mechanical-check: "))
+        .expect("the mechanical check travels with the file");
+    assert!(check == "ok" || check.starts_with("smooth piece"), "{check}");
+    assert!(head.contains("Moai-smooth.3mf"), "{head}");
+    // The smooth pieces are the mesh: the 3MF holds more triangles than the 4-voxel-wide boxes.
+    let (_, _, voxel) =
+        raw_with_head(addr, "GET", "/api/export/3mf?gap=0.05&voxel_mm=8", &format!("Host: 127.0.0.1:{port}\r\n"), b"");
+    assert!(body.len() > voxel.len(), "smooth {} bytes vs voxel {} bytes", body.len(), voxel.len());
+    assert_eq!(get(addr, "/api/export/smooth3mf?gap=0.6").0, 400, "the gap is checked as for voxel pieces");
 }
 
 #[test]

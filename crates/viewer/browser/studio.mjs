@@ -33,10 +33,12 @@ const browser = await launchBrowser();
 const problems = [];
 try {
   const page = await browser.newPage({ viewport: { width: 1440, height: 900 }, acceptDownloads: true });
-  // Refused edits and rejected moves are 422 answers by design (logged by Chromium as failed
-  // resources); every other console error counts.
+  // Refused edits and rejected moves are 422 answers by design, the refused gap a 400 (logged by
+  // Chromium as failed resources); every other console error counts.
   page.on('console', (m) => {
-    const expected = /\/api\/(verdict|move|open)(\?|$)/.test(m.location().url) && m.text().includes("422");
+    const url = m.location().url;
+    const expected = (/\/api\/(verdict|move|open)(\?|$)/.test(url) && m.text().includes('422'))
+      || (/\/api\/export\/smooth3mf\?gap=0\.7/.test(url) && m.text().includes('400'));
     if (m.type() === 'error' && !expected) problems.push(`console: ${m.text()} (${m.location().url})`);
   });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
@@ -206,6 +208,25 @@ try {
   const bad = await page.textContent('#message');
   check(bad.includes('broken.puz') && !bad.includes('upload-'), `a malformed file is refused with a message naming it: ${bad}`);
   await shot('8-bad-file');
+
+  // A mesh: voxelised at once, and its smooth pieces download with their mechanical check.
+  await page.evaluate(() => { document.getElementById('resolution').value = '5'; });
+  const verdictsBefore = await page.evaluate(() => window.studio.page.verdicts);
+  await page.setInputFiles('#file', path.join(root, 'data/reference/meshes/Moai.obj.gz'));
+  await page.waitForFunction((n) => window.studio.page.verdicts > n, verdictsBefore, { timeout: 60000 });
+  check(await page.isVisible('#smooth-link'), 'a shape from a mesh offers its smooth pieces');
+  const smooth = await save('smooth3mf');
+  await page.waitForFunction(() => !document.getElementById('download-note').textContent.includes('cutting'));
+  const note = await page.textContent('#download-note');
+  check(/smooth/.test(path.basename(smooth)) && /solid|may not move/.test(note), `the smooth pieces download (${path.basename(smooth)}) and the page gives their check: ${note}`);
+  execFileSync(binary, ['voxelize', smooth, '--dims', '3x3x3', '--out', path.join(work, 'fromsmooth')]);
+  check(true, 'the smooth 3MF reads back with the CLI');
+  await page.fill('#gap', '0.7');
+  await page.click('#downloads a[data-kind="smooth3mf"]');
+  await page.waitForFunction(() => document.getElementById('download-note').className === 'error');
+  const refused = await page.textContent('#download-note');
+  check(refused.includes('gap'), `a gap out of range is refused beside the links: ${refused}`);
+  await shot('9-smooth');
 } catch (e) {
   check(false, `the studio test ran to the end (${e.message})`);
 } finally {

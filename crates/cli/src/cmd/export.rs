@@ -1,7 +1,7 @@
 //! `interlock export`: voxel and smooth piece meshes for printing, with the mechanical check.
 
 use anyhow::{Context, bail};
-use interlock_boolean::{CHECK_SAMPLES, MIN_MATERIAL, ManifoldBoolean, PrintCheck, mechanical_check, smooth_pieces};
+use interlock_boolean::{CheckedPieces, PrintCheck, checked_smooth_pieces};
 use interlock_formats::{OutputSet, report_json, write_atomic};
 use interlock_mesh::{TriMesh, piece_mesh, read_mesh, write_3mf, write_obj, write_stl};
 use interlock_model::read_puzzle;
@@ -61,11 +61,9 @@ pub fn export_into(
     }
     if let Some((path, shown)) = mesh {
         let smooth_input = read_mesh(path)?;
-        let cut = smooth_pieces(puzzle, &smooth_input, tolerance, &ManifoldBoolean)
-            .with_context(|| format!("cutting smooth pieces from {}", path.display()))?;
-        let specks: Vec<usize> = cut.iter().map(|(_, s)| *s).collect();
-        let smooth: Vec<TriMesh> = cut.into_iter().map(|(m, _)| m).collect();
-        let checks = mechanical_check(puzzle, &smooth, CHECK_SAMPLES, MIN_MATERIAL);
+        let CheckedPieces { pieces: smooth, checks, record: report } =
+            checked_smooth_pieces(puzzle, &smooth_input, tolerance, shown)
+                .with_context(|| format!("cutting smooth pieces from {}", path.display()))?;
         let scaled: Vec<TriMesh> = smooth.iter().map(|m| m.clone().map_positions(|v| v.map(|c| c * scale))).collect();
         write_set(dir, format, "smooth_piece", "smooth_pieces", &scaled)?;
         for (c, m) in checks.iter().zip(&smooth) {
@@ -89,7 +87,6 @@ pub fn export_into(
                 outcome = Outcome::TaskFailed;
             }
         }
-        let report = PrintCheck::new(shown.to_string(), tolerance, &checks, &specks);
         let check_path = dir.join("check.json");
         write_atomic(&check_path, report_json(&report).as_bytes())
             .with_context(|| format!("writing {}", check_path.display()))?;
