@@ -65,18 +65,40 @@ fn to_manifold(mesh: &TriMesh, which: &'static str) -> Result<Manifold, BooleanE
     }
 }
 
+fn from_manifold(r: &Manifold) -> Result<TriMesh, BooleanError> {
+    if r.status() != ManifoldError::NoError {
+        return Err(BooleanError::Failed(format!("{:?}", r.status())));
+    }
+    let gl = r.get_mesh_gl64(-1);
+    let stride = gl.num_prop as usize;
+    let positions = gl.vert_properties.chunks_exact(stride.max(3)).map(|c| [c[0], c[1], c[2]]).collect();
+    let triangles = gl.tri_verts.chunks_exact(3).map(|t| [t[0] as u32, t[1] as u32, t[2] as u32]).collect();
+    Ok(TriMesh::from_parts(positions, triangles)?)
+}
+
 impl MeshBoolean for ManifoldBoolean {
     fn intersect(&self, a: &TriMesh, b: &TriMesh) -> Result<TriMesh, BooleanError> {
         let (ma, mb) = (to_manifold(a, "the first mesh")?, to_manifold(b, "the second mesh")?);
-        let r = ma.intersection_with_engine(&mb, BooleanEngine::Auto);
-        if r.status() != ManifoldError::NoError {
-            return Err(BooleanError::Failed(format!("{:?}", r.status())));
+        from_manifold(&ma.intersection_with_engine(&mb, BooleanEngine::Auto))
+    }
+}
+
+impl ManifoldBoolean {
+    /// `a` less every one of `cutters` (bevels and engraving taken off a printed piece), one
+    /// subtraction after the other: each cutter is small, so each step costs about the size of
+    /// `a`.
+    ///
+    /// # Errors
+    /// [`BooleanError`] when an operand is not closed or a subtraction fails.
+    pub fn subtract(&self, a: &TriMesh, cutters: &[TriMesh]) -> Result<TriMesh, BooleanError> {
+        let mut m = to_manifold(a, "the piece")?;
+        for c in cutters {
+            m = m.boolean(&to_manifold(c, "a cutter")?, manifold_rust::types::OpType::Subtract);
+            if m.status() != ManifoldError::NoError {
+                return Err(BooleanError::Failed(format!("{:?}", m.status())));
+            }
         }
-        let gl = r.get_mesh_gl64(-1);
-        let stride = gl.num_prop as usize;
-        let positions = gl.vert_properties.chunks_exact(stride.max(3)).map(|c| [c[0], c[1], c[2]]).collect();
-        let triangles = gl.tri_verts.chunks_exact(3).map(|t| [t[0] as u32, t[1] as u32, t[2] as u32]).collect();
-        Ok(TriMesh::from_parts(positions, triangles)?)
+        from_manifold(&m)
     }
 }
 

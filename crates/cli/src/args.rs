@@ -328,9 +328,32 @@ pub struct ExportArgs {
     /// to be one solid, to keep material in all its voxels and to stay inside its cells.
     #[arg(long, value_name = "MESH")]
     pub mesh: Option<PathBuf>,
+    /// Chamfer every convex edge and corner of every voxel piece by R (a fraction of the voxel
+    /// size, like --tolerance; 0 < R ≤ 0.25), so pieces slide and the first layer prints
+    /// cleanly. Only material is taken away: pieces stay inside their cells less the gap, and
+    /// are checked (voxel_check.json).
+    #[arg(long, value_name = "R", default_value_t = 0.0)]
+    pub bevel: f64,
+    /// Engrave each piece's number (as in the files, from 1) into one of its outer faces.
+    #[arg(long)]
+    pub engrave: bool,
+    /// Also write one plate (plate.3mf, or plate.stl/plate.obj) with every piece on its largest
+    /// flat face, none overlapping, within a bed of X by Y mm; needs --voxel-mm.
+    #[arg(long, value_name = "XxY", value_parser = parse_bed)]
+    pub layout: Option<[f64; 2]>,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+}
+
+/// A bed size `XxY` in millimetres, e.g. `220x220`.
+fn parse_bed(s: &str) -> Result<[f64; 2], String> {
+    let parts: Vec<&str> = s.split(['x', 'X']).collect();
+    let nums: Result<Vec<f64>, _> = parts.iter().map(|p| p.trim().parse::<f64>()).collect();
+    match nums {
+        Ok(n) if n.len() == 2 && n.iter().all(|v| v.is_finite() && *v > 0.0) => Ok([n[0], n[1]]),
+        _ => Err(format!("{s:?} is not a bed size X x Y in mm, e.g. 220x220")),
+    }
 }
 
 /// Flags of `interlock voxelize`.

@@ -89,3 +89,42 @@ fn smooth_pieces_are_cut_checked_and_written() {
     // All of the mesh but its hidden E1 voxel (0.25³), to STL's single precision.
     assert!((total - (whole - 0.25f64.powi(3))).abs() < 1e-3 * whole, "{total} vs {whole}");
 }
+
+#[test]
+fn bevelled_numbered_pieces_and_a_plate_are_written_and_checked() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let run = interlock(
+        dir.path(),
+        &["export", &sofa(), "--bevel", "0.06", "--engrave", "--voxel-mm", "12", "--layout", "250x250", "--out", "b"],
+    );
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(run.stdout.contains("plate"), "{}", run.stdout);
+    let plate = read_mesh(&dir.path().join("b/plate.3mf")).expect("plate.3mf reads back");
+    let (lo, hi) = plate.bounds();
+    assert!(lo[2].abs() < 1e-3 && lo[0] >= 0.0 && lo[1] >= 0.0 && hi[0] <= 250.0 && hi[1] <= 250.0, "{lo:?} {hi:?}");
+    let check: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("b/voxel_check.json")).expect("check"))
+            .expect("JSON");
+    assert_eq!(check["passes"], true, "{check}");
+    let plain = interlock(dir.path(), &["export", &sofa(), "--voxel-mm", "12", "--out", "p"]);
+    assert_eq!(plain.code, 0);
+    let (b, p) = (
+        read_mesh(&dir.path().join("b/pieces.3mf")).expect("bevelled").volume(),
+        read_mesh(&dir.path().join("p/pieces.3mf")).expect("plain").volume(),
+    );
+    assert!(b < p && b > 0.9 * p, "bevels take a little material: {b} vs {p}");
+    // Errors name the flag that fixes them.
+    for (args, flag) in [
+        (vec!["--layout", "250x250"], "--voxel-mm"),
+        (vec!["--layout", "30x30", "--voxel-mm", "12"], "--layout"),
+        (vec!["--bevel", "0.4"], "--bevel"),
+        (vec!["--layout", "big"], "--layout"),
+    ] {
+        let s = sofa();
+        let mut all = vec!["export", &s, "--out", "x"];
+        all.extend(args.iter().copied());
+        let run = interlock(dir.path(), &all);
+        assert_eq!(run.code, 2, "{args:?}: {}", run.stderr);
+        assert!(run.stderr.contains(flag), "{args:?}: {}", run.stderr);
+    }
+}

@@ -192,9 +192,7 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
             super::export::export_into(
                 puzzle,
                 Some((&smooth, &smooth_shown)),
-                interlock_mesh::DEFAULT_TOLERANCE,
-                crate::args::MeshFormat::ThreeMf,
-                None,
+                &interlock_print::PrintOptions::default(),
                 &print,
             )
         })??;

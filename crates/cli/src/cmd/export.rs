@@ -1,128 +1,94 @@
-//! `interlock export`: voxel and smooth piece meshes for printing, with the mechanical check.
+//! `interlock export`: voxel and smooth piece meshes for printing, with the mechanical check
+//! (the work is `interlock_print`'s; this module reads the inputs and says what was written).
 
-use anyhow::{Context, bail};
-use interlock_boolean::{CheckedPieces, PrintCheck, checked_smooth_pieces};
-use interlock_formats::{OutputSet, report_json, write_atomic};
-use interlock_mesh::{TriMesh, piece_mesh, read_mesh, write_3mf, write_obj, write_stl};
+use anyhow::Context;
+use interlock_boolean::PrintCheck;
+use interlock_formats::OutputSet;
+use interlock_mesh::read_mesh;
 use interlock_model::read_puzzle;
-use rayon::prelude::*;
+use interlock_print::{PrintOptions, print_pieces};
 
 use crate::Outcome;
 use crate::args::{ExportArgs, MeshFormat};
-
-/// Voxel sizes `--voxel-mm` accepts: a micrometre to 100 m, so that a grid of the largest
-/// size still has finite single-precision coordinates in every file format.
-const VOXEL_MM_RANGE: std::ops::RangeInclusive<f64> = 1e-3..=1e5;
 
 pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
     let puzzle = read_puzzle(&args.puzzle)?;
     let set = OutputSet::begin(&args.out, "export")?;
     let shown = args.mesh.as_ref().map(|m| m.display().to_string());
     let mesh = args.mesh.as_deref().zip(shown.as_deref());
-    let (outcome, _) = export_into(&puzzle, mesh, args.tolerance, args.format, args.voxel_mm, set.dir())?;
+    let options = PrintOptions {
+        tolerance: args.tolerance,
+        voxel_mm: args.voxel_mm,
+        format: format_of(args.format),
+        bevel: args.bevel,
+        engrave: args.engrave,
+        layout: args.layout,
+    };
+    let (outcome, _) = export_into(&puzzle, mesh, &options, set.dir())?;
     set.commit()?;
     Ok(outcome)
 }
 
-/// Writes the voxel pieces of `puzzle` (and its smooth pieces cut from `mesh`, with their
-/// mechanical check in check.json; the check names the mesh as the pair's second item) into `dir`. The outcome fails when a piece mesh is not closed
-/// or a smooth piece fails the check; the check's record comes back for reports.
+/// The library's format for the flag's.
+pub fn format_of(format: MeshFormat) -> interlock_print::MeshFormat {
+    match format {
+        MeshFormat::ThreeMf => interlock_print::MeshFormat::ThreeMf,
+        MeshFormat::Stl => interlock_print::MeshFormat::Stl,
+        MeshFormat::Obj => interlock_print::MeshFormat::Obj,
+    }
+}
+
+/// Writes the pieces of `puzzle` (and its smooth pieces cut from `mesh`, given as its path and
+/// the name the check records) into `dir`, saying what was written. The outcome fails when a
+/// piece mesh is not closed or a piece fails its check; the smooth check comes back for reports.
 pub fn export_into(
     puzzle: &interlock_model::Puzzle,
     mesh: Option<(&std::path::Path, &str)>,
-    tolerance: f64,
-    format: MeshFormat,
-    voxel_mm: Option<f64>,
+    options: &PrintOptions,
     dir: &std::path::Path,
 ) -> anyhow::Result<(Outcome, Option<PrintCheck>)> {
-    if !(0.0..0.5).contains(&tolerance) {
-        bail!("--tolerance {tolerance}: give a fraction of the voxel size from 0 up to (not including) 0.5");
-    }
-    if let Some(mm) = voxel_mm.filter(|mm| !VOXEL_MM_RANGE.contains(mm)) {
-        bail!("--voxel-mm {mm}: give a voxel size from 0.001 mm to 100000 mm");
-    }
-    let scale = voxel_mm.map_or(1.0, |mm| mm / puzzle.voxel_size()[0]);
-    let meshes: Vec<TriMesh> = (0..puzzle.num_pieces())
-        .into_par_iter()
-        .map(|p| piece_mesh(puzzle, p, tolerance).map(|m| m.map_positions(|v| v.map(|c| c * scale))))
-        .collect::<Result<_, _>>()?;
-    let mut outcome = Outcome::Success;
-    for (i, m) in meshes.iter().enumerate() {
-        let topo = m.topology();
-        if !topo.is_closed_manifold() {
-            eprintln!("interlock: warning: piece {} is not a closed 2-manifold: {topo:?}", i + 1);
-            outcome = Outcome::TaskFailed;
-        }
-    }
+    let smooth = mesh.map(|(path, shown)| read_mesh(path).map(|m| (m, shown))).transpose()?;
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    write_set(dir, format, "piece", "pieces", &meshes)?;
-    for (i, m) in meshes.iter().enumerate() {
-        println!("piece{}: {} triangles, volume {:.6}", i + 1, m.triangles().len(), m.volume());
+    // A write failure stays an OutputError at the top of the chain, so it exits with 3.
+    let printed = print_pieces(puzzle, options, smooth.as_ref().map(|(m, s)| (m, *s)), dir).map_err(|e| match e {
+        interlock_print::PrintError::Write(w) => anyhow::Error::from(w),
+        other => anyhow::Error::from(other),
+    })?;
+    for p in &printed.pieces {
+        println!("piece{}: {} triangles, volume {:.6}", p.piece, p.triangles, p.volume);
+        if !p.closed {
+            eprintln!("interlock: warning: piece {} is not a closed 2-manifold", p.piece);
+        }
     }
-    if let Some((path, shown)) = mesh {
-        let smooth_input = read_mesh(path)?;
-        let CheckedPieces { pieces: smooth, checks, record: report } =
-            checked_smooth_pieces(puzzle, &smooth_input, tolerance, shown)
-                .with_context(|| format!("cutting smooth pieces from {}", path.display()))?;
-        let scaled: Vec<TriMesh> = smooth.iter().map(|m| m.clone().map_positions(|v| v.map(|c| c * scale))).collect();
-        write_set(dir, format, "smooth_piece", "smooth_pieces", &scaled)?;
-        for (c, m) in checks.iter().zip(&smooth) {
-            let verdict = if c.passes() { "ok".to_string() } else { "FAILS the mechanical check".to_string() };
+    let report = |check: &PrintCheck, what: &str| {
+        for p in &check.pieces {
+            let verdict = if p.passes { "ok" } else { "FAILS the mechanical check" };
             println!(
-                "smooth_piece{}: {} triangles, volume {:.6}, {} part(s), least material in a voxel {:.2}, {} vertices outside its cells: {verdict}",
-                c.piece + 1,
-                m.triangles().len(),
-                m.volume(),
-                c.components,
-                c.min_material,
-                c.outside_vertices
+                "{what}{}: {} part(s), least material in a voxel {:.2}, {} vertices outside its cells: {verdict}",
+                p.piece, p.parts, p.least_material, p.vertices_outside_cells
             );
-            let reasons = c.failure_reasons();
-            if !reasons.is_empty() {
+            if !p.passes {
                 eprintln!(
-                    "interlock: smooth piece {} fails the mechanical check, so the printed puzzle may not move as designed: {}",
-                    c.piece + 1,
-                    reasons.join("; ")
+                    "interlock: {} {} fails the mechanical check, so the printed puzzle may not move as designed: {}",
+                    what.replace('_', " "),
+                    p.piece,
+                    p.reasons.join("; ")
                 );
-                outcome = Outcome::TaskFailed;
             }
         }
-        let check_path = dir.join("check.json");
-        write_atomic(&check_path, report_json(&report).as_bytes())
-            .with_context(|| format!("writing {}", check_path.display()))?;
-        return Ok((outcome, Some(report)));
-    }
-    Ok((outcome, None))
-}
-
-/// Writes `meshes` as `<stem><i>.<ext>` files, or one `<all>.3mf` / `<all>.obj` as the format
-/// asks.
-fn write_set(
-    dir: &std::path::Path,
-    format: MeshFormat,
-    stem: &str,
-    all: &str,
-    meshes: &[TriMesh],
-) -> anyhow::Result<()> {
-    let names: Vec<String> = (1..=meshes.len()).map(|i| format!("{stem}{i}")).collect();
-    let named: Vec<(String, &TriMesh)> = names.iter().cloned().zip(meshes.iter()).collect();
-    let write = |name: &str, bytes: &[u8]| {
-        let path = dir.join(name);
-        write_atomic(&path, bytes).with_context(|| format!("writing {}", path.display()))
     };
-    match format {
-        MeshFormat::ThreeMf => write(&format!("{all}.3mf"), &write_3mf(&named)?)?,
-        MeshFormat::Stl => {
-            for (name, m) in &named {
-                write(&format!("{name}.stl"), &write_stl(m)?)?;
-            }
-        }
-        MeshFormat::Obj => {
-            for (name, m) in &named {
-                write(&format!("{name}.obj"), write_obj(&[(name.clone(), *m)]).as_bytes())?;
-            }
-            write(&format!("{all}.obj"), write_obj(&named).as_bytes())?;
-        }
+    if let Some(check) = &printed.voxel_check {
+        report(check, "bevelled piece");
     }
-    Ok(())
+    if let Some(check) = &printed.smooth_check {
+        report(check, "smooth_piece");
+    }
+    if options.layout.is_some() {
+        println!(
+            "plate: every piece on its largest flat face, written to {}",
+            printed.files.iter().find(|f| f.starts_with("plate")).map_or("", String::as_str)
+        );
+    }
+    let outcome = if printed.passes() { Outcome::Success } else { Outcome::TaskFailed };
+    Ok((outcome, printed.smooth_check))
 }
