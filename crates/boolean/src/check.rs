@@ -13,7 +13,8 @@ use rayon::prelude::*;
 pub struct PieceCheck {
     /// The piece (0-based).
     pub piece: usize,
-    /// Connected surfaces of the piece (1 = one solid).
+    /// Separate solids of the piece (1 = one solid): closed surfaces bounding material; the
+    /// surface of a cavity inside it does not count.
     pub components: usize,
     /// Voxels of the piece.
     pub voxels: usize,
@@ -87,7 +88,7 @@ pub fn mechanical_check(puzzle: &Puzzle, pieces: &[TriMesh], samples: usize, min
                 .count();
             PieceCheck {
                 piece,
-                components: if mesh.triangles().is_empty() { 0 } else { mesh.edge_components() },
+                components: solids(mesh),
                 voxels: cells.len(),
                 thin_voxels,
                 min_material,
@@ -95,6 +96,20 @@ pub fn mechanical_check(puzzle: &Puzzle, pieces: &[TriMesh], samples: usize, min
             }
         })
         .collect()
+}
+
+/// Separate solids of `mesh`: its closed surfaces that bound material (positive signed volume).
+/// A surface of negative volume is a cavity inside another (the hidden E1 voxel inside a
+/// piece), not a part of its own.
+fn solids(mesh: &TriMesh) -> usize {
+    if mesh.triangles().is_empty() {
+        return 0;
+    }
+    let parts = mesh.split_edge_components();
+    if parts.len() == 1 {
+        return 1;
+    }
+    parts.iter().filter(|p| p.volume() > 0.0).count()
 }
 
 /// Samples per voxel edge of the check that `interlock export` runs.

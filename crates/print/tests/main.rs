@@ -115,3 +115,21 @@ fn print_pieces_writes_the_plate_and_the_voxel_check() {
     let err = print_pieces(&puzzle, &PrintOptions { layout: Some([30.0, 30.0]), ..options }, None, dir.path());
     assert!(matches!(err, Err(PrintError::Layout(_))), "{err:?}");
 }
+
+#[test]
+fn a_piece_around_a_hidden_hole_is_one_solid_and_a_split_piece_is_two() {
+    // A 3×3×3 cube with its centre empty: two shells (outside and cavity), one part.
+    let mut labels = vec![1u8; 27];
+    labels[13] = 0;
+    let hollow = Puzzle::new(Dims::new(3, 3, 3), [1.0; 3], labels).expect("hollow cube");
+    let (_, check) =
+        voxel_pieces(&hollow, &PrintOptions { engrave: true, bevel: 0.05, ..PrintOptions::default() }).expect("pieces");
+    let check = check.expect("numbered pieces are checked");
+    assert!(check.passes && check.pieces[0].parts == 1, "{check:?}");
+    // The authors' Moai has a piece in two parts (analyze warns: not 6-connected): said so.
+    let moai = expected_rows().into_iter().position(|r| r.name() == "Moai_8x6x9_K3_L7.puz").expect("Moai");
+    let (_, check) =
+        voxel_pieces(&reference(moai), &PrintOptions { engrave: true, ..PrintOptions::default() }).expect("pieces");
+    let parts: Vec<usize> = check.expect("checked").pieces.iter().map(|p| p.parts).collect();
+    assert_eq!(parts, [1, 2, 1]);
+}

@@ -1,0 +1,173 @@
+"""The Python package against the shipped reference data: the 52 published levels and graph
+sizes, design round trips, files, pictures, errors, progress and interruption."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+import threading
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import interlock
+
+ROOT = Path(__file__).resolve().parents[2]
+REFERENCE = Path(os.environ.get("INTERLOCK_REFERENCE", ROOT / "data" / "reference"))
+
+
+def expected_rows():
+    with open(REFERENCE / "expected.tsv", newline="") as f:
+        return list(csv.DictReader(f, delimiter="\t"))
+
+
+def optional(value: str):
+    return None if value in ("", "-", "null") else int(value)
+
+
+@pytest.mark.parametrize("row", expected_rows(), ids=lambda r: r["puzzle"].rsplit("/", 1)[-1])
+def test_every_published_puzzle_has_its_level_and_graph_sizes(row):
+    puzzle = interlock.read(REFERENCE / "puzzles" / row["puzzle"])
+    assert "x".join(map(str, puzzle.dims)) == row["dims"]
+    assert puzzle.num_pieces == int(row["pieces"])
+    assert int((puzzle.labels > 0).sum()) == int(row["filled_voxels"])
+    a = interlock.analyze(puzzle)
+    assert a.level == int(row["level"])
+    assert (a.kernel_nodes, a.kernel_edges, a.kernel_targets) == tuple(
+        optional(row[k]) for k in ("kernel_nodes", "kernel_edges", "kernel_targets")
+    )
+    assert (a.complete_nodes, a.complete_edges) == (optional(row["complete_nodes"]), optional(row["complete_edges"]))
+    # The plan takes it apart: the first removal comes after level - 1 moves.
+    first_removal = next(i for i, s in enumerate(a.plan) if s.removed)
+    assert first_removal + 1 == a.level
+
+
+def cube(n: int) -> interlock.Puzzle:
+    return interlock.Puzzle(np.ones((n, n, n), dtype=np.uint8))
+
+
+def test_labels_are_indexed_x_y_z_and_round_trip():
+    labels = np.zeros((3, 2, 4), dtype=np.uint8)
+    labels[:, :, :2] = 1
+    labels[:, :, 2:] = 2
+    labels[2, 1, 3] = 0
+    p = interlock.Puzzle(labels)
+    assert p.dims == (3, 2, 4)
+    assert p.piece_sizes == [12, 11]
+    assert np.array_equal(p.labels, labels)
+    # The file order is x fastest: the last cell of the .puz is (2, 1, 3).
+    numbers = p.to_puz().split()
+    assert numbers[-1] == "0" and numbers[-2] == "2"
+    assert interlock.Puzzle(p.labels) == p
+
+
+def test_files_round_trip_through_every_format(tmp_path):
+    row = expected_rows()[0]
+    p = interlock.read(REFERENCE / "puzzles" / row["puzzle"])
+    for ext in ("puz", "xmpuzzle"):
+        path = tmp_path / f"p.{ext}"
+        p.write(path)
+        assert interlock.read(path) == p, ext
+    p.write(tmp_path / "shape.vol")
+    shape = interlock.read(tmp_path / "shape.vol")
+    assert shape.num_pieces == 1 and np.array_equal(shape.labels > 0, p.labels > 0)
+
+
+def test_bad_input_raises_input_error_with_the_reason(tmp_path):
+    bad = tmp_path / "bad.puz"
+    bad.write_text("2 2 x\n1 1 1 1\n")
+    with pytest.raises(interlock.InputError, match="bad.puz"):
+        interlock.read(bad)
+    with pytest.raises(FileNotFoundError):
+        interlock.read(tmp_path / "missing.puz")
+    with pytest.raises(interlock.InputError):
+        interlock.Puzzle(np.zeros((2, 2), dtype=np.uint8))
+    with pytest.raises(interlock.InputError):
+        interlock.Puzzle(np.full((2, 2, 2), 300))
+    with pytest.raises(interlock.InputError):
+        interlock.Puzzle(np.zeros((2, 2, 2), dtype=np.uint8))  # no voxels
+    with pytest.raises(interlock.InputError, match="level"):
+        interlock.design(cube(3), pieces=3, level=0)
+    with pytest.raises(interlock.InputError, match="time_limit"):
+        interlock.design(cube(3), pieces=3, level=2, time_limit=-1)
+    with pytest.raises(interlock.InputError, match="write takes"):
+        cube(2).write(tmp_path / "x.exe")
+
+
+def test_a_graph_over_its_budget_is_a_task_error():
+    row = max(expected_rows(), key=lambda r: optional(r["complete_nodes"]) or 0)
+    p = interlock.read(REFERENCE / "puzzles" / row["puzzle"])
+    with pytest.raises(interlock.TaskError, match="max_configs"):
+        interlock.analyze(p, max_configs=5)
+
+
+def test_design_reaches_its_level_deterministically_and_round_trips(tmp_path):
+    seen = []
+    result = interlock.design(cube(4), pieces=3, level=4, seed=7, time_limit=60, progress=seen.append)
+    assert result.reached and result.level >= 4
+    assert result.puzzle.num_pieces == 3
+    assert interlock.analyze(result.puzzle).level == result.level
+    assert seen and {"seconds", "trials", "evaluations", "best_level"} <= set(seen[-1])
+    again = interlock.design(cube(4), pieces=3, level=4, seed=7, time_limit=60, jobs=1)
+    assert again.puzzle == result.puzzle, "same seed, same puzzle, on one thread or all"
+    result.puzzle.write(tmp_path / "d.puz")
+    assert interlock.analyze(interlock.read(tmp_path / "d.puz")).level == result.level
+    assert result.report["piece_sizes"] == result.puzzle.piece_sizes and result.report["reached"]
+    raised = interlock.modify(result.puzzle, level=result.level + 1, seed=3, time_limit=30)
+    assert raised.puzzle is None or raised.level >= result.level
+    if raised.puzzle is not None:
+        assert np.array_equal(raised.puzzle.labels > 0, result.puzzle.labels > 0), "modify keeps the shape"
+
+
+def test_a_progress_callback_that_raises_stops_the_run():
+    def stop(_report):
+        raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough"):
+        interlock.design(cube(5), pieces=4, level=None, time_limit=120, progress=stop)
+
+
+def test_ctrl_c_interrupts_a_hunt():
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            interlock.design(cube(5), pieces=4, level=None, time_limit=120)
+    finally:
+        timer.cancel()
+
+
+def test_assemble_counts_a_unique_reference_assembly():
+    row = expected_rows()[0]
+    found = interlock.assemble(interlock.read(REFERENCE / "puzzles" / row["puzzle"]), time_limit=120)
+    assert found["assemblies"] >= 1 and found["solutions"] >= 1
+    assert int(row["level"]) in found["levels"]
+
+
+def test_pictures_and_printable_pieces(tmp_path):
+    row = next(r for r in expected_rows() if r["puzzle"].endswith("Sofa_7x8x6_K4_L8.puz"))
+    p = interlock.read(REFERENCE / "puzzles" / row["puzzle"])
+    png = interlock.render(p, 320, 240)
+    assert png.startswith(b"\x89PNG") and p._repr_png_().startswith(b"\x89PNG")
+    assert interlock.render(p, 320, 240) == png, "the same picture every time"
+    record = interlock.export(p, tmp_path / "print", voxel_mm=10, bevel=0.05, engrave=True, layout=(250, 250))
+    assert record["passes"] and record["voxel_check"]["passes"]
+    assert {"pieces.3mf", "plate.3mf", "voxel_check.json"} <= set(record["files"])
+    assert zipfile.is_zipfile(tmp_path / "print" / "plate.3mf")
+    with pytest.raises(interlock.InputError, match="--voxel-mm"):
+        interlock.export(p, tmp_path / "x", layout=(250, 250))
+
+
+def test_a_mesh_is_voxelised_into_a_shape_for_design(tmp_path):
+    v = interlock.voxelize(REFERENCE / "meshes" / "Moai.obj.gz", resolution=5, optimize=False, out=tmp_path / "v")
+    assert max(v.shape.dims) == 5 and v.shape.num_pieces == 1
+    assert (tmp_path / "v" / "volume.vol").is_file() and v.mesh_obj.startswith(("o ", "#", "v "))
+    back = interlock.read(tmp_path / "v" / "volume.vol")
+    # The .vol keeps the labels exactly and the voxel size to the 6 digits of the authors' format.
+    assert np.array_equal(back.labels, v.shape.labels)
+    assert back.voxel_size == pytest.approx(v.shape.voxel_size, rel=1e-5)
+    assert json.loads((tmp_path / "v" / "report.json").read_text())["dims"] == list(v.shape.dims)
