@@ -96,6 +96,33 @@ pub enum Command {
     /// Serves on 127.0.0.1 only (a free port unless --port), prints the URL and opens the
     /// browser unless --no-open; stops with Ctrl-C. Works offline: the page is in the binary.
     Studio(StudioArgs),
+    /// Shell completions for bash, zsh, fish, elvish or PowerShell, on standard output.
+    ///
+    /// For example `interlock completions bash > ~/.local/share/bash-completion/completions/interlock`,
+    /// or `interlock completions zsh > ~/.zfunc/_interlock`.
+    Completions(CompletionsArgs),
+    /// The manual page interlock(1), generated from these flags, on standard output; with
+    /// --out, one page per command (interlock.1, interlock-design.1, …) in a folder.
+    ///
+    /// For example `interlock man | man -l -`.
+    Man(ManArgs),
+}
+
+/// Flags of `interlock completions`.
+#[derive(clap::Args, Debug)]
+pub struct CompletionsArgs {
+    /// The shell.
+    #[arg(value_enum)]
+    pub shell: clap_complete::Shell,
+}
+
+/// Flags of `interlock man`.
+#[derive(clap::Args, Debug)]
+pub struct ManArgs {
+    /// Write every page into this folder (created if missing) instead of interlock(1) to
+    /// standard output.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
 }
 
 /// Flags of `interlock studio`.

@@ -20,6 +20,22 @@ pub fn of(err: &anyhow::Error) -> Option<&'static str> {
         if let Some(s) = e.downcast_ref::<SolveError>() {
             return solver(s);
         }
+        // The mesh voxeliser's error wraps the grid's transparently, so look at both.
+        let voxelize = e.downcast_ref::<interlock_deform::VoxelizeError>().or_else(|| {
+            match e.downcast_ref::<interlock_deform::VoxelizeMeshError>() {
+                Some(interlock_deform::VoxelizeMeshError::Voxelize(v)) => Some(v),
+                _ => None,
+            }
+        });
+        if let Some(v) = voxelize {
+            return match v {
+                interlock_deform::VoxelizeError::CannotSpan { .. } => {
+                    Some("give those as --dims, or use --resolution N")
+                }
+                interlock_deform::VoxelizeError::BadSize(_) => Some("change --dims or --resolution"),
+                _ => None,
+            };
+        }
         match e.downcast_ref::<DesignError>()? {
             DesignError::TooFewPieces(_) | DesignError::TooManyPieces { .. } => Some("change --pieces"),
             DesignError::BadLevel(_) => Some("change --level"),

@@ -2,6 +2,7 @@
 
 mod analyze;
 mod atomic;
+mod conventions;
 mod convert;
 mod crafted;
 mod design;

@@ -80,11 +80,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         .into_owned();
     let prefix = format!(".{name}.{}.", std::process::id());
     remove_leftovers(dir, &format!(".{name}."));
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&prefix)
-        .suffix(TEMP_SUFFIX)
-        .tempfile_in(dir)
-        .map_err(|e| OutputError::write(path, e))?;
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(TEMP_SUFFIX);
+    // A file the user reads in other tools: the permissions of any new file (0666 less the
+    // umask), not tempfile's private 0600.
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    let mut tmp = builder.tempfile_in(dir).map_err(|e| OutputError::write(path, e))?;
     tmp.write_all(bytes).and_then(|()| tmp.as_file().sync_all()).map_err(|e| OutputError::write(path, e))?;
     // On failure the temporary file is dropped, which removes it.
     tmp.persist(path).map_err(|e| OutputError::write(path, e.error))?;
@@ -140,6 +142,19 @@ mod tests {
         write_atomic(&path, b"new").expect("atomic write");
         assert_eq!(std::fs::read_to_string(&path).expect("read"), "new");
         assert_eq!(std::fs::read_dir(dir.path()).expect("ls").count(), 1);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn written_files_are_readable_by_others_like_any_new_file() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("piece.stl");
+        write_atomic(&path, b"solid").expect("atomic write");
+        let plain = dir.path().join("plain");
+        std::fs::write(&plain, b"x").expect("write");
+        let mode = |p: &Path| std::fs::metadata(p).expect("meta").permissions().mode() & 0o777;
+        assert_eq!(mode(&path), mode(&plain), "0666 less the umask, as std::fs::write makes it");
     }
 
     #[test]

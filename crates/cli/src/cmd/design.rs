@@ -390,6 +390,11 @@ impl<'a> Writer<'a> {
             outcome.evaluations,
             self.search.out.display()
         );
+        if !reached {
+            eprintln!(
+                "interlock: level {level} is below the target {target}: give it more --time-limit, try another --seed, or lower --level"
+            );
+        }
         Ok(if reached { Outcome::Success } else { Outcome::TaskFailed })
     }
 }

@@ -4,6 +4,7 @@ pub mod analyze;
 pub mod assemble;
 pub mod convert;
 pub mod design;
+pub mod docs;
 pub mod export;
 pub mod render;
 pub mod studio;
