@@ -458,6 +458,11 @@ pub struct RenderArgs {
     /// Also write disassembly.gif: the assembled puzzle and every step, looping.
     #[arg(long)]
     pub gif: bool,
+    /// Also write sheet.pdf, instructions to print and ship with the puzzle: the assembled
+    /// puzzle, the pieces apart with their numbers, and every disassembly step in order with its
+    /// move (A4, six steps a page).
+    #[arg(long)]
+    pub sheet: bool,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,

@@ -32,3 +32,21 @@ fn render_writes_assembled_exploded_and_one_picture_per_step() {
     let bad = interlock(dir.path(), &["render", &arg(&row.path()), "--size", "10", "--out", "c"]);
     assert_eq!(bad.code, 2);
 }
+
+#[test]
+fn render_sheet_writes_a_printable_pdf_that_opens() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let row =
+        interlock_testkit::expected_rows().into_iter().find(|r| r.name() == "Cube_5x5x5_E1_K4_L4.puz").expect("row");
+    let run = interlock(dir.path(), &["render", &arg(&row.path()), "--sheet", "--out", "s"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let pdf = dir.path().join("s/sheet.pdf");
+    assert!(std::fs::read(&pdf).expect("sheet.pdf").starts_with(b"%PDF-"));
+    // Poppler, when installed (CI installs it), must read it: a cover and one page of 6 steps.
+    if let Ok(info) = std::process::Command::new("pdfinfo").arg(&pdf).output() {
+        let text = String::from_utf8_lossy(&info.stdout);
+        assert!(info.status.success(), "pdfinfo: {}", String::from_utf8_lossy(&info.stderr));
+        assert!(text.lines().any(|l| l.starts_with("Pages:") && l.trim_end().ends_with(" 2")), "{text}");
+        assert!(text.contains("A4") || text.contains("595 x 842"), "{text}");
+    }
+}

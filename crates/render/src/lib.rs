@@ -6,12 +6,15 @@
 //!
 //! [`Scene`] holds piece positions; [`plan_frames`] turns a disassembly plan into one scene per
 //! step (moved pieces highlighted, an arrow for the move) with one framing for the whole
-//! sequence, so stepping through the pictures does not jump.
+//! sequence, so stepping through the pictures does not jump. [`instruction_sheet`] puts them on
+//! printable pages (PDF) with the pieces numbered and every step captioned.
 
 mod animation;
 mod graph;
 mod scene;
+mod sheet;
 
 pub use animation::disassembly_gif;
 pub use graph::{GRAPH_PALETTE, GraphLayout, GraphPalette, Rgb, hex};
 pub use scene::{Frame, Scene, piece_rgb, plan_frames, render, render_png};
+pub use sheet::{SheetText, instruction_sheet};

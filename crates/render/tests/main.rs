@@ -55,3 +55,25 @@ fn the_kernel_graph_picture_has_a_node_per_configuration_and_target() {
     let png = layout.png(400, 600).expect("png");
     assert_eq!(png, layout.png(400, 600).expect("png"), "byte-stable");
 }
+
+#[test]
+fn the_instruction_sheet_has_a_cover_and_a_page_per_six_steps_and_is_stable() {
+    for row in expected_rows().iter().step_by(13) {
+        let p = read_puzzle(&row.path()).expect("reference puzzle");
+        let analysis = Solver::new(&p, SolverOptions::default()).expect("solver").analyze().expect("analysis");
+        let plan = analysis.disassembly.expect("a plan").plan;
+        let text = interlock_render::SheetText { title: row.name().to_string(), level: analysis.level };
+        let pdf = interlock_render::instruction_sheet(&p, &plan, &text).expect("a sheet");
+        let body = String::from_utf8_lossy(&pdf);
+        assert!(pdf.starts_with(b"%PDF-") && body.trim_end().ends_with("%%EOF"), "{}", row.name());
+        let pages = body.matches("/Type /Page\n").count()
+            + body.matches("/Type /Page ").count()
+            + body.matches("/Type /Page>").count();
+        let wanted = 1 + plan.steps.len().div_ceil(6);
+        assert_eq!(pages, wanted, "{}: a cover and {} steps", row.name(), plan.steps.len());
+        // Every step's caption is on the sheet, and the pictures are all there.
+        assert!(body.contains(&format!("{}. ", plan.steps.len())), "the last step is captioned");
+        assert_eq!(body.matches("/Subtype /Image").count(), 2 + plan.steps.len());
+        assert_eq!(interlock_render::instruction_sheet(&p, &plan, &text).expect("again"), pdf, "the same bytes");
+    }
+}

@@ -60,6 +60,13 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
             .context("encoding disassembly.gif")?;
         set.write("disassembly.gif", &gif)?;
     }
+    if args.sheet {
+        let title = path.file_stem().map_or_else(|| "puzzle".to_string(), |s| s.to_string_lossy().into_owned());
+        let plan = analysis.disassembly.as_ref().map(|d| d.plan.clone()).unwrap_or_default();
+        let text = interlock_render::SheetText { title, level: analysis.level };
+        let pdf = interlock_render::instruction_sheet(&puzzle, &plan, &text).context("drawing sheet.pdf")?;
+        set.write("sheet.pdf", &pdf)?;
+    }
     set.commit()?;
     println!("{} pictures ({}x{}) -> {}", encoded.len(), w, h, args.out.display());
     Ok(Outcome::Success)
