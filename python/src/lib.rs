@@ -4,7 +4,7 @@
 //! the work (the same calls the CLI makes), and converts the result, records as JSON text that
 //! the pure-Python layer (`python/interlock/__init__.py`) turns into objects. Long runs release
 //! the GIL and run on a worker thread while the calling thread relays progress to a Python
-//! callback and watches for Ctrl-C ([`run::supervised`]).
+//! callback and watches for Ctrl-C (`run::supervised`).
 //!
 //! Errors: [`InputError`] (a `ValueError`) for bad input, the CLI's exit 2; [`TaskError`] (a
 //! `RuntimeError`) when the task fails, the CLI's exit 1; `OSError` when a file cannot be read or
