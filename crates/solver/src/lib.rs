@@ -39,6 +39,7 @@ mod closure;
 mod disassembly;
 mod error;
 mod expand;
+mod expander;
 mod interlocking;
 mod kernel_graph;
 mod level;
@@ -53,6 +54,7 @@ use interlock_model::Puzzle;
 pub use disassembly::{Completion, Disassembly, GraphRef, GraphStats, SeparatedPart, Separation};
 pub use error::SolveError;
 pub use expand::Removal;
+pub use expander::Expander;
 pub use interlocking::LockState;
 pub use kernel_graph::{KernelGraph, KernelStats};
 pub use level::LevelSearch;
@@ -191,7 +193,7 @@ impl Analysis {
     }
 }
 
-fn check_limits(puzzle: &Puzzle) -> Result<(), SolveError> {
+pub(crate) fn check_limits(puzzle: &Puzzle) -> Result<(), SolveError> {
     let dims = puzzle.dims().as_array();
     if dims.iter().any(|&d| d > MAX_SOLVER_DIM) {
         return Err(SolveError::GridTooLarge { dims, max: MAX_SOLVER_DIM });
