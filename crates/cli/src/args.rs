@@ -96,6 +96,13 @@ pub enum Command {
     /// Serves on 127.0.0.1 only (a free port unless --port), prints the URL and opens the
     /// browser unless --no-open; stops with Ctrl-C. Works offline: the page is in the binary.
     Studio(StudioArgs),
+    /// Run a command over several local processes, as a cluster on this machine: writes a
+    /// loopback hostfile on free ports and starts every process with `--cluster` and
+    /// `--process`; the first to fail (or Ctrl-C) ends them all.
+    ///
+    /// For example `interlock cluster --processes 2 -- analyze --json big.puz`. On many machines,
+    /// start `interlock analyze --cluster HOSTFILE --process I ...` on each instead.
+    Cluster(ClusterArgs),
     /// Shell completions for bash, zsh, fish, elvish or PowerShell, on standard output.
     ///
     /// For example `interlock completions bash > ~/.local/share/bash-completion/completions/interlock`,
@@ -106,6 +113,20 @@ pub enum Command {
     ///
     /// For example `interlock man | man -l -`.
     Man(ManArgs),
+}
+
+/// Flags of `interlock cluster`.
+#[derive(clap::Args, Debug)]
+pub struct ClusterArgs {
+    /// Processes to start (1 to 64).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=64))]
+    pub processes: u16,
+    /// Worker threads per process.
+    #[arg(long, value_name = "W", default_value_t = 1)]
+    pub workers: usize,
+    /// The command and its flags, after `--` (today: `analyze`).
+    #[arg(last = true, required = true, value_name = "COMMAND")]
+    pub command: Vec<String>,
 }
 
 /// Flags of `interlock completions`.
@@ -240,6 +261,20 @@ pub struct AnalyzeArgs {
     /// a high-level puzzle whose kernel graph is huge then takes the time its level takes.
     #[arg(long, value_name = "N|max", default_value = "200000", value_parser = parse_kernel_budget)]
     pub kernel_budget: KernelBudget,
+    /// Count the kernel graph over every process listed in this hostfile (one host:port a line,
+    /// process 0 first; timely's format), each holding its share of the configurations; one
+    /// FILE. Process 0 prints the report.
+    #[arg(long, value_name = "HOSTFILE", requires = "process")]
+    pub cluster: Option<PathBuf>,
+    /// This process's index in the --cluster hostfile (0 prints the report).
+    #[arg(long, value_name = "I", requires = "cluster")]
+    pub process: Option<usize>,
+    /// Worker threads of this process in a --cluster run.
+    #[arg(long, value_name = "W", default_value_t = 1, requires = "cluster")]
+    pub workers: usize,
+    /// How long a --cluster process waits for the others to connect.
+    #[arg(long, value_name = "SECONDS", default_value_t = 60.0, requires = "cluster", value_parser = parse_seconds)]
+    pub connect_timeout: f64,
 }
 
 /// `--kernel-budget`: a number of configurations, or none (`max`).

@@ -36,6 +36,7 @@ fn main() -> ExitCode {
         args::Command::Convert(a) => cmd::convert::run(a),
         args::Command::Assemble(a) => cmd::assemble::run(a),
         args::Command::Studio(a) => cmd::studio::run(a),
+        args::Command::Cluster(a) => cmd::cluster::launch(&a),
         args::Command::Completions(a) => cmd::docs::completions(&a),
         args::Command::Man(a) => cmd::docs::man(&a),
     };

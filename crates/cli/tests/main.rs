@@ -2,6 +2,7 @@
 
 mod analyze;
 mod atomic;
+mod cluster;
 mod conventions;
 mod convert;
 mod crafted;

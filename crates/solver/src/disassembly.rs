@@ -126,6 +126,13 @@ impl Disassembly {
 
     /// Counts of the complete graph whose kernel part is `kernel`.
     pub fn stats(&self, kernel: &SearchGraph) -> GraphStats {
+        self.stats_given(kernel.len(), kernel.num_edges())
+    }
+
+    /// Counts of the complete graph whose kernel part has `configurations` and `links` (no
+    /// pseudo nodes): for a kernel graph counted elsewhere (over a cluster), this disassembly
+    /// having started from its nearest target.
+    pub fn stats_given(&self, configurations: usize, links: usize) -> GraphStats {
         let singles = self
             .separations
             .iter()
@@ -133,10 +140,8 @@ impl Disassembly {
             .filter(|p| !matches!(p, SeparatedPart::Assembly { .. }))
             .count();
         GraphStats {
-            nodes: kernel.len() + self.parts.iter().map(SearchGraph::len).sum::<usize>() + singles,
-            edges: kernel.num_edges()
-                + self.parts.iter().map(SearchGraph::num_edges).sum::<usize>()
-                + 2 * self.separations.len(),
+            nodes: configurations + self.parts.iter().map(SearchGraph::len).sum::<usize>() + singles,
+            edges: links + self.parts.iter().map(SearchGraph::num_edges).sum::<usize>() + 2 * self.separations.len(),
         }
     }
 }

@@ -72,6 +72,9 @@ struct Outputs {
 }
 
 pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
+    if args.cluster.is_some() {
+        return super::cluster::analyze(&args);
+    }
     for dir in [&args.dot, &args.motion].into_iter().flatten() {
         std::fs::create_dir_all(dir)
             .map_err(|source| interlock_formats::OutputError::Write { path: dir.clone(), source })?;
@@ -109,11 +112,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     if !args.json {
-        writeln!(
-            out,
-            "{:<44} {:>2} {:>8} {:>5}  {:>16}  {:>11}  state",
-            "file", "K", "dims", "level", "kernel N/E/T", "complete N/E"
-        )?;
+        write_header(&mut out)?;
     }
     let shown = shown_names(&args.files);
     for (r, shown) in results.iter().zip(&shown) {
@@ -239,7 +238,16 @@ fn shown_names(files: &[PathBuf]) -> Vec<String> {
         .collect()
 }
 
-fn write_row(out: &mut impl Write, name: &str, r: &FileReport, plan: bool) -> std::io::Result<()> {
+/// The table's first line.
+pub(super) fn write_header(out: &mut impl Write) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "{:<44} {:>2} {:>8} {:>5}  {:>16}  {:>11}  state",
+        "file", "K", "dims", "level", "kernel N/E/T", "complete N/E"
+    )
+}
+
+pub(super) fn write_row(out: &mut impl Write, name: &str, r: &FileReport, plan: bool) -> std::io::Result<()> {
     let dims = r.dims.map(|[w, h, d]| format!("{w}x{h}x{d}")).unwrap_or_else(|| "-".into());
     let level = r.level.map(|l| l.to_string()).unwrap_or_else(|| "-".into());
     let kernel = match (r.kernel_graph, r.kernel_graph_status) {

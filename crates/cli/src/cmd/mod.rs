@@ -2,6 +2,7 @@
 
 pub mod analyze;
 pub mod assemble;
+pub mod cluster;
 pub mod convert;
 pub mod design;
 pub mod docs;

@@ -1,0 +1,198 @@
+//! `interlock analyze --cluster`: the kernel graph counted over the processes of a hostfile
+//! (`interlock_cluster`), the level and plan from the single solver's search to the first
+//! removal on process 0; and `interlock cluster`, the launcher of local processes.
+
+use std::io::Write;
+use std::process::{Child, Command, Stdio};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use anyhow::{Context, bail};
+use interlock_cluster::{ClusterSpec, KernelOutcome, hostfile, kernel_counts, settings_hash};
+use interlock_formats::{CompleteSizes, FileReport, KernelSizes, State};
+use interlock_solver::{Completion, Solver, SolverOptions};
+
+use crate::Outcome;
+use crate::args::{AnalyzeArgs, ClusterArgs};
+
+pub fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Outcome> {
+    let (Some(hostfile), Some(process)) = (&args.cluster, args.process) else {
+        bail!("--cluster needs --process I");
+    };
+    let [file] = args.files.as_slice() else {
+        bail!("--cluster analyses one FILE at a time ({} given)", args.files.len());
+    };
+    if args.dot.is_some() {
+        bail!("--dot needs the whole kernel graph on one machine; leave it out with --cluster");
+    }
+    let spec = ClusterSpec {
+        addresses: hostfile::read_hostfile(hostfile)?,
+        process,
+        workers: args.workers,
+        timeout: Duration::from_secs_f64(args.connect_timeout),
+    };
+    spec.check()?;
+    let shown = file.display().to_string();
+    let (puzzle, groups) = interlock_xmpuzzle::load_puzzle_with_groups(file, args.problem)?;
+    if puzzle.num_pieces() < 2 {
+        bail!("{shown}: one piece only: nothing to take apart");
+    }
+    let bytes = std::fs::read(file).with_context(|| format!("reading {shown}"))?;
+    let settings = settings_hash(&[&bytes, &args.max_configs.to_le_bytes(), &args.problem.to_le_bytes()]);
+    let start = std::time::Instant::now();
+    let counts = kernel_counts(&spec, &puzzle, args.max_configs, settings)?;
+    let seconds = start.elapsed().as_secs_f64();
+    let processes = spec.addresses.len();
+    let held: u64 = counts.held.iter().sum();
+    let counted = match counts.outcome {
+        KernelOutcome::Counted(c) => c,
+        KernelOutcome::OverBudget { held } => {
+            eprintln!(
+                "interlock: {shown}: disassembly graph too large: {held} configurations on {processes} process(es) when one went over its budget of {} (raise --max-configs, a per-process budget, or add processes)",
+                args.max_configs
+            );
+            if process == 0 {
+                let report = FileReport::failed(
+                    &shown,
+                    Some(&puzzle),
+                    "kernel graph over --max-configs".into(),
+                    State::TooLarge,
+                );
+                print(args, &shown, &report)?;
+            }
+            return Ok(Outcome::TaskFailed);
+        }
+        KernelOutcome::Mismatch => bail!("{}", interlock_cluster::ClusterError::Mismatch),
+    };
+    eprintln!(
+        "interlock: process {process}: kernel graph of {} configurations counted over {processes} process(es) x {} worker(s) in {} rounds, {seconds:.2} s; this process held {held} ({:.0} configurations/s overall)",
+        counted.nodes - counted.targets,
+        spec.workers,
+        counted.rounds,
+        (counted.nodes - counted.targets) as f64 / seconds.max(1e-9)
+    );
+    if process != 0 {
+        return Ok(Outcome::Success);
+    }
+    // The level and the plan: the single solver's search up to the first removal (the same
+    // target and path as the whole graph's), then the complete disassembly from it.
+    let options = SolverOptions {
+        kernel_budget: Some(0),
+        groups,
+        ..SolverOptions::with_budget(usize::try_from(args.max_configs).unwrap_or(usize::MAX))
+    };
+    let analysis = Solver::new(&puzzle, options)?.analyze()?;
+    let mut report = FileReport::analysed(&shown, &puzzle, &analysis);
+    let (configurations, links) =
+        ((counted.nodes - counted.targets) as usize, (counted.edges - counted.targets) as usize);
+    report.kernel_graph = Some(KernelSizes {
+        nodes: counted.nodes as usize,
+        edges: counted.edges as usize,
+        targets: counted.targets as usize,
+    });
+    report.kernel_graph_status = None;
+    report.complete_graph = analysis
+        .disassembly
+        .as_ref()
+        .filter(|d| d.completion == Completion::Complete)
+        .map(|d| d.stats_given(configurations, links))
+        .map(|s| CompleteSizes { nodes: s.nodes, edges: s.edges });
+    if let (Some(dir), Some(d)) = (&args.motion, &analysis.disassembly) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let path = dir.join("animation.motion.xml");
+        interlock_formats::write_atomic(&path, interlock_formats::motion_xml(&puzzle, &d.plan).as_bytes())?;
+    }
+    print(args, &shown, &report)?;
+    Ok(match report.state {
+        Some(State::TooLarge | State::Stopped) => Outcome::TaskFailed,
+        _ => Outcome::Success,
+    })
+}
+
+fn print(args: &AnalyzeArgs, shown: &str, report: &FileReport) -> anyhow::Result<()> {
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    for w in &report.warnings {
+        eprintln!("interlock: {shown}: warning: {w}");
+    }
+    if args.json {
+        writeln!(out, "{}", report.to_json_line())?;
+    } else {
+        super::analyze::write_header(&mut out)?;
+        super::analyze::write_row(&mut out, shown, report, args.plan)?;
+    }
+    out.flush()?;
+    Ok(())
+}
+
+/// `interlock cluster --processes N -- COMMAND...`: N local processes on a loopback hostfile;
+/// process 0's standard output is this one's; the first process to fail, or Ctrl-C, ends all.
+pub fn launch(args: &ClusterArgs) -> anyhow::Result<Outcome> {
+    let Some(first) = args.command.first() else { bail!("give the command after --, e.g. -- analyze FILE") };
+    if first != "analyze" {
+        bail!("interlock cluster runs `analyze` today (the command after -- was {first:?})");
+    }
+    if args.command.iter().any(|a| a == "--cluster" || a == "--process" || a.starts_with("--cluster=")) {
+        bail!("leave --cluster and --process out: interlock cluster sets them");
+    }
+    let n = usize::from(args.processes);
+    let addresses = hostfile::loopback_hostfile(n)?;
+    let dir = tempfile::tempdir().context("making a folder for the hostfile")?;
+    let hostfile = dir.path().join("hostfile");
+    std::fs::write(&hostfile, addresses.join("\n") + "\n").context("writing the hostfile")?;
+    let exe = std::env::current_exe().context("finding the interlock binary")?;
+    let interrupted = Arc::new(AtomicBool::new(false));
+    let flag = interrupted.clone();
+    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    let mut children: Vec<Child> = Vec::new();
+    for i in 0..n {
+        let child = Command::new(&exe)
+            .args(&args.command)
+            .arg("--cluster")
+            .arg(&hostfile)
+            .args(["--process", &i.to_string(), "--workers", &args.workers.to_string()])
+            .stdin(Stdio::null())
+            .stdout(if i == 0 { Stdio::inherit() } else { Stdio::null() })
+            .spawn();
+        match child {
+            Ok(c) => children.push(c),
+            Err(e) => {
+                stop(&mut children);
+                bail!("starting process {i}: {e}");
+            }
+        }
+    }
+    let mut codes: Vec<Option<i32>> = vec![None; n];
+    loop {
+        for (i, c) in children.iter_mut().enumerate() {
+            if codes[i].is_none()
+                && let Some(status) = c.try_wait().context("waiting for a process")?
+            {
+                codes[i] = Some(status.code().unwrap_or(130));
+            }
+        }
+        if let Some((i, code)) = codes.iter().enumerate().find_map(|(i, c)| c.filter(|&c| c != 0).map(|c| (i, c))) {
+            stop(&mut children);
+            eprintln!("interlock: cluster: process {i} exited with status {code}; the others were stopped");
+            return Ok(match code {
+                1 => Outcome::TaskFailed,
+                _ => Outcome::BadInput,
+            });
+        }
+        if codes.iter().all(Option::is_some) {
+            return Ok(Outcome::Success);
+        }
+        if interrupted.load(Ordering::SeqCst) {
+            stop(&mut children);
+            bail!("interrupted: every process of the cluster was stopped");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+fn stop(children: &mut [Child]) {
+    for c in children.iter_mut() {
+        let _ = c.kill();
+        let _ = c.wait();
+    }
+}
