@@ -60,6 +60,9 @@ const TARGETS: usize = 3;
 const OVER_BUDGET: usize = 4;
 const SETTINGS: usize = 5;
 
+/// Expansions between two steps of the worker during a round.
+const STEP_EVERY: usize = 1024;
+
 const QUEUED: u8 = 1;
 const EXPANDED: u8 = 2;
 const REMOVAL: u8 = 4;
@@ -191,28 +194,14 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
     let mut tally_in: In<Tally> = InputHandle::new();
     let reach_probe = ProbeHandle::new();
     let tally_probe = ProbeHandle::new();
-    {
-        let (sink, probe) = (received.clone(), reach_probe.clone());
-        worker.dataflow::<u64, _, _>(|scope| {
-            let stream = scope.input_from(&mut reach_in).container::<Vec<_>>().probe_with(&probe);
-            stream.sink(Exchange::new(|m: &Reached| m.hash), "owners", move |(input, _)| {
-                input.for_each(|cap, data| {
-                    let t = cap.least().copied().unwrap_or(0);
-                    sink.borrow_mut().extend(data.drain(..).map(|d| (t, d)));
-                });
-            });
-        });
-        let (sink, probe) = (tallies.clone(), tally_probe.clone());
-        worker.dataflow::<u64, _, _>(|scope| {
-            let stream = scope.input_from(&mut tally_in).container::<Vec<_>>().probe_with(&probe);
-            stream.sink(Exchange::new(|t: &Tally| t.dest), "tallies", move |(input, _)| {
-                input.for_each(|cap, data| {
-                    let t = cap.least().copied().unwrap_or(0);
-                    sink.borrow_mut().extend(data.drain(..).map(|d| (t, d)));
-                });
-            });
-        });
-    }
+    worker.dataflow::<u64, _, _>(|scope| {
+        let stream = scope.input_from(&mut reach_in).container::<Vec<_>>();
+        collect(stream, Exchange::new(|m: &Reached| m.hash), &received, &reach_probe);
+    });
+    worker.dataflow::<u64, _, _>(|scope| {
+        let stream = scope.input_from(&mut tally_in).container::<Vec<_>>();
+        collect(stream, Exchange::new(|t: &Tally| t.dest), &tallies, &tally_probe);
+    });
     let mut share = Share {
         width,
         table: HashTable::new(),
@@ -235,6 +224,8 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
     }
 
     let mut round = 0u64;
+    let mut expanded = 0usize;
+    let mut seen: FxHashSet<u64> = FxHashSet::default();
     let mut neighbours: Vec<[i16; 3]> = Vec::new();
     let mut config: Vec<[i16; 3]> = vec![[0; 3]; n];
     loop {
@@ -248,7 +239,7 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
             let removal = expander.expand(&config, &mut neighbours);
             share.flags[c as usize] |= EXPANDED;
             let (c_hash, c_gid) = (share.hashes[c as usize], share.gid(c));
-            let mut seen: FxHashSet<u64> = FxHashSet::default();
+            seen.clear();
             for m in neighbours.chunks_exact(n) {
                 let flat: Vec<i16> = m.iter().flatten().copied().collect();
                 let hash = hash_config(&flat);
@@ -266,9 +257,15 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
             if removal {
                 share.flags[c as usize] |= REMOVAL;
                 share.targets += 1;
-                share.partial.insert(c, seen);
+                share.partial.insert(c, seen.iter().copied().collect());
             }
             share.settle(c);
+            // Let the exchange move what is sent so far, so that a round's messages do not all
+            // wait in buffers at once.
+            expanded += 1;
+            if expanded % STEP_EVERY == 0 {
+                worker.step();
+            }
         }
         round += 1;
         reach_in.advance_to(round);
@@ -276,10 +273,8 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
             worker.step();
         }
         // What reached this worker's configurations.
-        let mut batch = take_round(&received, round - 1);
-        // Arrival order differs between runs; the queue order must not.
-        batch.sort_unstable_by(|a, b| (a.hash, &a.config, a.from_gid).cmp(&(b.hash, &b.config, b.from_gid)));
-        for m in batch {
+        // (Arrival order differs between runs; the counts do not depend on it.)
+        for m in take_round(&received, round - 1) {
             let (id, _) = share.find_or_add(m.hash, &m.config);
             if !m.from_removal && share.flags[id as usize] & QUEUED == 0 {
                 share.flags[id as usize] |= QUEUED;
@@ -344,6 +339,30 @@ fn all_sum(
         worker.step();
     }
     take_round(tallies, *round - 1).iter().map(|t| t.values[EDGES]).sum()
+}
+
+/// Sends `stream` through `pact` into `buffer`, each record with its round, and makes `probe`
+/// pass a round only once this worker holds every record of it. (A probe before the exchange
+/// would pass while records are still in flight.)
+fn collect<'scope, D: timely::ExchangeData, P>(
+    stream: timely::dataflow::Stream<'scope, u64, Vec<D>>,
+    pact: P,
+    buffer: &Rc<RefCell<Vec<(u64, D)>>>,
+    probe: &ProbeHandle<u64>,
+) where
+    P: timely::dataflow::channels::pact::ParallelizationContract<u64, Vec<D>>,
+{
+    let sink = buffer.clone();
+    stream
+        .unary::<timely::container::CapacityContainerBuilder<Vec<()>>, _, _, _>(pact, "collect", move |_, _| {
+            move |input, _output| {
+                input.for_each(|cap, data| {
+                    let t = cap.least().copied().unwrap_or(0);
+                    sink.borrow_mut().extend(data.drain(..).map(|d| (t, d)));
+                });
+            }
+        })
+        .probe_with(probe);
 }
 
 /// The records of `round` that arrived, leaving later ones for their round.
