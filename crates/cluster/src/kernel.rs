@@ -263,7 +263,7 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
             // Let the exchange move what is sent so far, so that a round's messages do not all
             // wait in buffers at once.
             expanded += 1;
-            if expanded % STEP_EVERY == 0 {
+            if expanded.is_multiple_of(STEP_EVERY) {
                 worker.step();
             }
         }
