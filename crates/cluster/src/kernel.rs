@@ -163,6 +163,26 @@ impl Share {
         }
     }
 
+    /// Takes in every record that has arrived, whatever its round: which configurations exist,
+    /// which are queued and which links are counted do not depend on the order records come
+    /// in (a record for a configuration not expanded yet waits with it), so a round's records
+    /// are absorbed as they arrive instead of piling up until its end.
+    fn absorb(&mut self, received: &Rc<RefCell<Vec<(u64, Reached)>>>) {
+        let batch = std::mem::take(&mut *received.borrow_mut());
+        for (_, m) in batch {
+            // A process started on another puzzle: skipped here, refused at the round's tally.
+            if m.config.len() != self.width {
+                continue;
+            }
+            let (id, _) = self.find_or_add(m.hash, &m.config);
+            if !m.from_removal && self.flags[id as usize] & QUEUED == 0 {
+                self.flags[id as usize] |= QUEUED;
+                self.frontier.push(id);
+            }
+            self.link(id, m.from_hash, m.from_gid);
+        }
+    }
+
     /// Links that waited for `id`, now that it is expanded.
     fn settle(&mut self, id: u32) {
         if let Some(list) = self.waiting.remove(&id) {
@@ -186,8 +206,8 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
     let n = expander.num_pieces();
     let width = 3 * n;
 
-    // What arrived, with its round: a worker that is ahead may already send the next round's
-    // records while this one still reads the last.
+    // What arrived, with its round (tallies are read a round at a time; configurations are
+    // absorbed as they come, see `Share::absorb`).
     let received: Rc<RefCell<Vec<(u64, Reached)>>> = Rc::default();
     let tallies: Rc<RefCell<Vec<(u64, Tally)>>> = Rc::default();
     let mut reach_in: In<Reached> = InputHandle::new();
@@ -265,23 +285,16 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
             expanded += 1;
             if expanded.is_multiple_of(STEP_EVERY) {
                 worker.step();
+                share.absorb(&received);
             }
         }
         round += 1;
         reach_in.advance_to(round);
         while reach_probe.less_than(reach_in.time()) {
             worker.step();
+            share.absorb(&received);
         }
-        // What reached this worker's configurations.
-        // (Arrival order differs between runs; the counts do not depend on it.)
-        for m in take_round(&received, round - 1) {
-            let (id, _) = share.find_or_add(m.hash, &m.config);
-            if !m.from_removal && share.flags[id as usize] & QUEUED == 0 {
-                share.flags[id as usize] |= QUEUED;
-                share.frontier.push(id);
-            }
-            share.link(id, m.from_hash, m.from_gid);
-        }
+        share.absorb(&received);
         // Counts to every worker, then the sums.
         let held = share.hashes.len() as u64;
         let values =
