@@ -222,6 +222,7 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
         let stream = scope.input_from(&mut tally_in).container::<Vec<_>>();
         collect(stream, Exchange::new(|t: &Tally| t.dest), &tallies, &tally_probe);
     });
+    let mut tally = Tallies { input: tally_in, buffer: tallies, probe: tally_probe, round: 0, peers };
     let mut share = Share {
         width,
         table: HashTable::new(),
@@ -299,26 +300,20 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
         let held = share.hashes.len() as u64;
         let values =
             [share.frontier.len() as u64, held, share.links, share.targets, u64::from(held > max_configs), settings];
-        for dest in 0..peers {
-            tally_in.send(Tally { dest, values });
-        }
-        tally_in.advance_to(round);
-        while tally_probe.less_than(tally_in.time()) {
-            worker.step();
-        }
-        let all = take_round(&tallies, round - 1);
-        if all.iter().any(|t| t.values[SETTINGS] != settings) {
+        let all = tally.exchange(worker, values);
+        if all.iter().any(|v| v[SETTINGS] != settings) {
             return KernelOutcome::Mismatch;
         }
-        let sum = |k: usize| all.iter().map(|t| t.values[k]).sum::<u64>();
+        let sum = |k: usize| all.iter().map(|v| v[k]).sum::<u64>();
         if sum(OVER_BUDGET) > 0 {
             return KernelOutcome::OverBudget { held: sum(NODES) };
         }
         if sum(FRONTIER) == 0 {
             // Links still waiting belong to configurations that were never expanded: seen
             // from one end only.
-            let waiting: u64 = share.waiting.values().map(|v| v.len() as u64).sum();
-            let links = sum(EDGES) + all_sum(worker, &mut tally_in, &tallies, &tally_probe, &mut round, waiting, peers);
+            let mut values = [0; TALLY];
+            values[EDGES] = share.waiting.values().map(|v| v.len() as u64).sum();
+            let links = sum(EDGES) + tally.exchange(worker, values).iter().map(|v| v[EDGES]).sum::<u64>();
             let targets = sum(TARGETS);
             return KernelOutcome::Counted(KernelCounts {
                 nodes: sum(NODES) + targets,
@@ -331,27 +326,28 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
     }
 }
 
-/// The sum over all workers of `value` (one more exchange of tallies).
-fn all_sum(
-    worker: &mut Worker,
-    input: &mut In<Tally>,
-    tallies: &Rc<RefCell<Vec<(u64, Tally)>>>,
-    probe: &ProbeHandle<u64>,
-    round: &mut u64,
-    value: u64,
+/// The exchange of every worker's numbers with every worker, one round of its own at a time.
+struct Tallies {
+    input: In<Tally>,
+    buffer: Rc<RefCell<Vec<(u64, Tally)>>>,
+    probe: ProbeHandle<u64>,
+    round: u64,
     peers: u64,
-) -> u64 {
-    for dest in 0..peers {
-        let mut values = [0; TALLY];
-        values[EDGES] = value;
-        input.send(Tally { dest, values });
+}
+
+impl Tallies {
+    /// Sends `values` to every worker and returns what every worker sent (this one's included).
+    fn exchange(&mut self, worker: &mut Worker, values: [u64; TALLY]) -> Vec<[u64; TALLY]> {
+        for dest in 0..self.peers {
+            self.input.send(Tally { dest, values });
+        }
+        self.round += 1;
+        self.input.advance_to(self.round);
+        while self.probe.less_than(self.input.time()) {
+            worker.step();
+        }
+        take_round(&self.buffer, self.round - 1).into_iter().map(|t| t.values).collect()
     }
-    *round += 1;
-    input.advance_to(*round);
-    while probe.less_than(input.time()) {
-        worker.step();
-    }
-    take_round(tallies, *round - 1).iter().map(|t| t.values[EDGES]).sum()
 }
 
 /// Sends `stream` through `pact` into `buffer`, each record with its round, and makes `probe`

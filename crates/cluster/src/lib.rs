@@ -179,22 +179,11 @@ pub fn kernel_counts(
     settings: u64,
 ) -> Result<ProcessCounts, ClusterError> {
     Expander::new(puzzle)?;
-    let (builders, others) = connect(spec)?;
-    let puzzle = Arc::new(puzzle.clone());
-    let per_worker = (max_configs / spec.workers as u64).max(1);
-    let guards = timely::execute::execute_from(builders, others, timely::WorkerConfig::default(), move |w| {
-        count_kernel(w, &puzzle, per_worker, settings)
-    })
-    .map_err(ClusterError::Timely)?;
-    let results: Vec<KernelOutcome> =
-        guards.join().into_iter().collect::<Result<_, _>>().map_err(ClusterError::Timely)?;
-    let held = results.iter().map(|r| if let KernelOutcome::Counted(c) = r { c.held } else { 0 }).collect();
-    let outcome = match results.into_iter().next() {
-        Some(KernelOutcome::Mismatch) => return Err(ClusterError::Mismatch),
-        Some(o) => o,
-        None => return Err(ClusterError::Timely("no worker ran".into())),
-    };
-    Ok(ProcessCounts { outcome, held })
+    let counts = run_workers(connect(spec)?, puzzle, spec.workers, max_configs, settings)?;
+    if counts.outcome == KernelOutcome::Mismatch {
+        return Err(ClusterError::Mismatch);
+    }
+    Ok(counts)
 }
 
 /// [`kernel_counts`] on this process alone with `workers` threads (no network): the same
@@ -205,11 +194,22 @@ pub fn kernel_counts(
 pub fn kernel_counts_local(puzzle: &Puzzle, workers: usize, max_configs: u64) -> Result<ProcessCounts, ClusterError> {
     Expander::new(puzzle)?;
     let config = if workers <= 1 { timely::Config::thread() } else { timely::Config::process(workers) };
-    let (builders, others) = config.communication.try_build().map_err(ClusterError::Timely)?;
+    let communication = config.communication.try_build().map_err(ClusterError::Timely)?;
+    run_workers(communication, puzzle, workers.max(1), max_configs, 0)
+}
+
+/// Runs [`count_kernel`] on the workers of `communication`, `max_configs` shared among them.
+fn run_workers(
+    (builders, others): Communication,
+    puzzle: &Puzzle,
+    workers: usize,
+    max_configs: u64,
+    settings: u64,
+) -> Result<ProcessCounts, ClusterError> {
     let puzzle = Arc::new(puzzle.clone());
-    let per_worker = (max_configs / workers.max(1) as u64).max(1);
+    let per_worker = (max_configs / workers as u64).max(1);
     let guards = timely::execute::execute_from(builders, others, timely::WorkerConfig::default(), move |w| {
-        count_kernel(w, &puzzle, per_worker, 0)
+        count_kernel(w, &puzzle, per_worker, settings)
     })
     .map_err(ClusterError::Timely)?;
     let results: Vec<KernelOutcome> =

@@ -136,14 +136,20 @@ pub(crate) fn voxelize_mesh_into(
     Ok(verdict)
 }
 
-/// Voxel meshes with `gap` (a fraction of a voxel taken off every side) at `voxel_mm` per voxel.
-fn piece_meshes(puzzle: &Puzzle, gap: f64, voxel_mm: f64) -> Result<Vec<TriMesh>, Refusal> {
+/// The page's gap and voxel size, or why they cannot be printed.
+fn check_sizes(gap: f64, voxel_mm: f64) -> Result<(), Refusal> {
     if !(0.0..0.5).contains(&gap) {
         return Err(Refusal::bad(format!("gap {gap}: give a fraction of the voxel from 0 up to 0.5")));
     }
-    if !(1e-3..=1e5).contains(&voxel_mm) {
+    if !interlock_print::VOXEL_MM_RANGE.contains(&voxel_mm) {
         return Err(Refusal::bad(format!("voxel size {voxel_mm} mm: give 0.001 to 100000")));
     }
+    Ok(())
+}
+
+/// Voxel meshes with `gap` (a fraction of a voxel taken off every side) at `voxel_mm` per voxel.
+fn piece_meshes(puzzle: &Puzzle, gap: f64, voxel_mm: f64) -> Result<Vec<TriMesh>, Refusal> {
+    check_sizes(gap, voxel_mm)?;
     let scale = voxel_mm / puzzle.voxel_size()[0];
     (0..puzzle.num_pieces())
         .map(|p| {
@@ -158,8 +164,7 @@ fn piece_meshes(puzzle: &Puzzle, gap: f64, voxel_mm: f64) -> Result<Vec<TriMesh>
 /// 3MF at the page's voxel size, with the mechanical check of `interlock export --mesh`: a
 /// piece that fails still downloads (the user sees why and decides), the reasons in `check`.
 fn smooth_download(puzzle: &Puzzle, mesh: &TriMesh, name: &str, query: ExportQuery) -> Result<Download, Refusal> {
-    // Validates the gap and voxel size as the voxel pieces do.
-    piece_meshes(puzzle, query.gap, query.voxel_mm)?;
+    check_sizes(query.gap, query.voxel_mm)?;
     let cut = interlock_boolean::checked_smooth_pieces(puzzle, mesh, query.gap, name)
         .map_err(|e| Refusal::unprocessable(format!("cutting smooth pieces: {e}")))?;
     let scale = query.voxel_mm / puzzle.voxel_size()[0];
