@@ -42,8 +42,9 @@ pub enum IllegalMove {
     /// Two pieces share a cell.
     #[error("pieces {0} and {1} overlap in this configuration")]
     Overlap(usize, usize),
-    /// A piece index out of range.
-    #[error("there is no piece {0} (pieces are numbered from 1 to {1})")]
+    /// A piece index out of range: the index asked for (0-based) and the number of pieces. The
+    /// message numbers from 1, widened so that the largest index does not wrap around to 0.
+    #[error("there is no piece {asked} (pieces are numbered from 1 to {pieces})", asked = *.0 as u128 + 1, pieces = .1)]
     NoSuchPiece(usize, usize),
     /// No piece, or every piece, chosen.
     #[error("choose some of the pieces, not none or all of them")]
@@ -89,7 +90,7 @@ impl Solver {
             return Err(IllegalMove::MovedReference);
         }
         if let Some(&p) = group.iter().find(|&&p| p >= n) {
-            return Err(IllegalMove::NoSuchPiece(p + 1, n));
+            return Err(IllegalMove::NoSuchPiece(p, n));
         }
         if distance == 0 || distance > MAX_DISTANCE {
             return Err(IllegalMove::BadDistance);

@@ -78,7 +78,10 @@ fn bad_move_requests_get_reasons() {
     assert_eq!(solver.try_move(&home, &[], Direction::ALL[0], 1), Err(IllegalMove::BadGroup));
     let all: Vec<usize> = (0..n).collect();
     assert_eq!(solver.try_move(&home, &all, Direction::ALL[0], 1), Err(IllegalMove::BadGroup));
-    assert_eq!(solver.try_move(&home, &[n], Direction::ALL[0], 1), Err(IllegalMove::NoSuchPiece(n + 1, n)));
+    assert_eq!(solver.try_move(&home, &[n], Direction::ALL[0], 1), Err(IllegalMove::NoSuchPiece(n, n)));
+    // The largest index is named as it is, not wrapped around to piece 0.
+    let far = solver.try_move(&home, &[usize::MAX], Direction::ALL[0], 1).expect_err("no such piece");
+    assert_eq!(far.to_string(), format!("there is no piece 18446744073709551616 (pieces are numbered from 1 to {n})"));
     assert_eq!(solver.try_move(&home, &[0], Direction::ALL[0], 0), Err(IllegalMove::BadDistance));
     assert_eq!(solver.try_move(&home, &[0], Direction::ALL[0], 5000), Err(IllegalMove::BadDistance));
     let mut moved = home.clone();

@@ -17,6 +17,21 @@ function say(text, kind = 'error') {
   if (text && kind === 'error') m.scrollIntoView({ block: 'nearest' });
 }
 
+/// The verdict's rows as a definition list. Every text goes in as text, never as markup: the
+/// puzzle's name comes from a file name or a request, and a name like `<img onerror=…>` must
+/// show as those characters, not run.
+function showRows(rows) {
+  $('verdict').replaceChildren(...rows.flatMap(([k, [text, cls]]) => {
+    const dt = document.createElement('dt');
+    dt.textContent = k;
+    const dd = document.createElement('dd');
+    dd.textContent = text;
+    if (cls) dd.className = cls;
+    dd.dataset.key = k;
+    return [dt, dd];
+  }));
+}
+
 function showVerdict(v) {
   page.verdict = v;
   page.verdicts += 1;
@@ -33,10 +48,10 @@ function showVerdict(v) {
     // One piece is a shape, not a puzzle: say what to do next rather than "dead lock".
     rows.splice(1, 4, ['next', ['one piece so far: design it (2) or give voxels to other pieces (3)']]);
   }
-  $('verdict').innerHTML = rows.map(([k, [text, cls]]) => `<dt>${k}</dt><dd class="${cls ?? ''}" data-key="${k}">${text}</dd>`).join('');
+  showRows(rows);
   $('run-modify').disabled = v.pieces < 2 || !v.disassemblable;
   $('run-modify').title = v.disassemblable ? 'Raise the level of the current puzzle' : 'Modify needs a puzzle that comes fully apart';
-  $('stl-piece').innerHTML = Array.from({ length: v.pieces }, (_, i) => `<option value="${i + 1}">piece ${i + 1}</option>`).join('');
+  $('stl-piece').replaceChildren(...Array.from({ length: v.pieces }, (_, i) => new Option(`piece ${i + 1}`, String(i + 1))));
   for (const a of document.querySelectorAll('#downloads a')) a.classList.remove('off');
   $('mesh-row').hidden = !v.from_mesh;
   $('smooth-link').hidden = !v.from_mesh;
@@ -55,7 +70,7 @@ function adopt(v) {
 let pending = Promise.resolve();
 function edited(grid) {
   if (!grid.labels.some((l) => l > 0)) {
-    $('verdict').innerHTML = '<dt>puzzle</dt><dd>draw some voxels: pick a layer, then click or drag over the cells</dd>';
+    showRows([['puzzle', ['draw some voxels: pick a layer, then click or drag over the cells']]]);
     return pending;
   }
   pending = pending.then(async () => {
@@ -128,6 +143,16 @@ $('optimize').onclick = () => jobs.start('/api/voxelize', { resolution: Number($
 // Downloads of the current puzzle, with the gap and voxel size of the page. Fetched rather than
 // followed, so a refusal (a gap out of range) or a failed mechanical check shows here, beside the
 // links, instead of arriving as a file.
+/// The file name a `Content-Disposition` offers: its UTF-8 `filename*` (RFC 5987), else the
+/// ASCII `filename`.
+function savedName(disposition) {
+  const extended = /filename\*=UTF-8''([^;\s]+)/i.exec(disposition)?.[1];
+  if (extended) {
+    try { return decodeURIComponent(extended); } catch { /* fall back to the ASCII name */ }
+  }
+  return /filename="([^"]+)"/.exec(disposition)?.[1];
+}
+
 async function download(a) {
   const note = $('download-note');
   const q = new URLSearchParams({ gap: $('gap').value, voxel_mm: $('voxel-mm').value });
@@ -141,7 +166,7 @@ async function download(a) {
     note.textContent = body.error;
     return;
   }
-  const name = /filename="([^"]+)"/.exec(r.headers.get('content-disposition') ?? '')?.[1] ?? a.textContent;
+  const name = savedName(r.headers.get('content-disposition') ?? '') ?? a.textContent;
   const url = URL.createObjectURL(await r.blob());
   const save = document.createElement('a');
   save.href = url; save.download = name;

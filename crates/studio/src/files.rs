@@ -49,6 +49,40 @@ fn shown_name(name: &str) -> String {
     base.chars().filter(|c| !c.is_control()).take(80).collect()
 }
 
+/// A puzzle's name as the studio keeps it, from a file name or a request: no folders, no
+/// control characters (a CR/LF would end a header), at most 80 characters, `puzzle` when
+/// nothing is left. The page shows it as text and downloads carry it in
+/// [`content_disposition`], so it may hold any other character.
+pub(crate) fn clean_name(name: &str) -> String {
+    let shown = shown_name(name);
+    let trimmed = shown.trim();
+    if trimmed.is_empty() { "puzzle".to_string() } else { trimmed.to_string() }
+}
+
+/// `Content-Disposition: attachment` for a file called `name`, as RFC 6266 asks for a name
+/// that may not be ASCII: `filename` with every character a header cannot carry plainly
+/// replaced by `_`, and `filename*` with the exact name, percent-encoded UTF-8 (RFC 5987).
+pub(crate) fn content_disposition(name: &str) -> String {
+    let fallback: String = name
+        .chars()
+        .map(|c| if (c.is_ascii_graphic() || c == ' ') && !matches!(c, '"' | '\\' | '%') { c } else { '_' })
+        .collect();
+    let mut value = format!("attachment; filename=\"{fallback}\"");
+    if fallback != name {
+        // attr-char of RFC 5987: letters, digits and !#$&+-.^_`|~ stay; every other byte is %XX.
+        let keep = |b: u8| b.is_ascii_alphanumeric() || b"!#$&+-.^_`|~".contains(&b);
+        value.push_str("; filename*=UTF-8''");
+        for b in name.bytes() {
+            if keep(b) {
+                value.push(char::from(b));
+            } else {
+                value.push_str(&format!("%{b:02X}"));
+            }
+        }
+    }
+    value
+}
+
 /// The stem of a file name (`cow.obj.gz` → `cow`).
 fn stem(name: &str) -> String {
     let base = shown_name(name);
@@ -61,8 +95,10 @@ pub(crate) fn open_upload(studio: &Studio, name: &str, bytes: &[u8], resolution:
         return Err(unknown_kind(&shown_name(name)));
     };
     let n = studio.uploads.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-    let path = studio.work.path().join(format!("upload-{n}.{ext}"));
-    std::fs::write(&path, bytes).map_err(|e| Refusal::unprocessable(format!("saving the upload: {e}")))?;
+    let path = studio
+        .work
+        .write(&format!("upload-{n}.{ext}"), bytes)
+        .map_err(|e| Refusal::unprocessable(format!("saving the upload: {e}")))?;
     let result = open_file(studio, &path, ext, &stem(name), resolution);
     let _ = std::fs::remove_file(&path);
     let temp = path.display().to_string();
@@ -297,5 +333,29 @@ mod tests {
         assert_eq!(shown_name("C:\\x\\y.vol"), "y.vol");
         assert_eq!(stem("cow.obj.gz"), "cow");
         assert_eq!(stem(".hidden"), "puzzle");
+        assert_eq!(clean_name("  a\r\nSet-Cookie: x  "), "aSet-Cookie: x");
+        assert_eq!(clean_name("\u{7}\t"), "puzzle");
+    }
+
+    #[test]
+    fn downloads_name_any_file_in_a_header_value() {
+        assert_eq!(content_disposition("cube.puz"), "attachment; filename=\"cube.puz\"");
+        assert_eq!(
+            content_disposition("Kuh-é.puz"),
+            "attachment; filename=\"Kuh-_.puz\"; filename*=UTF-8''Kuh-%C3%A9.puz"
+        );
+        assert_eq!(
+            content_disposition("日本.vol"),
+            "attachment; filename=\"__.vol\"; filename*=UTF-8''%E6%97%A5%E6%9C%AC.vol"
+        );
+        assert_eq!(
+            content_disposition("a\"b\\c d.puz"),
+            "attachment; filename=\"a_b_c d.puz\"; filename*=UTF-8''a%22b%5Cc%20d.puz"
+        );
+        // Whatever the name (the studio removes control characters first), the value is one
+        // a header can carry.
+        for name in ["<img src=x onerror=alert(1)>.vol", "x\u{0}y", "ü\u{7f}", "\u{1F600}"] {
+            assert!(axum::http::HeaderValue::from_str(&content_disposition(name)).is_ok(), "{name:?}");
+        }
     }
 }

@@ -22,6 +22,7 @@ mod grid;
 mod jobs;
 mod server;
 mod verdict;
+mod workdir;
 
 use std::sync::{Arc, Mutex};
 
@@ -44,13 +45,26 @@ pub struct StudioOptions {
     pub max_configs: usize,
     /// Longest design job, in seconds.
     pub max_seconds: f64,
+    /// Most requests doing blocking work at once (uploads, voxelisations, exports, verdicts);
+    /// one more is refused with 503 before its body is read.
+    pub max_work: usize,
 }
 
 impl Default for StudioOptions {
     fn default() -> Self {
-        StudioOptions { max_upload: 32 << 20, max_cells: 32 * 32 * 32, max_configs: 200_000, max_seconds: 600.0 }
+        StudioOptions {
+            max_upload: 32 << 20,
+            max_cells: 32 * 32 * 32,
+            max_configs: 200_000,
+            max_seconds: 600.0,
+            max_work: DEFAULT_MAX_WORK,
+        }
     }
 }
+
+/// Requests doing blocking work at once by default: with uploads of at most 32 MiB, what keeps
+/// the studio under its memory ceiling (README, "Limits") whatever the number of clients.
+pub const DEFAULT_MAX_WORK: usize = 4;
 
 /// Why the studio cannot start.
 #[derive(Debug, thiserror::Error)]
@@ -80,7 +94,9 @@ pub struct Studio {
     pub(crate) options: StudioOptions,
     pub(crate) current: Mutex<Option<Current>>,
     pub(crate) jobs: jobs::JobSlot,
-    pub(crate) work: tempfile::TempDir,
+    pub(crate) work: workdir::WorkDir,
+    /// The bound on blocking work at once.
+    pub(crate) work_limit: interlock_viewer::WorkLimit,
     /// Uploads so far, for their file names in the work folder.
     pub(crate) uploads: std::sync::atomic::AtomicU64,
     /// The last mesh opened and its name, to voxelise again at another size.
@@ -88,7 +104,9 @@ pub struct Studio {
 }
 
 impl Studio {
-    /// A session with nothing open yet.
+    /// A session with nothing open yet. Its private work folder (0700) is made in the system's
+    /// temporary folder, where the folders of studios that died are removed first; it goes
+    /// when the session ends.
     ///
     /// # Errors
     /// [`StudioError::Io`] when the private work folder cannot be made.
@@ -97,7 +115,8 @@ impl Studio {
             options,
             current: Mutex::new(None),
             jobs: jobs::JobSlot::default(),
-            work: tempfile::Builder::new().prefix("interlock-studio-").tempdir()?,
+            work: workdir::WorkDir::new()?,
+            work_limit: interlock_viewer::WorkLimit::new(options.max_work),
             uploads: std::sync::atomic::AtomicU64::new(0),
             mesh: Mutex::new(None),
         })

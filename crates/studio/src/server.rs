@@ -16,8 +16,13 @@
 //! | `POST /api/job/cancel` | stops the running job |
 //! | `GET /api/export/{kind}` | the current puzzle as `puz`, `xmpuzzle`, `report`, `png`, `3mf`, `stl` or (from a mesh) `smooth3mf`, the mechanical check in `X-Mechanical-Check` |
 //!
-//! Every refusal is JSON `{"error": …}` with 400 (malformed), 404, 409 (nothing open), 413
-//! (too large), 415 (wrong type) or 422 (a file or edit the studio cannot take).
+//! Every refusal is JSON `{"error": …}` with 400 (malformed, a query string included), 404, 409
+//! (nothing open), 413 (too large, chunked bodies included), 415 (wrong type), 422 (a file or
+//! edit the studio cannot take) or 503 (busy: more than
+//! [`StudioOptions::max_work`](crate::StudioOptions) uploads, voxelisations, verdicts and exports
+//! at once; `Retry-After: 1`). Every answer carries the viewer's security headers (no framing
+//! by other sites, a strict Content-Security-Policy), and connections have the viewer's
+//! deadlines ([`interlock_viewer::serve_on`]).
 
 use std::convert::Infallible;
 use std::net::{Ipv4Addr, SocketAddr};
@@ -25,18 +30,23 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use axum::Router;
-use axum::body::Bytes;
-use axum::extract::{DefaultBodyLimit, Path, Query, State};
+use axum::body::{Body, Bytes};
+use axum::extract::{DefaultBodyLimit, Path, State};
 use axum::http::{HeaderMap, StatusCode, header};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use interlock_design::{DesignOptions, HUNT};
-use interlock_viewer::{Gate, PuzzleView, ViewSource, asset, embedded, error, json_text, not_found, view_api};
+use interlock_viewer::{
+    ApiQuery, Gate, PuzzleView, ViewSource, WorkSlot, asset, embedded, error, json_text, not_found, read_body, view_api,
+};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
-use crate::files::{DEFAULT_RESOLUTION, ExportQuery, export, open_upload, voxelize_current_mesh, voxelize_mesh_into};
+use crate::files::{
+    DEFAULT_RESOLUTION, ExportQuery, content_disposition, export, open_upload, voxelize_current_mesh,
+    voxelize_mesh_into,
+};
 use crate::grid::{GridInput, edit_refusal};
 use crate::jobs::{JobProgress, Watching};
 use crate::verdict::set_current;
@@ -97,13 +107,34 @@ struct OpenQuery {
     resolution: Option<usize>,
 }
 
-/// Runs blocking work (the solver, readers) off the async threads.
-async fn blocking(work: impl FnOnce() -> Result<Value, Refusal> + Send + 'static) -> Response {
-    answer(tokio::task::spawn_blocking(work).await.unwrap_or_else(|_| Err(Refusal::unprocessable("internal error"))))
+/// Runs blocking work (the solver, readers) off the async threads, holding `slot` (a share of
+/// the studio's [`WorkLimit`](interlock_viewer::WorkLimit)) until it is done.
+async fn blocking<T: Send + 'static>(
+    slot: WorkSlot,
+    work: impl FnOnce() -> Result<T, Refusal> + Send + 'static,
+) -> Result<T, Refusal> {
+    tokio::task::spawn_blocking(move || {
+        let _slot = slot;
+        work()
+    })
+    .await
+    .unwrap_or_else(|_| Err(Refusal::unprocessable("internal error")))
 }
 
-async fn open(State(s): State<StudioState>, Query(q): Query<OpenQuery>, body: Bytes) -> Response {
-    blocking(move || open_upload(&s.0, &q.name, &body, q.resolution.unwrap_or(DEFAULT_RESOLUTION))).await
+/// A share of the bound on blocking work and the request's body, read only once the share is
+/// held (a request refused for a full studio never has its body read); or the refusal.
+async fn start_work(studio: &Studio, body: Body) -> Result<(WorkSlot, Bytes), Response> {
+    let slot = studio.work_limit.try_start()?;
+    let bytes = read_body(body, studio.options.max_upload).await?;
+    Ok((slot, bytes))
+}
+
+async fn open(State(s): State<StudioState>, ApiQuery(q): ApiQuery<OpenQuery>, body: Body) -> Response {
+    let (slot, body) = match start_work(&s.0, body).await {
+        Ok(w) => w,
+        Err(refused) => return refused,
+    };
+    answer(blocking(slot, move || open_upload(&s.0, &q.name, &body, q.resolution.unwrap_or(DEFAULT_RESOLUTION))).await)
 }
 
 #[derive(Deserialize)]
@@ -116,13 +147,17 @@ struct VoxelizeRequest {
     seed: Option<u64>,
 }
 
-async fn voxelize(State(s): State<StudioState>, body: Bytes) -> Response {
+async fn voxelize(State(s): State<StudioState>, body: Body) -> Response {
+    let (slot, body) = match start_work(&s.0, body).await {
+        Ok(w) => w,
+        Err(refused) => return refused,
+    };
     let request: VoxelizeRequest = match parse(&body, "voxelize") {
         Ok(r) => r,
         Err(r) => return refused(r),
     };
     if !request.optimize {
-        return blocking(move || voxelize_current_mesh(&s.0, request.resolution)).await;
+        return answer(blocking(slot, move || voxelize_current_mesh(&s.0, request.resolution)).await);
     }
     if lock(&s.0.mesh).is_none() {
         return refused(Refusal::unprocessable("open a mesh first"));
@@ -137,12 +172,16 @@ async fn voxelize(State(s): State<StudioState>, body: Bytes) -> Response {
     json_text(StatusCode::ACCEPTED, json!({ "job": job.id }).to_string())
 }
 
-async fn verdict(State(s): State<StudioState>, body: Bytes) -> Response {
+async fn verdict(State(s): State<StudioState>, body: Body) -> Response {
+    let (slot, body) = match start_work(&s.0, body).await {
+        Ok(w) => w,
+        Err(refused) => return refused,
+    };
     let grid: GridInput = match parse(&body, "verdict") {
         Ok(g) => g,
         Err(r) => return refused(r),
     };
-    blocking(move || {
+    let verdict = blocking(slot, move || {
         let puzzle = grid.to_puzzle(&s.0.options)?;
         if let Some(r) = edit_refusal(&puzzle) {
             return Err(r);
@@ -150,8 +189,8 @@ async fn verdict(State(s): State<StudioState>, body: Bytes) -> Response {
         let name = grid.name.as_deref().map(str::trim).filter(|n| !n.is_empty()).unwrap_or("puzzle").to_string();
         let mesh = s.0.mesh_for(puzzle.dims());
         set_current(&s.0, puzzle, &name, mesh)
-    })
-    .await
+    });
+    answer(verdict.await)
 }
 
 /// A design or modify job as the page asks for it.
@@ -182,7 +221,11 @@ fn one() -> u64 {
     1
 }
 
-async fn design(State(s): State<StudioState>, body: Bytes) -> Response {
+async fn design(State(s): State<StudioState>, body: Body) -> Response {
+    let body = match read_body(body, s.0.options.max_upload).await {
+        Ok(b) => b,
+        Err(refused) => return refused,
+    };
     let request: DesignRequest = match parse(&body, "design") {
         Ok(r) => r,
         Err(r) => return refused(r),
@@ -274,16 +317,17 @@ struct JobQuery {
     id: Option<u64>,
 }
 
-async fn job_events(State(s): State<StudioState>, Query(q): Query<JobQuery>, headers: HeaderMap) -> Response {
+async fn job_events(State(s): State<StudioState>, ApiQuery(q): ApiQuery<JobQuery>, headers: HeaderMap) -> Response {
     let Some(job) = s.0.jobs.get(q.id) else {
         return error(StatusCode::NOT_FOUND, "no such job: start one first");
     };
-    // A reconnecting page resumes after the last event it saw.
+    // A reconnecting page resumes after the last event it saw (an id past every event, the
+    // largest number included, waits for new ones: it must never wrap around to the first).
     let from = headers
         .get("last-event-id")
         .and_then(|v| v.to_str().ok())
-        .and_then(|v| v.trim().parse::<usize>().ok())
-        .map_or(0, |last| last + 1);
+        .and_then(|v| v.trim().parse::<u64>().ok())
+        .map_or(0, |last| usize::try_from(last).unwrap_or(usize::MAX).saturating_add(1));
     let watching = Watching::new(job.clone());
     let rx = job.subscribe();
     let stream = futures_util::stream::unfold((watching, from, rx), |(watching, from, mut rx)| async move {
@@ -309,11 +353,18 @@ async fn cancel(State(s): State<StudioState>) -> Response {
 /// The header with the mechanical check of a smooth-pieces download.
 const MECHANICAL_CHECK: header::HeaderName = header::HeaderName::from_static("x-mechanical-check");
 
-async fn download(State(s): State<StudioState>, Path(kind): Path<String>, Query(q): Query<ExportQuery>) -> Response {
-    let result = tokio::task::spawn_blocking(move || export(&s.0, &kind, q)).await;
-    match result.unwrap_or_else(|_| Err(Refusal::unprocessable("internal error"))) {
+async fn download(
+    State(s): State<StudioState>,
+    Path(kind): Path<String>,
+    ApiQuery(q): ApiQuery<ExportQuery>,
+) -> Response {
+    let slot = match s.0.work_limit.try_start() {
+        Ok(slot) => slot,
+        Err(refused) => return refused,
+    };
+    match blocking(slot, move || export(&s.0, &kind, q)).await {
         Ok(d) => {
-            let disposition = format!("attachment; filename=\"{}\"", d.file_name.replace(['"', '\\'], "_"));
+            let disposition = content_disposition(&d.file_name);
             let mut response = (
                 [
                     (header::CONTENT_TYPE, d.media_type.to_string()),
@@ -367,21 +418,47 @@ pub async fn serve_on(
     interlock_viewer::serve_on(listener, router, STUDIO_IDLE, shutdown).await
 }
 
-/// Serves `studio` on 127.0.0.1:`port` (0: a free port) until Ctrl-C; `ready` gets the
-/// address once the socket is bound.
+/// Serves `studio` on 127.0.0.1:`port` (0: a free port) until Ctrl-C, SIGTERM or SIGHUP;
+/// `ready` gets the address once the socket is bound. The running job is cancelled and the
+/// work folder removed before it returns, whatever still holds the session.
 ///
 /// # Errors
 /// [`StudioError::Io`] when the port cannot be bound or the runtime cannot start.
 pub fn serve(studio: Studio, port: u16, ready: impl FnOnce(SocketAddr)) -> Result<(), StudioError> {
     let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build()?;
-    runtime.block_on(async move {
-        let listener = tokio::net::TcpListener::bind((Ipv4Addr::LOCALHOST, port)).await?;
-        let addr = listener.local_addr()?;
-        ready(addr);
-        serve_on(listener, router(Arc::new(studio), addr), async {
+    let studio = Arc::new(studio);
+    let served = runtime.block_on({
+        let studio = studio.clone();
+        async move {
+            let listener = tokio::net::TcpListener::bind((Ipv4Addr::LOCALHOST, port)).await?;
+            let addr = listener.local_addr()?;
+            ready(addr);
+            serve_on(listener, router(studio, addr), stop_signal()).await?;
+            Ok::<(), StudioError>(())
+        }
+    });
+    studio.jobs.cancel();
+    studio.work.remove();
+    runtime.shutdown_timeout(Duration::from_secs(1));
+    served
+}
+
+/// Ctrl-C, or SIGTERM or SIGHUP on Unix (a service manager stopping the studio, a closed
+/// terminal): each ends the studio cleanly.
+async fn stop_signal() {
+    #[cfg(unix)]
+    {
+        use tokio::signal::unix::{SignalKind, signal};
+        let (Ok(mut term), Ok(mut hangup)) = (signal(SignalKind::terminate()), signal(SignalKind::hangup())) else {
             let _ = tokio::signal::ctrl_c().await;
-        })
-        .await?;
-        Ok(())
-    })
+            return;
+        };
+        tokio::select! {
+            _ = tokio::signal::ctrl_c() => {}
+            _ = term.recv() => {}
+            _ = hangup.recv() => {}
+        }
+    }
+    #[cfg(not(unix))]
+    let _ = tokio::signal::ctrl_c().await;
 }

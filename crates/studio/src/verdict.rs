@@ -37,6 +37,7 @@ pub(crate) fn set_current(
     mesh: Option<TriMesh>,
 ) -> Result<Value, Refusal> {
     let start = Instant::now();
+    let name = &crate::files::clean_name(name);
     let options = ViewOptions { max_configs: studio.options.max_configs, ..ViewOptions::default() };
     let smooth = mesh.as_ref().map(std::slice::from_ref);
     let view = PuzzleView::new(name, &puzzle, smooth, options).map_err(|e| Refusal::unprocessable(e.to_string()))?;

@@ -209,6 +209,27 @@ try {
   check(bad.includes('broken.puz') && !bad.includes('upload-'), `a malformed file is refused with a message naming it: ${bad}`);
   await shot('8-bad-file');
 
+  // A file whose name is markup: the page shows the name as text and runs nothing of it (it
+  // once went into innerHTML); a name that is not ASCII downloads under that very name.
+  const cubeVol = '2 2 2\n1 1 1\n1 1 1 1 1 1 1 1\n';
+  const markup = '<img src=x onerror="document.body.dataset.pwned=1">.vol';
+  let shown = await page.evaluate(() => window.studio.page.verdicts);
+  await page.setInputFiles('#file', { name: markup, mimeType: 'text/plain', buffer: Buffer.from(cubeVol) });
+  await page.waitForFunction((n) => window.studio.page.verdicts > n, shown, { timeout: 30000 });
+  await page.waitForTimeout(300);
+  const puzzleRow = await page.textContent('dd[data-key=puzzle]');
+  check(puzzleRow.includes('<img src=x onerror='), `a name of markup shows as text: ${puzzleRow}`);
+  check(await page.evaluate(() => document.body.dataset.pwned === undefined && !document.querySelector('#verdict img')), 'and none of it runs or renders');
+  const headers = (await page.request.get(url)).headers();
+  check(/frame-ancestors 'self'/.test(headers['content-security-policy'] ?? '') && headers['x-frame-options'] === 'SAMEORIGIN',
+    `the page refuses framing by other sites (${headers['content-security-policy']})`);
+  shown = await page.evaluate(() => window.studio.page.verdicts);
+  await page.setInputFiles('#file', { name: 'Kuh-é 日本.vol', mimeType: 'text/plain', buffer: Buffer.from(cubeVol) });
+  await page.waitForFunction((n) => window.studio.page.verdicts > n, shown, { timeout: 30000 });
+  const unicode = await save('puz');
+  check(path.basename(unicode) === 'Kuh-é 日本.puz', `a non-ASCII name downloads as itself (${path.basename(unicode)})`);
+  await shot('8b-names');
+
   // A mesh: voxelised at once, and its smooth pieces download with their mechanical check.
   await page.evaluate(() => { document.getElementById('resolution').value = '5'; });
   const verdictsBefore = await page.evaluate(() => window.studio.page.verdicts);

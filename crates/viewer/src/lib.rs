@@ -7,10 +7,14 @@
 //! The server (module `server`) is a small JSON API over one [`PuzzleView`], prepared once at start.
 
 mod server;
+mod service;
 mod session;
 
 pub use server::{
-    Gate, IDLE_TIMEOUT, ViewSource, asset, embedded, error, json_text, not_found, router, serve, serve_on, view_api,
+    Gate, IDLE_TIMEOUT, ViewSource, asset, embedded, error, json_text, not_found, router, serve, view_api,
+};
+pub use service::{
+    ApiQuery, CONTENT_SECURITY_POLICY, HEADER_DEADLINE, MAX_CONNECTIONS, WorkLimit, WorkSlot, read_body, serve_on,
 };
 pub use session::{MoveError, MoveRequest, PuzzleView, ViewOptions};
 

@@ -22,21 +22,20 @@
 //! error message never repeats more than a line of what was sent.
 
 use std::net::{Ipv4Addr, SocketAddr};
-use std::pin::Pin;
 use std::sync::Arc;
 use std::time::Duration;
 
 use axum::Router;
-use axum::body::Bytes;
+use axum::body::Body;
 use axum::extract::{DefaultBodyLimit, Path, Request, State};
 use axum::http::{Method, StatusCode, header};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use serde_json::json;
-use tokio_io_timeout::TimeoutStream;
 
 use crate::ViewError;
+use crate::service::{read_body, serve_on};
 use crate::session::{MoveError, MoveRequest, PuzzleView};
 
 #[derive(rust_embed::Embed)]
@@ -103,10 +102,11 @@ impl Gate {
 
 /// Refuses requests from anywhere but the server's own page (see the module text).
 async fn guard(State(allowed): State<Arc<Gate>>, request: Request, next: Next) -> Response {
-    match refusal(&allowed, &request) {
+    let response = match refusal(&allowed, &request) {
         Some(refused) => refused,
         None => next.run(request).await,
-    }
+    };
+    crate::service::harden(response).await
 }
 
 /// Why `request` is refused, if it is.
@@ -142,40 +142,6 @@ fn refusal(allowed: &Gate, request: &Request) -> Option<Response> {
         }
     }
     None
-}
-
-/// The loopback listener, each connection closed after a time of silence either way.
-struct TimedListener(tokio::net::TcpListener, Duration);
-
-impl axum::serve::Listener for TimedListener {
-    type Io = Pin<Box<TimeoutStream<tokio::net::TcpStream>>>;
-    type Addr = SocketAddr;
-
-    async fn accept(&mut self) -> (Self::Io, Self::Addr) {
-        let (io, addr) = axum::serve::Listener::accept(&mut self.0).await;
-        let mut timed = TimeoutStream::new(io);
-        timed.set_read_timeout(Some(self.1));
-        timed.set_write_timeout(Some(self.1));
-        (Box::pin(timed), addr)
-    }
-
-    fn local_addr(&self) -> std::io::Result<Self::Addr> {
-        self.0.local_addr()
-    }
-}
-
-/// Serves `router` on `listener` (bound on loopback), closing connections silent for `idle`
-/// ([`IDLE_TIMEOUT`] in `serve`), until `shutdown`.
-///
-/// # Errors
-/// The server's I/O errors.
-pub async fn serve_on(
-    listener: tokio::net::TcpListener,
-    router: Router,
-    idle: Duration,
-    shutdown: impl Future<Output = ()> + Send + 'static,
-) -> std::io::Result<()> {
-    axum::serve(TimedListener(listener, idle), router).with_graceful_shutdown(shutdown).await
 }
 
 /// A 404 with a JSON message.
@@ -234,7 +200,11 @@ fn with_view<S: ViewSource>(source: &S, answer: impl FnOnce(&PuzzleView) -> Resp
     }
 }
 
-async fn move_piece<S: ViewSource>(State(source): State<S>, body: Bytes) -> Response {
+async fn move_piece<S: ViewSource>(State(source): State<S>, body: Body) -> Response {
+    let body = match read_body(body, MAX_BODY).await {
+        Ok(b) => b,
+        Err(refused) => return refused,
+    };
     let request: MoveRequest = match serde_json::from_slice(&body) {
         Ok(r) => r,
         Err(e) => return error(StatusCode::BAD_REQUEST, &format!("bad move request: {e}")),

@@ -14,7 +14,15 @@ export function createPanel(puzzle, view) {
     ['complete graph', puzzle.complete ? `${puzzle.complete.nodes} nodes, ${puzzle.complete.edges} edges` : '—'],
   ];
   $('name').textContent = puzzle.name;
-  $('stats').innerHTML = stats.map(([k, v]) => `<dt>${k}</dt><dd>${v}</dd>`).join('');
+  // As text, never markup (the name and numbers come from the server, but a page that builds
+  // markup from data is one bad name away from running it).
+  $('stats').replaceChildren(...stats.flatMap(([k, v]) => {
+    const dt = document.createElement('dt');
+    dt.textContent = k;
+    const dd = document.createElement('dd');
+    dd.textContent = String(v);
+    return [dt, dd];
+  }));
 
   const pieces = view.pieces;
   const tbody = $('pieces').querySelector('tbody');
@@ -31,8 +39,10 @@ export function createPanel(puzzle, view) {
     const tr = document.createElement('tr');
     tr.dataset.piece = p.index;
     tr.innerHTML = `<td><input type="checkbox" checked aria-label="show piece ${p.index + 1}"></td>
-      <td><span class="swatch" style="background:${p.colour}"></span> piece ${p.index + 1}</td>
-      <td>${p.size} voxels</td><td><button class="small">isolate</button></td>`;
+      <td><span class="swatch"></span> piece ${p.index + 1}</td>
+      <td>${Number(p.size)} voxels</td><td><button class="small">isolate</button></td>`;
+    // Set through the style object: the Content-Security-Policy refuses inline style attributes.
+    tr.querySelector('.swatch').style.background = p.colour;
     tr.querySelector('input').addEventListener('change', (e) => { pieces[p.index].visible = e.target.checked; });
     tr.querySelector('button').addEventListener('click', () => isolate(isolated === p.index ? null : p.index));
     tbody.append(tr);
