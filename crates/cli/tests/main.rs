@@ -9,6 +9,7 @@ mod crafted;
 mod design;
 mod export;
 mod render;
+mod studio;
 mod util;
 mod view;
 mod voxelize;

@@ -38,7 +38,8 @@ use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use interlock_design::{DesignOptions, HUNT};
 use interlock_viewer::{
-    ApiQuery, Gate, PuzzleView, ViewSource, WorkSlot, asset, embedded, error, json_text, not_found, read_body, view_api,
+    ApiQuery, Gate, PuzzleView, ViewSource, WorkSlot, asset, discard_body, embedded, error, json_text, not_found,
+    read_body, view_api,
 };
 use serde::Deserialize;
 use serde_json::{Value, json};
@@ -121,10 +122,16 @@ async fn blocking<T: Send + 'static>(
     .unwrap_or_else(|_| Err(Refusal::unprocessable("internal error")))
 }
 
-/// A share of the bound on blocking work and the request's body, read only once the share is
-/// held (a request refused for a full studio never has its body read); or the refusal.
+/// A share of the bound on blocking work and the request's body, kept only once the share is
+/// held (a request refused for a full studio has its body read and dropped); or the refusal.
 async fn start_work(studio: &Studio, body: Body) -> Result<(WorkSlot, Bytes), Response> {
-    let slot = studio.work_limit.try_start()?;
+    let slot = match studio.work_limit.try_start() {
+        Ok(slot) => slot,
+        Err(busy) => {
+            discard_body(body, studio.options.max_upload).await;
+            return Err(busy);
+        }
+    };
     let bytes = read_body(body, studio.options.max_upload).await?;
     Ok((slot, bytes))
 }

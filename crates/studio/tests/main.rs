@@ -7,6 +7,8 @@ use std::net::{SocketAddr, TcpStream};
 use std::sync::Arc;
 use std::time::Duration;
 
+mod service;
+
 use interlock_studio::{Studio, StudioOptions, router, serve_on};
 use interlock_testkit::expected_rows;
 use serde_json::{Value, json};

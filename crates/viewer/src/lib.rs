@@ -14,7 +14,8 @@ pub use server::{
     Gate, IDLE_TIMEOUT, ViewSource, asset, embedded, error, json_text, not_found, router, serve, view_api,
 };
 pub use service::{
-    ApiQuery, CONTENT_SECURITY_POLICY, HEADER_DEADLINE, MAX_CONNECTIONS, WorkLimit, WorkSlot, read_body, serve_on,
+    ApiQuery, CONTENT_SECURITY_POLICY, HEADER_DEADLINE, MAX_CONNECTIONS, WorkLimit, WorkSlot, discard_body, read_body,
+    serve_on,
 };
 pub use session::{MoveError, MoveRequest, PuzzleView, ViewOptions};
 

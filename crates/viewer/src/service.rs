@@ -16,8 +16,8 @@
 //!   parse, a body over its limit, a wrong method) answers `{"error": …}` as JSON.
 //! * **Work.** [`WorkLimit`] bounds the requests doing blocking work (reading an upload,
 //!   voxelising, exporting, a verdict): one over the bound is refused at once with 503 and
-//!   `Retry-After`, before its body is read, so memory stays bounded by the bound, not by the
-//!   number of clients.
+//!   `Retry-After`, its body read and dropped rather than kept, so memory stays bounded by the
+//!   bound, not by the number of clients.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -140,6 +140,21 @@ pub async fn read_body(body: Body, limit: usize) -> Result<Bytes, Response> {
             error(StatusCode::BAD_REQUEST, &format!("the request body could not be read: {e}"))
         }
     })
+}
+
+/// Reads `body` to its end (at most `limit` bytes) and forgets it: a request refused before its
+/// body was wanted (a full [`WorkLimit`]) still gets its answer read by the client, which a
+/// connection closed on an unread upload would reset instead. Nothing of it is kept.
+pub async fn discard_body(body: Body, limit: usize) {
+    use http_body_util::BodyExt;
+    let mut body = body;
+    let mut seen = 0usize;
+    while let Some(Ok(frame)) = body.frame().await {
+        seen += frame.data_ref().map_or(0, Bytes::len);
+        if seen > limit {
+            break;
+        }
+    }
 }
 
 /// A query string parsed into `T`, refused with a JSON 400 naming what is wrong.
