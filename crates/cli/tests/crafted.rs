@@ -169,6 +169,39 @@ fn cases(d: &Path) -> Vec<Case> {
         b"ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 -5\n3 0 2 3\n3 0 3 1\n3 1 3 2\n",
     ));
     let tetra = s(write(d, "tetra.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"));
+    // Decompression bombs, one per format, each far smaller than what it claims or unpacks to.
+    let bomb = |name: &str, bytes: Vec<u8>| s(write(d, name, &bytes));
+    // 134 million `f 1 2 3` lines (1 GiB unpacked) from 134 gzip members of a million each.
+    let faces = bomb("faces.obj.gz", interlock_testkit::gzip_repeated(&b"f 1 2 3\n".repeat(1 << 20), 134));
+    let spaces = bomb("spaces.obj.gz", interlock_testkit::gzip_repeated(&vec![b' '; 16 << 20], 65));
+    let ply_header = "ply\nformat ascii 1.0\nelement vertex 178000000\nproperty float x\nproperty float y\nproperty float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n";
+    let vertices = bomb("vertices.ply.gz", {
+        let mut b = interlock_testkit::gzip_repeated(ply_header.as_bytes(), 1);
+        b.extend(interlock_testkit::gzip_repeated(&b"0 0 0\n".repeat(1 << 20), 170));
+        b
+    });
+    let facets = bomb("facets.stl.gz", interlock_testkit::gzip_repeated(&b"facet normal 0 0 1\n".repeat(1 << 20), 6));
+    let triangle_xml = {
+        let mut m = String::from(
+            "<model><resources><object id=\"1\"><mesh><vertices><vertex x=\"0\" y=\"0\" z=\"0\"/></vertices><triangles>",
+        );
+        m.push_str(&"<triangle v1=\"0\" v2=\"0\" v3=\"0\"/>".repeat(5_100_000));
+        m.push_str("</triangles></mesh></object></resources></model>");
+        m
+    };
+    let triangles = bomb("triangles.3mf", interlock_testkit::zip_deflated("3D/3dmodel.model", triangle_xml.as_bytes()));
+    let zip_bomb_3mf = bomb("claims.3mf", interlock_testkit::zip_claiming(u32::MAX));
+    // Puzzle files beyond any valid one, refused by their size before a byte is read (sparse).
+    let sparse = |name: &str, len: u64| {
+        let p = d.join(name);
+        std::fs::File::create(&p).and_then(|f| f.set_len(len)).expect("sparse file");
+        s(p)
+    };
+    let big_puz = sparse("big.puz", 300 << 20);
+    let big_vol = sparse("big.vol", 300 << 20);
+    let big_xm = sparse("big.xmpuzzle", 300 << 20);
+    // A .xmpuzzle of several gzip members: only the first is BurrTools' file.
+    let members = bomb("members.xmpuzzle", interlock_testkit::gzip_repeated(&vec![b' '; 16 << 20], 20));
     let o = |name: &str| d.join(name).display().to_string();
     let mut all = vec![
         case("xmpuzzle count bomb: analyze", &["analyze", &count_bomb], &[2], "at most 4096"),
@@ -242,6 +275,63 @@ fn cases(d: &Path) -> Vec<Case> {
         case("STL claiming 10^9 triangles", &["voxelize", &stl, "--dims", "4x4x4", "--out", &o("v5")], &[2], ""),
         case("PLY negative index", &["voxelize", &ply, "--dims", "4x4x4", "--out", &o("v6")], &[2], "negative"),
         case("grid of 10^9 voxels", &["voxelize", &tetra, "--dims", "1000x1000x1000", "--out", &o("v7")], &[2], ""),
+        case(
+            "OBJ.gz of 134 M faces",
+            &["voxelize", &faces, "--dims", "4x4x4", "--out", &o("b1")],
+            &[2],
+            "more than 5000000 triangles",
+        ),
+        case(
+            "OBJ.gz of 134 M faces: design",
+            &["design", &faces, "--dims", "4x4x4", "--pieces", "2", "--level", "1", "--out", &o("b2")],
+            &[2],
+            "more than 5000000 triangles",
+        ),
+        case(
+            "OBJ.gz of 134 M faces: export",
+            &["export", &reference, "--mesh", &faces, "--out", &o("b3")],
+            &[2],
+            "more than 5000000 triangles",
+        ),
+        case(
+            "OBJ.gz of 1 GiB of spaces",
+            &["voxelize", &spaces, "--dims", "4x4x4", "--out", &o("b4")],
+            &[2],
+            "MiB of mesh data",
+        ),
+        case(
+            "PLY.gz claiming 178 M vertices",
+            &["voxelize", &vertices, "--dims", "4x4x4", "--out", &o("b5")],
+            &[2],
+            "vertices",
+        ),
+        case(
+            "STL.gz of 6 M facets",
+            &["voxelize", &facets, "--dims", "4x4x4", "--out", &o("b6")],
+            &[2],
+            "more than 5000000 triangles",
+        ),
+        case(
+            "3MF of 5.1 M triangles",
+            &["voxelize", &triangles, "--dims", "4x4x4", "--out", &o("b7")],
+            &[2],
+            "more than 5000000 triangles",
+        ),
+        case(
+            "3MF claiming 4 GiB",
+            &["voxelize", &zip_bomb_3mf, "--dims", "4x4x4", "--out", &o("b8")],
+            &[2],
+            "MiB of mesh data",
+        ),
+        case("300 MiB .puz", &["analyze", &big_puz], &[2], "at most 256 MiB"),
+        case(
+            "300 MiB .vol",
+            &["design", &big_vol, "--pieces", "2", "--level", "1", "--out", &o("b9")],
+            &[2],
+            "at most 256 MiB",
+        ),
+        case("300 MiB .xmpuzzle", &["assemble", &big_xm], &[2], "at most 256 MiB"),
+        case("gzip members .xmpuzzle", &["analyze", &members], &[2], "xmpuzzle"),
     ];
     // The design case gets a tighter bound: its time limit must hold within a few seconds.
     for c in &mut all {

@@ -46,7 +46,10 @@ pub fn parse_hostfile(text: &str, shown: &str) -> Result<Vec<String>, ClusterErr
 /// [`ClusterError::Hostfile`], or [`ClusterError::Io`] when it cannot be read.
 pub fn read_hostfile(path: &Path) -> Result<Vec<String>, ClusterError> {
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ClusterError::Io(format!("{shown}: {e}")))?;
+    // A hostfile is a line per process: a megabyte is tens of thousands of them.
+    let bytes = interlock_model::bounded::read_file_within(path, 1 << 20)
+        .map_err(|e| ClusterError::Io(format!("{shown}: {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|_| ClusterError::Io(format!("{shown}: not UTF-8 text")))?;
     parse_hostfile(&text, &shown)
 }
 

@@ -139,7 +139,10 @@ fn check_replaceable(target: &Path, command: &str) -> Result<(), OutputError> {
     if !meta.is_dir() {
         return Err(OutputError::NotAFolder { path: target.to_path_buf() });
     }
-    match std::fs::read_to_string(target.join(MARKER)) {
+    // A marker is one short line: anything longer is not Interlock's.
+    let marker = interlock_model::bounded::read_file_within(&target.join(MARKER), 4096)
+        .and_then(|b| String::from_utf8(b).map_err(|_| std::io::Error::other("not a marker")));
+    match marker {
         Ok(found) if found.trim() == command => Ok(()),
         Ok(found) => Err(OutputError::OtherCommand {
             path: target.to_path_buf(),

@@ -18,6 +18,25 @@ pub enum MeshError {
         /// The limit.
         max: usize,
     },
+    /// A file read that would list more triangles than [`crate::MAX_TRIANGLES`] (stopped there,
+    /// before they were all read).
+    #[error("more than {max} triangles; simplify the mesh first (a decimation in MeshLab or Blender)")]
+    OverTriangleBudget {
+        /// The limit.
+        max: usize,
+    },
+    /// A file that lists more vertices than [`crate::MAX_VERTICES`] (stopped there).
+    #[error("more than {max} vertices; simplify the mesh first (a decimation in MeshLab or Blender)")]
+    TooManyVertices {
+        /// The limit.
+        max: usize,
+    },
+    /// A file that is, or unpacks to, more than [`crate::MAX_UNPACKED`] bytes.
+    #[error("more than {} MiB of mesh data (after unpacking); simplify the mesh first", max_bytes >> 20)]
+    TooLarge {
+        /// The limit, in bytes.
+        max_bytes: u64,
+    },
     /// A coordinate is NaN or infinite.
     #[error("vertex {vertex} has a coordinate that is not a finite number")]
     NotFinite {

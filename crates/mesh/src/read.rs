@@ -6,8 +6,13 @@
 use std::io::Cursor;
 use std::path::Path;
 
+use ply_rs_bw::parser::{Parser, Reader};
+use ply_rs_bw::ply::{Property, PropertyAccess, PropertyAccessResult};
+
+use crate::budget::{MAX_UNPACKED, check_counted, gate_for, read_counted};
 use crate::error::in_file;
-use crate::{MeshError, Point, TriMesh};
+use crate::three_mf::read_3mf;
+use crate::{MAX_TRIANGLES, MeshError, Point, TriMesh};
 
 /// Reads the mesh at `path`.
 ///
@@ -45,10 +50,6 @@ pub fn parse_mesh(bytes: &[u8], format: &str) -> Result<TriMesh, MeshError> {
     TriMesh::new(positions, triangles)
 }
 
-/// A gzip-compressed mesh may unpack to at most this many bytes (a small file that unpacks to
-/// gigabytes is refused rather than read).
-pub const MAX_UNPACKED: u64 = 1 << 30;
-
 /// The mesh format of `path` by its extension (`obj`, `stl`, `ply`, `3mf`, lower case), looking
 /// through a `.gz` suffix, and whether it is gzip-compressed; `None` for other files.
 pub fn mesh_format(path: &Path) -> Option<(String, bool)> {
@@ -61,39 +62,41 @@ pub fn mesh_format(path: &Path) -> Option<(String, bool)> {
     matches!(ext.as_str(), "obj" | "stl" | "ply" | "3mf").then_some((ext, gz))
 }
 
+/// The file's bytes, unpacked and counted by its format's gate within the budgets of
+/// [`crate::budget`] (a plain file over [`MAX_UNPACKED`] is refused by its size, unread).
 fn read_soups(path: &Path) -> Result<Vec<Soup>, MeshError> {
     let Some((ext, gz)) = mesh_format(path) else {
         let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
         return Err(MeshError::UnknownFormat(ext));
     };
-    let bytes = std::fs::read(path)?;
-    let bytes = if gz { gunzip(&bytes).map_err(MeshError::Parse)? } else { bytes };
-    parse_soups(&bytes, &ext)
+    let file = std::fs::File::open(path)?;
+    let mut gate = gate_for(&ext);
+    let bytes = if gz {
+        read_counted(flate2::read::MultiGzDecoder::new(std::io::BufReader::new(file)), gate.as_mut(), Some("gzip"))?
+    } else {
+        if file.metadata()?.len() > MAX_UNPACKED {
+            return Err(MeshError::TooLarge { max_bytes: MAX_UNPACKED });
+        }
+        read_counted(file, gate.as_mut(), None)?
+    };
+    parse_counted(&bytes, &ext)
 }
 
-/// The bytes that gzip data unpacks to, at most [`MAX_UNPACKED`] of them.
-fn gunzip(bytes: &[u8]) -> Result<Vec<u8>, String> {
-    use std::io::Read;
-    let mut out = Vec::new();
-    flate2::read::MultiGzDecoder::new(bytes)
-        .take(MAX_UNPACKED + 1)
-        .read_to_end(&mut out)
-        .map_err(|e| format!("not valid gzip data ({e})"))?;
-    if out.len() as u64 > MAX_UNPACKED {
-        return Err(format!("unpacks to more than {} MiB", MAX_UNPACKED >> 20));
-    }
-    Ok(out)
-}
-
-fn parse_soups(bytes: &[u8], format: &str) -> Result<Vec<Soup>, MeshError> {
+/// Parses bytes the format's gate has already counted.
+fn parse_counted(bytes: &[u8], format: &str) -> Result<Vec<Soup>, MeshError> {
     let named = MeshError::Parse;
     Ok(match format {
         "obj" => obj(bytes).map_err(named)?,
         "stl" => vec![stl(bytes).map_err(named)?],
-        "ply" => vec![ply(bytes).map_err(named)?],
-        "3mf" => three_mf(bytes).map_err(named)?,
+        "ply" => vec![ply(bytes)?],
+        "3mf" => read_3mf(bytes)?,
         other => return Err(MeshError::UnknownFormat(other.to_string())),
     })
+}
+
+fn parse_soups(bytes: &[u8], format: &str) -> Result<Vec<Soup>, MeshError> {
+    check_counted(bytes, gate_for(format).as_mut())?;
+    parse_counted(bytes, format)
 }
 
 type Soup = (Vec<Point>, Vec<[u32; 3]>);
@@ -137,108 +140,147 @@ fn stl(bytes: &[u8]) -> Result<Soup, String> {
     Ok((positions, triangles))
 }
 
-/// Refuses a PLY header whose element counts the data cannot hold: every element needs at least
-/// one byte of data (one property or more), so a count beyond the bytes after the header, or
-/// elements without properties, would make the reader loop over nothing (a fuzzed header of
-/// 5·10^15 property-less vertices ran out of memory).
-fn check_ply_header(bytes: &[u8]) -> Result<(), String> {
-    let text = String::from_utf8_lossy(&bytes[..bytes.len().min(1 << 16)]);
-    let Some(end) = text.find("end_header") else { return Ok(()) };
-    let data = bytes.len().saturating_sub(end + "end_header".len());
-    let mut elements: Vec<(String, u64, usize)> = Vec::new();
-    for line in text[..end].lines() {
-        let words: Vec<&str> = line.split_whitespace().collect();
-        match words.as_slice() {
-            ["element", name, count, ..] => {
-                let count = count.parse::<u64>().map_err(|_| format!("PLY element {name} with count {count:?}"))?;
-                elements.push((name.to_string(), count, 0));
-            }
-            ["property", ..] => {
-                if let Some(e) = elements.last_mut() {
-                    e.2 += 1;
-                }
-            }
-            _ => {}
-        }
-    }
-    for (name, count, properties) in elements {
-        if count > 0 && properties == 0 {
-            return Err(format!("PLY element {name} has {count} entries but no properties"));
-        }
-        if count > data as u64 {
-            return Err(format!("PLY element {name} claims {count} entries in {data} bytes of data"));
-        }
-    }
-    Ok(())
+/// A PLY vertex: its coordinates, as they are read (the parser's default element, a hash map
+/// per vertex, took hundreds of bytes each).
+#[derive(Default)]
+struct PlyVertex {
+    p: [f64; 3],
+    /// Which of x, y, z were numbers.
+    set: u8,
 }
 
-fn ply(bytes: &[u8]) -> Result<Soup, String> {
-    use ply_rs_bw::parser::Parser;
-    use ply_rs_bw::ply::{DefaultElement, Property};
-    check_ply_header(bytes)?;
-    let ply = Parser::<DefaultElement>::new()
-        .read_ply(&mut Cursor::new(bytes))
-        .map_err(|e| format!("not a readable PLY file: {e}"))?;
-    let scalar = |p: &Property| -> Option<f64> {
-        Some(match *p {
-            Property::Char(v) => v as f64,
-            Property::UChar(v) => v as f64,
-            Property::Short(v) => v as f64,
-            Property::UShort(v) => v as f64,
-            Property::Int(v) => v as f64,
-            Property::UInt(v) => v as f64,
-            Property::Float(v) => v as f64,
-            Property::Double(v) => v,
-            _ => return None,
-        })
-    };
-    let vertices = ply.payload.get("vertex").ok_or("PLY file without a vertex element")?;
-    let mut positions = Vec::with_capacity(vertices.len());
-    for v in vertices {
-        let get = |k: &str| v.get(k).and_then(scalar).ok_or_else(|| format!("PLY vertex without a numeric {k}"));
-        positions.push([get("x")?, get("y")?, get("z")?]);
+impl PropertyAccess for PlyVertex {
+    fn new() -> Self {
+        PlyVertex::default()
     }
-    let mut triangles = Vec::new();
-    for f in ply.payload.get("face").map(Vec::as_slice).unwrap_or(&[]) {
-        let list =
-            f.get("vertex_indices").or_else(|| f.get("vertex_index")).ok_or("PLY face without vertex_indices")?;
+
+    fn set_property(&mut self, name: &str, property: Property) -> PropertyAccessResult {
+        let axis = match name {
+            "x" => 0,
+            "y" => 1,
+            "z" => 2,
+            _ => return PropertyAccessResult::Ignored,
+        };
+        let Some(v) = scalar(&property) else { return PropertyAccessResult::Ignored };
+        self.p[axis] = v;
+        self.set |= 1 << axis;
+        PropertyAccessResult::Set
+    }
+}
+
+/// A PLY face: its vertex indices, or why they cannot be used.
+#[derive(Default)]
+struct PlyFace {
+    indices: Vec<u32>,
+    error: Option<String>,
+    seen: bool,
+}
+
+impl PropertyAccess for PlyFace {
+    fn new() -> Self {
+        PlyFace::default()
+    }
+
+    fn set_property(&mut self, name: &str, property: Property) -> PropertyAccessResult {
+        if name != "vertex_indices" && name != "vertex_index" {
+            return PropertyAccessResult::Ignored;
+        }
+        self.seen = true;
         // A negative index is an error, not vertex 0 (it once was clamped there).
         let signed = |l: &mut dyn Iterator<Item = i64>| -> Result<Vec<u32>, String> {
             l.map(|i| u32::try_from(i).map_err(|_| format!("PLY face with the negative vertex index {i}"))).collect()
         };
-        let idx: Vec<u32> = match list {
-            Property::ListInt(l) => signed(&mut l.iter().map(|&i| i64::from(i)))?,
-            Property::ListUInt(l) => l.clone(),
-            Property::ListShort(l) => signed(&mut l.iter().map(|&i| i64::from(i)))?,
-            Property::ListUShort(l) => l.iter().map(|&i| u32::from(i)).collect(),
-            Property::ListChar(l) => signed(&mut l.iter().map(|&i| i64::from(i)))?,
-            Property::ListUChar(l) => l.iter().map(|&i| u32::from(i)).collect(),
-            _ => return Err("PLY vertex_indices is not an integer list".into()),
+        let indices = match property {
+            Property::ListInt(l) => signed(&mut l.iter().map(|&i| i64::from(i))),
+            Property::ListUInt(l) => Ok(l),
+            Property::ListShort(l) => signed(&mut l.iter().map(|&i| i64::from(i))),
+            Property::ListUShort(l) => Ok(l.iter().map(|&i| u32::from(i)).collect()),
+            Property::ListChar(l) => signed(&mut l.iter().map(|&i| i64::from(i))),
+            Property::ListUChar(l) => Ok(l.iter().map(|&i| u32::from(i)).collect()),
+            _ => Err("PLY vertex_indices is not an integer list".into()),
         };
-        fan(&idx, &mut triangles);
+        match indices {
+            Ok(i) => self.indices = i,
+            Err(e) => self.error = Some(e),
+        }
+        PropertyAccessResult::Set
     }
-    Ok((positions, triangles))
 }
 
-/// Most bytes a 3MF archive may unpack to (a zip bomb gets an error, not all the memory).
-const MAX_3MF_UNPACKED: u128 = 1 << 30;
+/// Any other element, read past and forgotten.
+struct PlySkip;
 
-fn three_mf(bytes: &[u8]) -> Result<Vec<Soup>, String> {
-    let archive = zip::ZipArchive::new(Cursor::new(bytes)).map_err(|e| format!("not a readable 3MF file: {e}"))?;
-    match archive.decompressed_size() {
-        Some(n) if n <= MAX_3MF_UNPACKED => {}
-        Some(n) => return Err(format!("the 3MF archive unpacks to {n} bytes (at most {MAX_3MF_UNPACKED})")),
-        None => return Err("the 3MF archive does not declare its sizes; refusing to unpack it blind".into()),
+impl PropertyAccess for PlySkip {
+    fn new() -> Self {
+        PlySkip
     }
-    let models = threemf::read(Cursor::new(bytes)).map_err(|e| format!("not a readable 3MF file: {e}"))?;
-    let mut parts = Vec::new();
-    for model in models {
-        for object in model.resources.object {
-            let Some(mesh) = object.mesh else { continue };
-            let positions = mesh.vertices.vertex.iter().map(|v| [v.x, v.y, v.z]).collect();
-            let triangles = mesh.triangles.triangle.iter().map(|t| [t.v1 as u32, t.v2 as u32, t.v3 as u32]).collect();
-            parts.push((positions, triangles));
+}
+
+fn scalar(p: &Property) -> Option<f64> {
+    Some(match *p {
+        Property::Char(v) => v as f64,
+        Property::UChar(v) => v as f64,
+        Property::Short(v) => v as f64,
+        Property::UShort(v) => v as f64,
+        Property::Int(v) => v as f64,
+        Property::UInt(v) => v as f64,
+        Property::Float(v) => v as f64,
+        Property::Double(v) => v,
+        _ => return None,
+    })
+}
+
+/// A PLY file (ASCII or binary) whose header [`crate::budget::PlyGate`] has checked: vertices
+/// and faces into compact structs, other elements skipped.
+fn ply(bytes: &[u8]) -> Result<Soup, MeshError> {
+    let unreadable = |e: std::io::Error| MeshError::Parse(format!("not a readable PLY file: {e}"));
+    let mut reader = Reader::new(std::io::BufReader::new(Cursor::new(bytes)));
+    let header = Parser::<PlySkip>::new().read_header(&mut reader).map_err(|e| unreadable(e.into()))?;
+    let mut positions: Option<Vec<Point>> = None;
+    let mut triangles = Vec::new();
+    for element in header.elements.values() {
+        match element.name.as_str() {
+            "vertex" => {
+                let vertices = Parser::<PlyVertex>::new()
+                    .read_payload_for_element(&mut reader, element, &header)
+                    .map_err(|e| unreadable(e.into()))?;
+                let mut p = Vec::with_capacity(vertices.len());
+                for v in vertices {
+                    if v.set != 0b111 {
+                        let missing = ["x", "y", "z"][(0..3).find(|a| v.set & 1 << a == 0).unwrap_or(0)];
+                        return Err(MeshError::Parse(format!("PLY vertex without a numeric {missing}")));
+                    }
+                    p.push(v.p);
+                }
+                positions = Some(p);
+            }
+            "face" => {
+                let faces = Parser::<PlyFace>::new()
+                    .read_payload_for_element(&mut reader, element, &header)
+                    .map_err(|e| unreadable(e.into()))?;
+                // Counted before the triangles are made: a face of n indices is n − 2 of them.
+                let count: usize = faces.iter().map(|f| f.indices.len().saturating_sub(2)).sum();
+                if count > MAX_TRIANGLES {
+                    return Err(MeshError::TooManyTriangles { found: count, max: MAX_TRIANGLES });
+                }
+                triangles.reserve(count);
+                for f in faces {
+                    if let Some(e) = f.error {
+                        return Err(MeshError::Parse(e));
+                    }
+                    if !f.seen {
+                        return Err(MeshError::Parse("PLY face without vertex_indices".into()));
+                    }
+                    fan(&f.indices, &mut triangles);
+                }
+            }
+            _ => {
+                Parser::<PlySkip>::new()
+                    .read_payload_for_element(&mut reader, element, &header)
+                    .map_err(|e| unreadable(e.into()))?;
+            }
         }
     }
-    Ok(parts)
+    let positions = positions.ok_or_else(|| MeshError::Parse("PLY file without a vertex element".into()))?;
+    Ok((positions, triangles))
 }

@@ -172,7 +172,9 @@ mod files {
         // PLY headers that promise more entries than the data holds (a fuzzed file once ran out
         // of memory on 5·10^15 vertices without properties).
         let huge = b"ply\nformat binary_little_endian 1.0\nelement vertex 5555555555555553\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n\x00\x01";
-        assert!(matches!(cause("h.ply", huge), MeshError::Parse(m) if m.contains("no properties")));
+        assert_eq!(cause("h.ply", huge), MeshError::TooManyVertices { max: interlock_mesh::MAX_VERTICES });
+        let bare = b"ply\nformat binary_little_endian 1.0\nelement vertex 1\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n\x00\x01";
+        assert!(matches!(cause("b.ply", bare), MeshError::Parse(m) if m.contains("no properties")));
         let many = b"ply\nformat ascii 1.0\nelement vertex 1000\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n";
         assert!(matches!(cause("m.ply", many), MeshError::Parse(m) if m.contains("claims 1000")));
         assert!(matches!(
@@ -356,61 +358,37 @@ mod winding {
     }
 }
 
-/// A zip archive whose one entry claims to unpack to `claimed` bytes (a zip bomb's header),
-/// built by hand: local header, 4 bytes of stored data, central directory, end record.
-fn zip_claiming(claimed: u32) -> Vec<u8> {
-    let name = b"3D/3dmodel.model";
-    let data = b"<a/>";
-    let mut z = Vec::new();
-    let le16 = |v: u16| v.to_le_bytes();
-    let le32 = |v: u32| v.to_le_bytes();
-    // Local file header.
-    z.extend(le32(0x0403_4b50));
-    z.extend(le16(20));
-    z.extend(le16(0));
-    z.extend(le16(0)); // stored
-    z.extend(le16(0));
-    z.extend(le16(0));
-    z.extend(le32(0)); // crc (never checked before the size guard)
-    z.extend(le32(data.len() as u32));
-    z.extend(le32(claimed));
-    z.extend(le16(name.len() as u16));
-    z.extend(le16(0));
-    z.extend(name);
-    z.extend(data);
-    let central = z.len() as u32;
-    z.extend(le32(0x0201_4b50));
-    z.extend(le16(20));
-    z.extend(le16(20));
-    z.extend(le16(0));
-    z.extend(le16(0));
-    z.extend(le16(0));
-    z.extend(le16(0));
-    z.extend(le32(0));
-    z.extend(le32(data.len() as u32));
-    z.extend(le32(claimed));
-    z.extend(le16(name.len() as u16));
-    z.extend([0; 12]); // extra, comment, disk, internal and external attributes
-    z.extend(le32(0)); // local header offset
-    z.extend(name);
-    let size = z.len() as u32 - central;
-    z.extend(le32(0x0605_4b50));
-    z.extend([0; 4]);
-    z.extend(le16(1));
-    z.extend(le16(1));
-    z.extend(le32(size));
-    z.extend(le32(central));
-    z.extend(le16(0));
-    z
+#[test]
+fn a_3mf_that_would_unpack_to_gigabytes_is_refused_before_unpacking() {
+    let e = interlock_mesh::parse_mesh(&interlock_testkit::zip_claiming(u32::MAX), "3mf").expect_err("a bomb");
+    assert!(matches!(e, interlock_mesh::MeshError::TooLarge { .. }), "{e}");
+    // The same archive with an honest size gets past the guard and fails as a bad model.
+    let e = interlock_mesh::parse_mesh(&interlock_testkit::zip_claiming(4), "3mf").expect_err("not a model");
+    assert!(matches!(e, interlock_mesh::MeshError::Parse(_)), "{e}");
 }
 
 #[test]
-fn a_3mf_that_would_unpack_to_gigabytes_is_refused_before_unpacking() {
-    let e = interlock_mesh::parse_mesh(&zip_claiming(u32::MAX), "3mf").expect_err("a bomb");
-    assert!(e.to_string().contains("unpacks to"), "{e}");
-    // The same archive with an honest size gets past the guard and fails as a bad model.
-    let e = interlock_mesh::parse_mesh(&zip_claiming(4), "3mf").expect_err("not a model");
-    assert!(!e.to_string().contains("unpacks to"), "{e}");
+fn a_3mf_is_counted_while_it_is_read() {
+    // An honest archive of a model with one triangle more than the budget: refused at that
+    // triangle, before the rest is kept.
+    let mut model = String::from("<model><resources><object id=\"1\"><mesh><vertices>");
+    model.push_str(
+        "<vertex x=\"0\" y=\"0\" z=\"0\"/><vertex x=\"1\" y=\"0\" z=\"0\"/><vertex x=\"0\" y=\"1\" z=\"0\"/>",
+    );
+    model.push_str("</vertices><triangles>");
+    model.push_str(&"<triangle v1=\"0\" v2=\"1\" v3=\"2\"/>".repeat(interlock_mesh::MAX_TRIANGLES + 1));
+    model.push_str("</triangles></mesh></object></resources></model>");
+    let archive = interlock_testkit::zip_deflated("3D/3dmodel.model", model.as_bytes());
+    let e = interlock_mesh::parse_mesh(&archive, "3mf").expect_err("over the budget");
+    assert_eq!(e, interlock_mesh::MeshError::OverTriangleBudget { max: interlock_mesh::MAX_TRIANGLES });
+    // The same archive of a small model reads, and a triangle without an index is named.
+    let small = model.replacen(&"<triangle v1=\"0\" v2=\"1\" v3=\"2\"/>".repeat(interlock_mesh::MAX_TRIANGLES), "", 1);
+    let mesh =
+        interlock_mesh::parse_mesh(&interlock_testkit::zip_deflated("3D/3dmodel.model", small.as_bytes()), "3mf");
+    assert_eq!(mesh.expect("one triangle").triangles().len(), 1);
+    let broken = small.replace("v3=\"2\"", "");
+    let e = interlock_mesh::parse_mesh(&interlock_testkit::zip_deflated("3D/3dmodel.model", broken.as_bytes()), "3mf");
+    assert!(e.expect_err("no v3").to_string().contains("without v3"));
 }
 
 /// A gap outside `0 ≤ t < 0.5` is refused (it was clamped to 0.49 without a word).

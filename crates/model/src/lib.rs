@@ -17,6 +17,7 @@
 //!
 //! This crate depends on no other Interlock crate.
 
+pub mod bounded;
 mod direction;
 mod error;
 mod grid;
@@ -31,4 +32,6 @@ pub use grid::{Cell, Dims};
 pub use puzzle::{MAX_PIECES, Puzzle, VOXEL_SIZE_RANGE};
 pub use rotation::{ROTATIONS, rotate};
 pub use symmetry::Symmetry;
-pub use vol::{LabelLayout, MAX_CELLS, MAX_DIM, parse_puzzle, puzzle_to_string, read_puzzle, read_volume};
+pub use vol::{
+    LabelLayout, MAX_CELLS, MAX_DIM, MAX_PUZZLE_BYTES, parse_puzzle, puzzle_to_string, read_puzzle, read_volume,
+};

@@ -15,13 +15,17 @@ use crate::{Dims, FileError, FileErrorKind, MAX_PIECES, ParseError, Puzzle};
 pub const MAX_DIM: usize = 1024;
 /// Largest number of cells accepted from a file.
 pub const MAX_CELLS: usize = 1 << 24;
+/// Largest `.vol`/`.puz` file read: [`MAX_CELLS`] labels of up to three digits and a space,
+/// with room for line breaks and a header; a larger file is refused by its size, unread.
+pub const MAX_PUZZLE_BYTES: u64 = 256 << 20;
 
 /// Reads a `.vol` or `.puz` file.
 ///
 /// # Errors
 /// A [`FileError`] naming the path: I/O failures, or any [`ParseError`].
 pub fn read_puzzle(path: &Path) -> Result<Puzzle, FileError> {
-    let bytes = std::fs::read(path).map_err(|e| FileError { path: path.to_owned(), kind: FileErrorKind::Io(e) })?;
+    let bytes = crate::bounded::read_file_within(path, MAX_PUZZLE_BYTES)
+        .map_err(|e| FileError { path: path.to_owned(), kind: FileErrorKind::Io(e) })?;
     parse_puzzle(&bytes).map_err(|e| FileError { path: path.to_owned(), kind: FileErrorKind::Parse(e) })
 }
 
@@ -41,7 +45,8 @@ pub fn parse_puzzle(bytes: &[u8]) -> Result<Puzzle, ParseError> {
 /// # Errors
 /// As [`read_puzzle`], except for trailing numbers.
 pub fn read_volume(path: &Path) -> Result<(Puzzle, usize), FileError> {
-    let bytes = std::fs::read(path).map_err(|e| FileError { path: path.to_owned(), kind: FileErrorKind::Io(e) })?;
+    let bytes = crate::bounded::read_file_within(path, MAX_PUZZLE_BYTES)
+        .map_err(|e| FileError { path: path.to_owned(), kind: FileErrorKind::Io(e) })?;
     parse(&bytes, true).map_err(|e| FileError { path: path.to_owned(), kind: FileErrorKind::Parse(e) })
 }
 

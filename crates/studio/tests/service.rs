@@ -212,3 +212,19 @@ fn blocking_work_over_the_bound_is_refused_with_503_before_its_body_is_read() {
     // With the slot back, work is taken again.
     assert_eq!(post(addr, "/api/verdict", &cube(2)).0, 200);
 }
+
+#[test]
+fn an_upload_that_unpacks_to_a_gigabyte_is_refused_and_the_server_stays_up() {
+    let addr = start(StudioOptions::default());
+    // 134 million `f 1 2 3` lines in 1.5 MB of gzip, and a PLY announcing 178 million vertices.
+    let faces = interlock_testkit::gzip_repeated(&b"f 1 2 3\n".repeat(1 << 20), 134);
+    assert!(faces.len() < 2 << 20, "{} bytes", faces.len());
+    let (status, body) = own(addr, "POST", "/api/open?name=bomb.obj.gz", "application/octet-stream", &faces);
+    assert_eq!(status, 422, "{body}");
+    assert!(body["error"].as_str().is_some_and(|e| e.contains("bomb.obj.gz") && e.contains("triangles")), "{body}");
+    let ply = b"ply\nformat ascii 1.0\nelement vertex 178000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n";
+    let (status, body) = own(addr, "POST", "/api/open?name=bomb.ply", "application/octet-stream", ply);
+    assert_eq!(status, 422, "{body}");
+    assert!(body["error"].as_str().is_some_and(|e| e.contains("vertices")), "{body}");
+    assert_eq!(get(addr, "/api/state").0, 200, "the server still answers");
+}

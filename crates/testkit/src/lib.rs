@@ -2,6 +2,7 @@
 //! numbers, random small puzzles, and an independent checker for disassembly plans.
 
 mod agreement;
+mod bombs;
 mod chain;
 mod expected;
 mod hard;
@@ -11,6 +12,7 @@ mod replay;
 mod shapes;
 
 pub use agreement::best_agreement;
+pub use bombs::{gzip_repeated, zip_claiming, zip_deflated};
 pub use chain::{ChainedLock, shipped_locks};
 pub use expected::{ExpectedRow, expected_rows};
 pub use hard::{box_cells, open_box_with_cubes, serpentine_lock, six_piece_burr, soma_pieces};

@@ -126,7 +126,9 @@ pub fn load_puzzle(path: &Path, problem: usize) -> Result<Puzzle, LoadError> {
 /// [`LoadError::Read`], [`LoadError::Xm`], [`LoadError::ProblemZero`].
 pub fn read_problem(path: &Path, problem: usize) -> Result<(XmPuzzle, usize), LoadError> {
     let xm_error = |source| LoadError::Xm { path: path.to_path_buf(), source };
-    let bytes = std::fs::read(path).map_err(|source| LoadError::Read { path: path.to_path_buf(), source })?;
+    // A plain file holds at most the XML the reader takes; a compressed one less.
+    let bytes = interlock_model::bounded::read_file_within(path, crate::read::MAX_XML_BYTES)
+        .map_err(|source| LoadError::Read { path: path.to_path_buf(), source })?;
     let xm = read_xmpuzzle(&bytes).map_err(xm_error)?;
     let index = problem.checked_sub(1).ok_or_else(|| LoadError::ProblemZero { path: path.to_path_buf() })?;
     xm.problem(index).map_err(xm_error)?;

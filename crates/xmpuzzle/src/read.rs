@@ -1,7 +1,5 @@
 //! Reading `.xmpuzzle` files (peers.md §2) with quick-xml's event reader.
 
-use std::io::Read;
-
 use quick_xml::Reader;
 use quick_xml::events::{BytesStart, Event};
 
@@ -10,7 +8,7 @@ use interlock_model::{MAX_CELLS, MAX_DIM};
 use crate::{CellState, Location, Part, Placement, Problem, Shape, XmError, XmPuzzle};
 
 /// Largest decompressed file accepted (a gzip bomb gets a clear error instead of all memory).
-const MAX_XML_BYTES: u64 = 256 << 20;
+pub(crate) const MAX_XML_BYTES: u64 = 256 << 20;
 
 /// Most piece copies one problem may ask for (the sum of its parts' `max`), checked while
 /// reading so that a count of 10^11 is an error, not 10^11 copies of a shape. BurrTools' own
@@ -32,15 +30,13 @@ const MAX_ATTRIBUTES: usize = 64;
 /// for grids other than cubes.
 pub fn read_xmpuzzle(bytes: &[u8]) -> Result<XmPuzzle, XmError> {
     let xml = if bytes.starts_with(&[0x1f, 0x8b]) {
-        let mut out = Vec::new();
-        flate2::read::GzDecoder::new(bytes)
-            .take(MAX_XML_BYTES + 1)
-            .read_to_end(&mut out)
-            .map_err(|e| bad(format!("gzip: {e}")))?;
-        if out.len() as u64 > MAX_XML_BYTES {
-            return Err(bad(format!("more than {} MB of XML", MAX_XML_BYTES >> 20)));
-        }
-        out
+        interlock_model::bounded::read_within(flate2::read::GzDecoder::new(bytes), MAX_XML_BYTES).map_err(|e| {
+            if e.kind() == std::io::ErrorKind::FileTooLarge {
+                bad(format!("more than {} MB of XML", MAX_XML_BYTES >> 20))
+            } else {
+                bad(format!("gzip: {e}"))
+            }
+        })?
     } else {
         bytes.to_vec()
     };
