@@ -4,97 +4,102 @@
 //! group can take a step exactly when it is *closed* under "touches in direction `d`": every
 //! piece that a member touches along `d` is a member too. The smallest closed group holding a
 //! piece is its closure under that relation, and the closed groups are exactly the unions of
-//! closures. So instead of testing all `2^(n−1)` subsets, we compute the `n` closures per
-//! direction and enumerate their unions once each; pieces whose closure holds the pinned piece
-//! never move along `d`. The groups come out lazily in ascending mask order.
+//! closures; pieces whose closure holds the pinned piece never move along `d`.
 //!
-//! This gives the same candidate groups as the subset loop (every movable group, connected or
-//! not), only without visiting the subsets that cannot move; [`crate::expand`] then filters and
-//! orders them exactly as before, so the kernel graph, the level and the moves' order are
-//! unchanged. The work is proportional to `n` times the number of movable groups, which in a
-//! tight puzzle is a small fraction of `2^(n−1)`.
+//! Only *connected* groups make moves, so only connected unions are enumerated. A closure is
+//! connected (each step of it is a face contact), and a union of connected closures is
+//! connected exactly when the closures chain together by sharing a piece or touching, so every
+//! connected closed group is reached from one of its closures by adding, one at a time,
+//! closures that touch what is there: a depth-first search over those unions, each visited once
+//! per direction. The work is proportional to `n` times the number of connected movable groups,
+//! which are moves the caller makes anyway. (Enumerating every union first, connected or not,
+//! made 19 cubes apart in a box 2^19 candidate groups per direction and configuration.)
+//!
+//! The groups are then handed out in ascending mask order, which is the subset loop's order, so
+//! [`crate::expand`] yields the same moves in the same order as before.
 
-/// The movable groups of one configuration in ascending mask order, produced lazily so that a
-/// search that stops at the first removable group pays only for the groups before it.
+use rustc_hash::FxHashSet;
+
+/// The connected movable groups of one configuration, in ascending mask order.
 #[derive(Default)]
 pub(crate) struct MovableGroups {
     /// `closures[d * n + i]`: the smallest group holding piece `i` that can step along `d`.
     closures: Vec<u32>,
-    /// Per direction, the depth-first stack of partial decisions `(piece, group, excluded)`.
-    stacks: [Vec<(i32, u32, u32)>; 6],
-    /// Per direction, the next group it yields (`None`: exhausted).
-    heads: [Option<u32>; 6],
-    n: usize,
-    /// Groups below `1 << skip_bits` are not produced (the caller tried them already).
-    skip_bits: i32,
+    /// The groups found, ascending, and the next to hand out.
+    found: Vec<u32>,
+    next: usize,
+    /// Unions already reached, as `d << 32 | mask`.
+    seen: FxHashSet<u64>,
+    /// The search's unvisited unions.
+    stack: Vec<u32>,
 }
 
 impl MovableGroups {
-    /// Starts the enumeration for `n` pieces whose contacts are `contact[i][d]` (the pieces
-    /// that `i` touches along `d`); the last piece is pinned. Only groups of at least
-    /// `1 << skip_bits` are produced.
-    pub(crate) fn start(&mut self, contact: &[[u32; 6]], n: usize, skip_bits: u32) {
-        self.n = n;
-        self.skip_bits = skip_bits as i32;
+    /// Finds the connected movable groups of `n` pieces whose contacts are `contact[i][d]` (the
+    /// pieces that `i` touches along `d`) and face neighbours `adjacent[i]`; the last piece is
+    /// pinned. Only groups of at least `1 << skip_bits` are kept.
+    pub(crate) fn start(&mut self, contact: &[[u32; 6]], adjacent: &[u32], n: usize, skip_bits: u32) {
         self.closures.clear();
+        self.found.clear();
+        self.seen.clear();
+        self.next = 0;
+        if n < 2 {
+            return;
+        }
+        let pinned = 1u32 << (n - 1);
         for d in 0..6 {
             self.closures.extend(contact[..n].iter().enumerate().map(|(i, c)| (1u32 << i) | c[d]));
             close(&mut self.closures[d * n..]);
         }
+        let neighbours = |group: u32| {
+            let mut around = group;
+            let mut members = group;
+            while members != 0 {
+                around |= adjacent[members.trailing_zeros() as usize];
+                members &= members - 1;
+            }
+            around
+        };
         for d in 0..6 {
-            self.stacks[d].clear();
-            if n >= 2 {
-                self.stacks[d].push((n as i32 - 2, 0, 0));
-            }
-            self.heads[d] = self.advance(d);
-        }
-    }
-
-    /// The next closed group along `d`: pieces are decided from the highest index down, a
-    /// piece already in the group is in, otherwise it is first left out for good (`excluded`)
-    /// and then tried in with its closure, which must not bring back a piece left out or the
-    /// pinned one. Leaving out first yields the groups in ascending order, each once.
-    fn advance(&mut self, d: usize) -> Option<u32> {
-        let n = self.n;
-        let pinned = 1u32 << (n - 1);
-        while let Some((j, group, excluded)) = self.stacks[d].pop() {
-            if j < 0 {
-                if group != 0 {
-                    return Some(group);
+            let closures = &self.closures[d * n..(d + 1) * n];
+            for &seed in &closures[..n - 1] {
+                if seed & pinned != 0 || !self.seen.insert(key(d, seed)) {
+                    continue;
                 }
-                continue;
+                self.stack.push(seed);
+                while let Some(group) = self.stack.pop() {
+                    if group >> skip_bits != 0 {
+                        self.found.push(group);
+                    }
+                    let around = neighbours(group);
+                    for &c in &closures[..n - 1] {
+                        if c & pinned == 0 && c & !group != 0 && c & around != 0 {
+                            let union = group | c;
+                            if self.seen.insert(key(d, union)) {
+                                self.stack.push(union);
+                            }
+                        }
+                    }
+                }
             }
-            if j < self.skip_bits && group >> self.skip_bits == 0 {
-                // Every group below is under `1 << skip_bits`: all higher pieces are decided.
-                continue;
-            }
-            let bit = 1u32 << j;
-            if group & bit != 0 {
-                self.stacks[d].push((j - 1, group, excluded));
-                continue;
-            }
-            let c = self.closures[d * n + j as usize];
-            if c & (pinned | excluded) == 0 {
-                self.stacks[d].push((j - 1, group | c, excluded));
-            }
-            self.stacks[d].push((j - 1, group, excluded | bit));
         }
-        None
+        self.found.sort_unstable();
+        self.found.dedup();
     }
+}
+
+fn key(d: usize, group: u32) -> u64 {
+    (d as u64) << 32 | u64::from(group)
 }
 
 impl Iterator for MovableGroups {
     type Item = u32;
 
-    /// The smallest group movable along some direction and not yet given.
+    /// The smallest connected group movable along some direction and not yet given.
     fn next(&mut self) -> Option<u32> {
-        let smallest = self.heads.iter().flatten().min().copied()?;
-        for d in 0..6 {
-            if self.heads[d] == Some(smallest) {
-                self.heads[d] = self.advance(d);
-            }
-        }
-        Some(smallest)
+        let group = self.found.get(self.next).copied()?;
+        self.next += 1;
+        Some(group)
     }
 }
 
@@ -125,26 +130,44 @@ fn close(closures: &mut [u32]) {
 mod tests {
     use super::*;
 
-    /// The closed groups by brute force: every subset that contains what its members touch.
-    fn brute_force(contact: &[[u32; 6]], n: usize) -> Vec<u32> {
+    /// The connected closed groups by brute force: every subset that holds what its members
+    /// touch along some direction and is connected through `adjacent`.
+    fn brute_force(contact: &[[u32; 6]], adjacent: &[u32], n: usize) -> Vec<u32> {
+        let connected = |g: u32| {
+            let mut reached = g & g.wrapping_neg();
+            loop {
+                let mut next = reached;
+                for (i, a) in adjacent.iter().enumerate() {
+                    if reached & (1 << i) != 0 {
+                        next |= a & g;
+                    }
+                }
+                if next == reached {
+                    return reached == g;
+                }
+                reached = next;
+            }
+        };
         (1u32..1 << (n - 1))
             .filter(|&g| {
-                (0..6).any(|d| {
-                    let mut touched = 0;
-                    for (i, c) in contact.iter().enumerate() {
-                        if g & (1 << i) != 0 {
-                            touched |= c[d];
+                connected(g)
+                    && (0..6).any(|d| {
+                        let mut touched = 0;
+                        for (i, c) in contact.iter().enumerate() {
+                            if g & (1 << i) != 0 {
+                                touched |= c[d];
+                            }
                         }
-                    }
-                    touched & !g == 0
-                })
+                        touched & !g == 0
+                    })
             })
             .collect()
     }
 
     #[test]
-    fn unions_of_closures_are_exactly_the_movable_subsets() {
-        // Random contact relations (not necessarily physical), 2 to 11 pieces.
+    fn the_connected_unions_of_closures_are_exactly_the_connected_movable_subsets() {
+        // Random contact relations, physical in one respect: i touches j along d exactly when j
+        // touches i along the opposite direction (as face contacts do); 2 to 13 pieces.
         let mut state = 0x9e37_79b9_7f4a_7c15u64;
         let mut draw = move || {
             state ^= state << 13;
@@ -154,27 +177,41 @@ mod tests {
         };
         let mut groups = MovableGroups::default();
         for trial in 0..400 {
-            let n = 2 + trial % 10;
+            let n = 2 + trial % 12;
             let density = 1 + trial % 4;
-            let contact: Vec<[u32; 6]> = (0..n)
-                .map(|i| {
-                    std::array::from_fn(|_| {
-                        let mut m = 0u32;
-                        for _ in 0..density {
-                            if draw() % 3 == 0 {
-                                m |= 1 << (draw() as usize % n);
-                            }
+            let mut contact = vec![[0u32; 6]; n];
+            for i in 0..n {
+                for d in 0..6 {
+                    for _ in 0..density {
+                        let j = draw() as usize % n;
+                        if draw() % 3 == 0 && j != i {
+                            contact[i][d] |= 1 << j;
+                            contact[j][d ^ 1] |= 1 << i;
                         }
-                        m & !(1 << i)
-                    })
-                })
-                .collect();
+                    }
+                }
+            }
+            let adjacent: Vec<u32> = contact.iter().map(|c| c.iter().fold(0, |a, m| a | m)).collect();
             let skip = (trial % 3) as u32;
-            groups.start(&contact, n, skip);
+            groups.start(&contact, &adjacent, n, skip);
             let found: Vec<u32> = groups.by_ref().collect();
-            let expected: Vec<u32> = brute_force(&contact, n).into_iter().filter(|&g| g >= 1 << skip).collect();
+            let expected: Vec<u32> =
+                brute_force(&contact, &adjacent, n).into_iter().filter(|&g| g >= 1 << skip).collect();
             assert_eq!(found, expected, "trial {trial}, {n} pieces, skipping below 2^{skip}");
         }
+    }
+
+    #[test]
+    fn loose_pieces_apart_make_one_group_each() {
+        // Nineteen pieces touching nothing but the pinned box below them: each moves alone up
+        // and sideways; no union of two is connected.
+        let n = 20;
+        let pinned = 1u32 << (n - 1);
+        let contact: Vec<[u32; 6]> = (0..n).map(|i| if i + 1 < n { [0, 0, 0, 0, pinned, 0] } else { [0; 6] }).collect();
+        let adjacent: Vec<u32> = (0..n).map(|i| if i + 1 < n { pinned } else { pinned - 1 }).collect();
+        let mut groups = MovableGroups::default();
+        groups.start(&contact, &adjacent, n, 0);
+        assert_eq!(groups.by_ref().collect::<Vec<_>>(), (0..n - 1).map(|i| 1u32 << i).collect::<Vec<_>>());
     }
 
     #[test]
@@ -182,7 +219,7 @@ mod tests {
         // A chain 0 → 1 → 2 (pinned) along every direction: no group avoids the pinned piece.
         let contact = vec![[0b010; 6], [0b100; 6], [0; 6]];
         let mut groups = MovableGroups::default();
-        groups.start(&contact, 3, 0);
+        groups.start(&contact, &[0b110, 0b101, 0b011], 3, 0);
         assert_eq!(groups.next(), None);
     }
 }

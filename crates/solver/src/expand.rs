@@ -2,8 +2,8 @@
 //! exactly.
 //!
 //! Groups are the non-empty subsets of the listed pieces that leave out the last (pinned) one,
-//! tried in the order of their bit masks `m = 1 … 2^(n−1) − 1` (past `2^10`, only the movable
-//! ones are visited, found by closure, [`crate::closure`]). A group must be connected by
+//! tried in the order of their bit masks `m = 1 … 2^(n−1) − 1` (past `2^10`, only the connected
+//! movable ones are visited, found by closure, [`crate::closure`]). A group must be connected by
 //! face contact. For the first group that can leave to infinity along some direction the
 //! configuration is *removal-capable*: the search stops there, keeping the moves that earlier
 //! groups produced (this is what decides the kernel graph's unexpanded nodes, §2.6). Otherwise
@@ -217,7 +217,7 @@ pub(crate) fn expand_by(ws: &mut Workspace, n: usize, subset_bits: u32) -> Optio
         return None;
     }
     let mut movable = std::mem::take(&mut ws.movable);
-    movable.start(&ws.contact, n, looped);
+    movable.start(&ws.contact, &ws.adjacent, n, looped);
     let removal = movable.by_ref().find_map(|group| try_group(ws, n, group));
     ws.movable = movable;
     removal

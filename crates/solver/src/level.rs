@@ -156,6 +156,7 @@ fn fronts(
                 let found = LevelSearch { level: Some(depth + 1), explored, peak };
                 return Ok(FrontSearch { found, trail, target: Some(i as u32), removal: Some(removal) });
             }
+            budget.expanded(ws.moves.len())?;
             for (m, mv) in ws.moves.iter().enumerate() {
                 mv.apply(&config, &mut neighbour);
                 let hash = hash_of(&neighbour);

@@ -124,6 +124,12 @@ pub const DEFAULT_MAX_CONFIGS: usize = 10_000_000;
 /// How many configurations are created between two looks at the clock and the progress counter.
 const CHECK_EVERY: usize = 4096;
 
+/// How much expansion work (configurations expanded plus the moves out of them) is done
+/// between two looks at the clock: a few milliseconds. A configuration of many loose pieces
+/// has hundreds of moves, most to configurations already seen, so counting only the new ones
+/// once let a search run on for seconds past its deadline.
+const WORK_BETWEEN_CHECKS: usize = 1 << 14;
+
 /// A configuration budget shared by the searches of one analysis, with its deadline.
 #[derive(Clone, Debug)]
 pub(crate) struct Budget {
@@ -132,6 +138,8 @@ pub(crate) struct Budget {
     deadline: Option<Instant>,
     progress: Option<Arc<AtomicUsize>>,
     started: Instant,
+    /// Expansion work since the clock was last read.
+    work: usize,
 }
 
 impl Budget {
@@ -142,7 +150,30 @@ impl Budget {
             deadline: options.deadline,
             progress: options.progress.clone(),
             started: Instant::now(),
+            work: 0,
         }
+    }
+
+    /// Counts the expansion of one configuration with `moves` moves out of it; past the
+    /// deadline (read every [`WORK_BETWEEN_CHECKS`] of work), [`SolveError::TimeLimit`].
+    #[inline]
+    pub(crate) fn expanded(&mut self, moves: usize) -> Result<(), SolveError> {
+        self.work += moves + 1;
+        if self.work < WORK_BETWEEN_CHECKS {
+            return Ok(());
+        }
+        self.work = 0;
+        self.check_deadline()
+    }
+
+    fn check_deadline(&self) -> Result<(), SolveError> {
+        if self.deadline.is_some_and(|d| Instant::now() >= d) {
+            return Err(SolveError::TimeLimit {
+                explored: self.used,
+                millis: u64::try_from(self.started.elapsed().as_millis()).unwrap_or(u64::MAX),
+            });
+        }
+        Ok(())
     }
 
     pub(crate) fn spend(&mut self, n: usize) -> Result<(), SolveError> {
@@ -155,12 +186,7 @@ impl Budget {
             if let Some(p) = &self.progress {
                 p.fetch_add(CHECK_EVERY, Ordering::Relaxed);
             }
-            if self.deadline.is_some_and(|d| Instant::now() >= d) {
-                return Err(SolveError::TimeLimit {
-                    explored: self.used,
-                    millis: u64::try_from(self.started.elapsed().as_millis()).unwrap_or(u64::MAX),
-                });
-            }
+            self.check_deadline()?;
         }
         Ok(())
     }

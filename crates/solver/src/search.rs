@@ -375,6 +375,7 @@ fn search_with(
             s.current.copy_from_slice(g.offsets(c));
             ws.prepare(cache, &g.pieces, &s.current);
             let removal = expand(ws, n);
+            budget.expanded(ws.moves.len())?;
             for m in &ws.moves {
                 m.apply(&s.current, &mut s.neighbour);
                 s.tags.push(tag_of(packing.key(&s.neighbour), &s.neighbour));
