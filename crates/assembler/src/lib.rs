@@ -16,6 +16,7 @@
 //! ordered (`counted` module). [`check_disassembly`] then tells, per assembly, whether the solver can take it apart
 //! (BurrTools' "solutions").
 
+mod canonical;
 mod counted;
 mod placements;
 mod reduce;
@@ -97,7 +98,14 @@ pub struct AssembleOptions {
     /// Drop the placements no assembly can use before the search ([`Assemblies::pruned`]; the
     /// assemblies found are the same, the search visits fewer dead ends).
     pub prune: bool,
+    /// Most bytes the assemblies found may hold (a label, and a colour when coloured, per cell
+    /// of the box each): past it the search stops ([`Stopped::MemoryBudget`]). Thousands of
+    /// assemblies of a 64³ puzzle are gigabytes.
+    pub max_kept_bytes: usize,
 }
+
+/// The default of [`AssembleOptions::max_kept_bytes`]: 256 MiB.
+pub const DEFAULT_MAX_KEPT_BYTES: usize = 256 << 20;
 
 impl Default for AssembleOptions {
     fn default() -> Self {
@@ -110,6 +118,7 @@ impl Default for AssembleOptions {
             break_symmetry: true,
             rotations: RotationRule::Merged,
             prune: true,
+            max_kept_bytes: DEFAULT_MAX_KEPT_BYTES,
         }
     }
 }
@@ -121,6 +130,8 @@ pub enum Stopped {
     AtMax,
     /// The deadline came.
     TimeLimit,
+    /// The assemblies found so far fill [`AssembleOptions::max_kept_bytes`].
+    MemoryBudget,
 }
 
 /// One assembly: a label per cell of the target's box (x fastest), 0 empty, k piece k.
@@ -157,7 +168,8 @@ pub struct Assemblies {
 }
 
 impl Assemblies {
-    /// Whether the search ran to the end (not stopped at `max` or the deadline).
+    /// Whether the search ran to the end (not stopped at `max`, the deadline or the memory
+    /// budget).
     pub fn is_complete(&self) -> bool {
         self.stopped.is_none()
     }
@@ -266,8 +278,22 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
     if turned > options.max_placement_cells {
         return Err(AssembleError::over_cell_budget(options.max_placement_cells));
     }
+    // Past the deadline during the set-up (a big target turned 48 ways, big pieces 24 ways):
+    // stopped, nothing found.
+    let past_deadline = || options.deadline.is_some_and(|d| Instant::now() >= d);
     let symmetry = placements::Symmetry::of(problem);
-    let classes = placements::shape_classes(problem);
+    let stopped_in_setup = |symmetries| Assemblies {
+        assemblies: Vec::new(),
+        stopped: Some(Stopped::TimeLimit),
+        covers: 0,
+        symmetries,
+        mirrors_merged: false,
+        placements: 0,
+        pruned: 0,
+    };
+    let Some(classes) = placements::shape_classes_until(problem, &past_deadline) else {
+        return Ok(stopped_in_setup(symmetry.len()));
+    };
     let rule = options.rotations;
     let breaking = match rule {
         RotationRule::Kept => rotations::burrtools_breaker(problem, &classes, &symmetry)
@@ -275,8 +301,17 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
         _ if options.break_symmetry => placements::Breaking::Placements(&symmetry),
         _ => placements::Breaking::Off,
     };
-    let table = placements::Table::new(problem, options.max_placements, options.max_placement_cells, breaking)?;
-    let mirrored = placements::mirror_classes(problem, &classes);
+    let table = placements::Table::new(
+        problem,
+        &classes,
+        options.max_placements,
+        options.max_placement_cells,
+        breaking,
+        &past_deadline,
+    )?;
+    let (Some(table), Some(mirrored)) = (table, placements::mirror_classes(problem, &classes, &past_deadline)) else {
+        return Ok(stopped_in_setup(symmetry.len()));
+    };
     // Keeping rotated copies skips BurrTools' whole check, the mirror one with it.
     let merge_mirrors = !options.keep_mirrors
         && rule != RotationRule::Kept
@@ -306,7 +341,10 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
         steps: 0,
         stopped: false,
     };
-    let mut seen = FxHashSet::default();
+    let canonical = canonical::Canonical::new(problem, &symmetry);
+    // Fingerprints of the assemblies kept (canonical.rs), and the bytes their labels hold.
+    let mut seen: FxHashSet<u128> = FxHashSet::default();
+    let mut kept_bytes = 0usize;
     let mut out = Assemblies {
         assemblies: Vec::new(),
         stopped: None,
@@ -319,6 +357,12 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
     let cells = problem.dims.iter().product::<usize>();
     while search.search() {
         out.covers += 1;
+        // A cover of a big target costs a canonical form over all its cells: look at the clock
+        // at every one, not only every 4096 steps of the search.
+        if past_deadline() {
+            search.stopped = true;
+            break;
+        }
         let (labels, colours) = search
             .search
             .solution()
@@ -333,13 +377,27 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
             continue;
         }
         let key = match rule {
-            RotationRule::Kept => placements::pieces_of(&labels, &colours, &classes, problem.dims),
-            _ if complete => {
-                rotations::free_canonical(&placements::pieces_of(&labels, &colours, &classes, problem.dims), mirrors)
+            RotationRule::Kept => {
+                Some(canonical::fingerprint(&placements::pieces_of(&labels, &colours, &classes, problem.dims)))
             }
-            _ => symmetry.canonical(&labels, &colours, &classes, problem.dims, mirrors),
+            _ if complete => rotations::free_canonical(
+                &placements::pieces_of(&labels, &colours, &classes, problem.dims),
+                mirrors,
+                &past_deadline,
+            )
+            .map(|k| canonical::fingerprint(&k)),
+            _ => canonical.key(&labels, &colours, &classes, mirrors, &past_deadline),
+        };
+        let Some(key) = key else {
+            search.stopped = true;
+            break;
         };
         if seen.insert(key) {
+            kept_bytes += labels.len() + colours.len();
+            if kept_bytes > options.max_kept_bytes {
+                out.stopped = Some(Stopped::MemoryBudget);
+                break;
+            }
             out.assemblies.push(Assembly { labels, colours });
             if options.max.is_some_and(|m| out.assemblies.len() >= m) {
                 out.stopped = Some(Stopped::AtMax);
@@ -347,7 +405,7 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
             }
         }
     }
-    if search.stopped {
+    if search.stopped && out.stopped.is_none() {
         out.stopped = Some(Stopped::TimeLimit);
     }
     Ok(out)

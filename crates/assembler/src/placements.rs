@@ -1,5 +1,5 @@
-//! The exact-cover rows (every placement of every piece, in all 24 rotations), the
-//! target's own symmetries and the canonical form of an assembly under them.
+//! The exact-cover rows (every placement of every piece, in all 24 rotations) and the
+//! target's own symmetries (the canonical form of an assembly under them is `canonical`'s).
 
 use interlock_model::rotate;
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -44,13 +44,23 @@ pub(crate) fn voxels(problem: &AssemblyProblem, p: usize) -> Vec<Voxel> {
 
 /// One shape class per piece: pieces equal up to rotation and translation (colours included)
 /// share a class.
+#[cfg(test)]
 pub(crate) fn shape_classes(problem: &AssemblyProblem) -> Vec<u8> {
+    shape_classes_until(problem, &|| false).unwrap_or_default()
+}
+
+/// [`shape_classes`], or `None` when `stop` says so between two pieces (a piece of many cells
+/// takes its 24 orientations sorted).
+pub(crate) fn shape_classes_until(problem: &AssemblyProblem, stop: &dyn Fn() -> bool) -> Option<Vec<u8>> {
     let mut ids: FxHashMap<Vec<Voxel>, u8> = FxHashMap::default();
     (0..problem.pieces.len())
         .map(|p| {
+            if stop() {
+                return None;
+            }
             let key = orientations(&voxels(problem, p)).into_iter().min().unwrap_or_default();
             let next = ids.len() as u8 + 1;
-            *ids.entry(key).or_insert(next)
+            Some(*ids.entry(key).or_insert(next))
         })
         .collect()
 }
@@ -99,19 +109,22 @@ pub(crate) enum Breaking<'a> {
 
 impl Table {
     /// The options of `problem`, less those `breaking` takes out.
+    /// The pieces' shape `classes` are [`shape_classes`]'. `Ok(None)` when `stop` says so
+    /// (between two orientations of a piece).
     pub(crate) fn new(
         problem: &AssemblyProblem,
+        classes: &[u8],
         budget: usize,
         cell_budget: usize,
         breaking: Breaking<'_>,
-    ) -> Result<Table, AssembleError> {
+        stop: &dyn Fn() -> bool,
+    ) -> Result<Option<Table>, AssembleError> {
         let symmetry = match breaking {
             Breaking::Placements(s) => Some(s),
             _ => None,
         };
         let k = problem.pieces.len();
         let skippable = |p: usize| problem.skippable.get(p).copied().unwrap_or(false);
-        let classes = shape_classes(problem);
         // A class of one piece that must be used is an item; any other class is counted.
         let mut members: FxHashMap<u8, Vec<usize>> = FxHashMap::default();
         for (p, &c) in classes.iter().enumerate() {
@@ -192,6 +205,9 @@ impl Table {
                 turned = crate::rotations::one_per_orbit(turned, target);
             }
             for o in turned {
+                if stop() {
+                    return Ok(None);
+                }
                 let size = [0, 1, 2].map(|a| o.iter().map(|v| v.0[a]).max().unwrap_or(0) + 1);
                 for z in 0..=(d - size[2]) {
                     for y in 0..=(h - size[1]) {
@@ -249,7 +265,7 @@ impl Table {
                 }
             }
         }
-        Ok(Table {
+        Ok(Some(Table {
             options,
             primary: singles + required,
             secondary: optional + tag_class.len(),
@@ -260,7 +276,7 @@ impl Table {
             single_piece,
             class_pieces,
             item_cell,
-        })
+        }))
     }
 
     /// The labels of a cover (options as their items): piece k labelled k (from 1), copies of
@@ -316,21 +332,35 @@ pub(crate) fn image(voxels: &[Voxel], t: usize, flip: bool, shift: Cell) -> Vec<
 /// For every shape class (1-based ids of [`shape_classes`]), the class of its mirror image, or
 /// 0 when that image is not among the pieces with the same number of copies (so the mirror
 /// image of an assembly is no assembly of the problem).
-pub(crate) fn mirror_classes(problem: &AssemblyProblem, classes: &[u8]) -> Vec<u8> {
+/// `None` when `stop` says so between two pieces.
+pub(crate) fn mirror_classes(problem: &AssemblyProblem, classes: &[u8], stop: &dyn Fn() -> bool) -> Option<Vec<u8>> {
     let key = |v: &[Voxel]| orientations(v).into_iter().min().unwrap_or_default();
     let mut of_key: FxHashMap<Vec<Voxel>, u8> = FxHashMap::default();
     let mut count: FxHashMap<u8, usize> = FxHashMap::default();
+    // One piece of each class stands for it (the others have the same key).
+    let mut first_of: FxHashMap<u8, usize> = FxHashMap::default();
     for (p, &c) in classes.iter().enumerate() {
-        of_key.insert(key(&voxels(problem, p)), c);
         *count.entry(c).or_default() += 1;
+        first_of.entry(c).or_insert(p);
+    }
+    let mut standing: Vec<(u8, usize)> = first_of.into_iter().collect();
+    standing.sort_unstable();
+    for &(c, p) in &standing {
+        if stop() {
+            return None;
+        }
+        of_key.insert(key(&voxels(problem, p)), c);
     }
     let top = classes.iter().copied().max().unwrap_or(0) as usize;
     let mut out = vec![0u8; top + 1];
-    for (p, &c) in classes.iter().enumerate() {
+    for &(c, p) in &standing {
+        if stop() {
+            return None;
+        }
         let image = key(&voxels(problem, p).into_iter().map(|(v, k)| (mirror(v), k)).collect::<Vec<_>>());
         out[c as usize] = of_key.get(&image).copied().filter(|m| count.get(m) == count.get(&c)).unwrap_or(0);
     }
-    out
+    Some(out)
 }
 
 /// An assembly as its pieces: each one's shape class and its cells (with their colours), in
@@ -371,15 +401,28 @@ impl Symmetry {
         let required = coloured(&problem.required, problem.colours.as_ref().map(|c| &c.required));
         let optional = coloured(&problem.optional, problem.colours.as_ref().map(|c| &c.optional));
         let base = lo_of(&all);
-        let (req0, opt0) = (image(&required, 0, false, [0; 3]), image(&optional, 0, false, [0; 3]));
+        // Every target cell with its kind (required or optional) and colour: an isometry is a
+        // symmetry when it takes every cell to a cell of the same kind and colour (the cells are
+        // distinct, so that is a bijection). A look-up per cell, stopping at the first that
+        // fails, where sorting every image took seconds for a 64³ target.
+        let kinds: FxHashMap<Cell, (bool, u8)> = required
+            .iter()
+            .map(|&(c, k)| (c, (true, k)))
+            .chain(optional.iter().map(|&(c, k)| (c, (false, k))))
+            .collect();
         let fixing = |flip: bool| -> Vec<(usize, Cell)> {
             (0..24)
                 .filter_map(|t| {
                     let moved: Vec<Cell> = all.iter().map(|&c| isometry(c, t, flip, [0; 3])).collect();
                     let lo = lo_of(&moved);
                     let shift = [0, 1, 2].map(|a| base[a] - lo[a]);
-                    (image(&required, t, flip, shift) == req0 && image(&optional, t, flip, shift) == opt0)
-                        .then_some((t, shift))
+                    let keeps = |cells: &[Voxel], kind: bool| {
+                        cells.iter().all(|&(c, k)| kinds.get(&isometry(c, t, flip, shift)) == Some(&(kind, k)))
+                    };
+                    (kinds.len() == required.len() + optional.len()
+                        && keeps(&required, true)
+                        && keeps(&optional, false))
+                    .then_some((t, shift))
                 })
                 .collect()
         };
@@ -428,38 +471,6 @@ impl Symmetry {
     /// Whether the target is its own mirror image (up to a rotation).
     pub(crate) fn is_mirror_symmetric(&self) -> bool {
         !self.reflections.is_empty()
-    }
-
-    /// The smallest image of the assembly `labels` (each piece as its class and its cells,
-    /// with their colours for a coloured problem) under the target's rotations: equal for
-    /// assemblies that differ by a rotation of the whole or by swapping identical pieces, and
-    /// different for identical pieces laid out differently (two tilings by dominoes). With
-    /// `mirrored` classes (see [`mirror_classes`]), mirror images count as the same assembly
-    /// too, as BurrTools counts by default, wherever every piece used has its mirror image
-    /// among the pieces.
-    pub(crate) fn canonical(
-        &self,
-        labels: &[u8],
-        colours: &[u8],
-        classes: &[u8],
-        dims: [usize; 3],
-        mirrored: Option<&[u8]>,
-    ) -> Vec<(u8, Vec<Voxel>)> {
-        let pieces = pieces_of(labels, colours, classes, dims);
-        let images = |isometries: &[(usize, Cell)], flip: bool, relabel: &dyn Fn(u8) -> u8| -> Option<Image> {
-            isometries
-                .iter()
-                .map(|&(t, shift)| {
-                    let mut whole: Image =
-                        pieces.iter().map(|(k, voxels)| (relabel(*k), image(voxels, t, flip, shift))).collect();
-                    whole.sort_unstable();
-                    whole
-                })
-                .min()
-        };
-        let plain = images(&self.rotations, false, &|k| k).unwrap_or_default();
-        let Some(m) = mirrored.filter(|m| pieces.iter().all(|(k, _)| m[*k as usize] != 0)) else { return plain };
-        images(&self.reflections, true, &|k| m[k as usize]).map_or(plain.clone(), |r| r.min(plain))
     }
 }
 

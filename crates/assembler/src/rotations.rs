@@ -138,10 +138,15 @@ pub(crate) fn one_per_orbit(orientations: Vec<Vec<Voxel>>, target: &Symmetry) ->
 /// The smallest image of an assembly's `pieces` under every rotation of the grid (and, with
 /// `mirrored` classes, every mirror image where each piece's mirror image is a piece), moved to
 /// the origin: equal for copies that differ by any rotation or shift.
-pub(crate) fn free_canonical(pieces: &Image, mirrored: Option<&[u8]>) -> Image {
+pub(crate) fn free_canonical(pieces: &Image, mirrored: Option<&[u8]>, stop: &dyn Fn() -> bool) -> Option<Image> {
     let mirrors = mirrored.filter(|m| pieces.iter().all(|(k, _)| m[*k as usize] != 0));
-    isometries()
+    let mut stopped = false;
+    let smallest = isometries()
         .filter(|&(_, flip)| !flip || mirrors.is_some())
+        .take_while(|_| {
+            stopped = stopped || stop();
+            !stopped
+        })
         .map(|(t, flip)| {
             let relabel = |k: u8| mirrors.filter(|_| flip).map_or(k, |m| m[k as usize]);
             let moved: Image = pieces.iter().map(|(k, v)| (relabel(*k), image(v, t, flip, [0; 3]))).collect();
@@ -158,7 +163,8 @@ pub(crate) fn free_canonical(pieces: &Image, mirrored: Option<&[u8]>) -> Image {
             whole
         })
         .min()
-        .unwrap_or_default()
+        .unwrap_or_default();
+    (!stopped).then_some(smallest)
 }
 
 #[cfg(test)]
@@ -196,8 +202,9 @@ mod tests {
     fn copies_that_differ_by_a_turn_or_a_shift_are_one_freely() {
         let a: Image = vec![(1, plain(&[[0, 0, 0], [1, 0, 0]])), (2, plain(&[[2, 0, 0]]))];
         let b: Image = vec![(1, plain(&[[5, 3, 1], [5, 3, 2]])), (2, plain(&[[5, 3, 0]]))];
-        assert_eq!(free_canonical(&a, None), free_canonical(&b, None));
+        let free = |i: &Image| free_canonical(i, None, &|| false).expect("not stopped");
+        assert_eq!(free(&a), free(&b));
         let c: Image = vec![(1, plain(&[[0, 0, 0], [1, 0, 0]])), (2, plain(&[[0, 1, 0]]))];
-        assert_ne!(free_canonical(&a, None), free_canonical(&c, None));
+        assert_ne!(free(&a), free(&c));
     }
 }

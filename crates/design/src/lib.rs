@@ -279,7 +279,7 @@ pub fn assembly_is_unique(puzzle: &Puzzle, deadline: Option<Instant>) -> Option<
     let found = interlock_assembler::assemble(&problem, &options).ok()?;
     match (found.assemblies.len(), found.stopped) {
         (n, _) if n >= 2 => Some(false),
-        (_, Some(interlock_assembler::Stopped::TimeLimit)) => None,
+        (_, Some(interlock_assembler::Stopped::TimeLimit | interlock_assembler::Stopped::MemoryBudget)) => None,
         (n, _) => Some(n == 1),
     }
 }

@@ -73,8 +73,12 @@ fn count(path: &Path, args: &AssembleArgs) -> (Value, Outcome) {
         })
         .collect();
     let timed_out = found.stopped == Some(Stopped::TimeLimit) || Instant::now() >= deadline;
-    let outcome =
-        if checks.contains(&Disassembly::TooLarge) || timed_out { Outcome::TaskFailed } else { Outcome::Success };
+    let over_memory = found.stopped == Some(Stopped::MemoryBudget);
+    let outcome = if checks.contains(&Disassembly::TooLarge) || timed_out || over_memory {
+        Outcome::TaskFailed
+    } else {
+        Outcome::Success
+    };
     let report = json!({
         "file": file,
         "assemblies": found.assemblies.len(),
@@ -82,6 +86,8 @@ fn count(path: &Path, args: &AssembleArgs) -> (Value, Outcome) {
         "unique": found.is_unique(),
         "complete": found.is_complete(),
         "stopped_at_time_limit": timed_out,
+        // The assemblies found fill the memory budget (AssembleOptions::max_kept_bytes).
+        "stopped_at_memory_budget": over_memory,
         "solutions": solutions,
         "per_assembly": per_assembly,
         "symmetries": found.symmetries,
@@ -120,6 +126,13 @@ pub fn run(args: AssembleArgs) -> anyhow::Result<Outcome> {
                 "interlock: {}: stopped at the time limit ({} s); the counts are what was found by then",
                 r["file"].as_str().unwrap_or(""),
                 args.time_limit
+            );
+        }
+        if r["stopped_at_memory_budget"] == true {
+            say!(
+                "interlock: {}: stopped: the assemblies found fill the memory budget ({} MiB of labels); the counts are what was found by then (give --max to stop sooner)",
+                r["file"].as_str().unwrap_or(""),
+                interlock_assembler::DEFAULT_MAX_KEPT_BYTES >> 20
             );
         }
         if args.json {
