@@ -100,9 +100,9 @@ pub(crate) fn analyze(
         Some(t) => Instant::now().checked_add(Duration::from_secs_f64(t.min(1e9))),
         None => None,
     };
-    let options = SolverOptions { deadline, ..SolverOptions::with_budget(max_configs) };
-    let p = &puzzle.inner;
     let cancel = Arc::new(AtomicBool::new(false));
+    let options = SolverOptions { deadline, cancel: Some(cancel.clone()), ..SolverOptions::with_budget(max_configs) };
+    let p = &puzzle.inner;
     let analysis = supervised(py, None, &cancel, |_| Solver::new(p, options).and_then(|mut s| s.analyze()))?;
     match analysis {
         Ok(a) => Ok(FileReport::analysed(name, p, &a).to_json_line()),

@@ -146,8 +146,9 @@ impl CarvePlan {
 
     /// Labels of a candidate puzzle: the last piece of `puzzle` split into a new piece of
     /// `size` voxels (taking the last piece's label) and the new rest (label + 1). `None` when
-    /// this attempt fails.
-    pub(crate) fn carve(&self, puzzle: &Puzzle, size: usize, rng: &mut Pcg64Mcg) -> Option<Vec<u8>> {
+    /// this attempt fails, or when `stop` says the run is over (a piece of tens of thousands of
+    /// voxels grows for seconds).
+    pub(crate) fn carve(&self, puzzle: &Puzzle, size: usize, rng: &mut Pcg64Mcg, stop: &Stop) -> Option<Vec<u8>> {
         if self.options.is_empty() {
             return None;
         }
@@ -223,7 +224,13 @@ impl CarvePlan {
         grow_frontier(&piece, &mut frontier, &order);
         // (first cell, run length, weight) of every frontier cell that can join.
         let mut options: Vec<(Cell, usize, f64)> = Vec::new();
+        let mut grown = 0u32;
         while order.len() < size {
+            // Every step scans the frontier: look at the clock every few of them.
+            grown = grown.wrapping_add(1);
+            if grown % 16 == 0 && stop.now() {
+                return None;
+            }
             frontier.retain(|&n| !in_piece(&piece, n));
             options.clear();
             for &n in &frontier {
@@ -308,7 +315,7 @@ mod tests {
         let cube = Puzzle::new(Dims::new(5, 5, 5), [1.0; 3], labels).expect("valid");
         let plan = CarvePlan::new(&cube, None, &Stop::default());
         assert!(!plan.is_empty());
-        let cuts = (0..50).filter_map(|i| plan.carve(&cube, 31, &mut stream(1, &[i]))).count();
+        let cuts = (0..50).filter_map(|i| plan.carve(&cube, 31, &mut stream(1, &[i]), &Stop::default())).count();
         assert!(cuts > 10, "{cuts} of 50 attempts cut a key");
     }
 }

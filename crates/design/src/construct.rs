@@ -85,10 +85,11 @@ pub(crate) fn construct(
             evaluations.fetch_add(unique.len() as u64, Ordering::Relaxed);
             if final_stage {
                 done.extend(score_all(unique, stop, |slot, p| {
-                    evaluate::complete(slot, p, settings.budget, Score::floor(1))
+                    evaluate::complete(slot, p, settings.budget, Score::floor(1), stop)
                 }));
             } else {
-                scored.extend(score_all(unique, stop, |slot, p| evaluate::intermediate(slot, p, settings.budget)));
+                scored
+                    .extend(score_all(unique, stop, |slot, p| evaluate::intermediate(slot, p, settings.budget, stop)));
             }
         }
         if final_stage {
@@ -150,7 +151,7 @@ fn carve_batch(
             let mut rng = stream(settings.seed, &[coords[0], coords[1], coords[2], b as u64, c as u64]);
             let rest = *state.puzzle.piece_sizes().last()?;
             let size = candidate_size(rest, pieces - stage, c, &mut rng);
-            let labels = state.plan.carve(&state.puzzle, size, &mut rng)?;
+            let labels = state.plan.carve(&state.puzzle, size, &mut rng, stop)?;
             let p = Puzzle::new(state.puzzle.dims(), state.puzzle.voxel_size(), labels).ok()?;
             (p.num_pieces() == stage + 2 && !p.disconnected_pieces().contains(&(stage + 1))).then_some(p)
         })

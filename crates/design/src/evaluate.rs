@@ -4,14 +4,19 @@
 use interlock_model::Puzzle;
 use interlock_solver::{Completion, KernelGraph, LockState, Solver, SolverOptions};
 
+use crate::stop::Stop;
+
 /// A solver kept by one worker across candidates, so an evaluation reuses its buffers.
 #[derive(Default)]
 pub(crate) struct SolverSlot(Option<Solver>);
 
 impl SolverSlot {
-    /// The slot's solver, now working on `puzzle` with `budget`.
-    fn load(&mut self, puzzle: &Puzzle, budget: usize) -> Option<&mut Solver> {
-        let options = SolverOptions::with_budget(budget);
+    /// The slot's solver, now working on `puzzle` with `budget`, ending with the run (`stop`):
+    /// one evaluation of a big puzzle can take seconds, so the solver watches the run's
+    /// deadline and cancel flag itself, and a stopped evaluation rejects its candidate.
+    fn load(&mut self, puzzle: &Puzzle, budget: usize, stop: &Stop) -> Option<&mut Solver> {
+        let options =
+            SolverOptions { deadline: stop.deadline(), cancel: stop.cancel(), ..SolverOptions::with_budget(budget) };
         match &mut self.0 {
             Some(s) => {
                 s.reset(puzzle).ok()?;
@@ -34,8 +39,8 @@ pub(crate) struct Intermediate {
 /// Accepts an intermediate puzzle of `p` pieces: the key can move (p = 2) or the puzzle
 /// interlocks (p ≥ 3), and no group can ever be removed. `None` when it fails, or when its
 /// graph exceeds `budget` configurations (the authors' code let those through, §7.2 item 2).
-pub(crate) fn intermediate(slot: &mut SolverSlot, puzzle: &Puzzle, budget: usize) -> Option<Intermediate> {
-    let solver = slot.load(puzzle, budget)?;
+pub(crate) fn intermediate(slot: &mut SolverSlot, puzzle: &Puzzle, budget: usize, stop: &Stop) -> Option<Intermediate> {
+    let solver = slot.load(puzzle, budget, stop)?;
     let lock = solver.lock_state();
     let ok = if puzzle.num_pieces() == 2 { lock == LockState::PieceMove } else { lock.is_interlocking() };
     if !ok {
@@ -68,8 +73,14 @@ impl Score {
 
 /// The score of a complete puzzle if it is acceptable: interlocking, fully disassemblable, and
 /// scoring at least `at_least`; `None` otherwise.
-pub(crate) fn complete(slot: &mut SolverSlot, puzzle: &Puzzle, budget: usize, at_least: Score) -> Option<Score> {
-    let solver = slot.load(puzzle, budget)?;
+pub(crate) fn complete(
+    slot: &mut SolverSlot,
+    puzzle: &Puzzle,
+    budget: usize,
+    at_least: Score,
+    stop: &Stop,
+) -> Option<Score> {
+    let solver = slot.load(puzzle, budget, stop)?;
     if !solver.lock_state().is_interlocking() {
         return None;
     }

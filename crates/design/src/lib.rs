@@ -416,6 +416,6 @@ fn modify_start(puzzle: &Puzzle, options: &DesignOptions) -> Result<Score, Desig
         return Err(DesignError::BadLevel(options.target_level));
     }
     verify_design(puzzle, puzzle, puzzle.num_pieces(), 1).map_err(DesignError::InvalidStart)?;
-    evaluate::complete(&mut evaluate::SolverSlot::default(), puzzle, options.budget, Score::floor(1))
+    evaluate::complete(&mut evaluate::SolverSlot::default(), puzzle, options.budget, Score::floor(1), &Stop::default())
         .ok_or(DesignError::StartTooLarge { budget: options.budget })
 }

@@ -76,7 +76,7 @@ pub(crate) fn round(
                 }
                 let Some(cand) = propose(&cur, &mut rng) else { continue };
                 evaluations.fetch_add(1, Ordering::Relaxed);
-                if let Some(s) = evaluate::complete(&mut slot, &cand, settings.budget, cur_score) {
+                if let Some(s) = evaluate::complete(&mut slot, &cand, settings.budget, cur_score, stop) {
                     cur = cand;
                     cur_score = s;
                 }

@@ -23,6 +23,11 @@ impl Stop {
         self.deadline
     }
 
+    /// The cancel flag, if there is one.
+    pub(crate) fn cancel(&self) -> Option<Arc<AtomicBool>> {
+        self.cancel.clone()
+    }
+
     /// Whether the run must end now.
     pub(crate) fn now(&self) -> bool {
         self.deadline.is_some_and(|d| Instant::now() >= d)

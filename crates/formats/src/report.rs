@@ -231,7 +231,7 @@ impl FileReport {
     pub fn solver_failed(file: &str, puzzle: &Puzzle, e: &SolveError) -> FileReport {
         let state = match e {
             SolveError::GraphTooLarge { .. } => State::TooLarge,
-            SolveError::TimeLimit { .. } => State::Stopped,
+            SolveError::TimeLimit { .. } | SolveError::Cancelled { .. } => State::Stopped,
             _ => State::Error,
         };
         FileReport::failed(file, Some(puzzle), e.to_string(), state)

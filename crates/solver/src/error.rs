@@ -21,6 +21,12 @@ pub enum SolveError {
         /// Milliseconds spent.
         millis: u64,
     },
+    /// The cancel flag was raised ([`crate::SolverOptions::cancel`]).
+    #[error("cancelled after {explored} configurations")]
+    Cancelled {
+        /// Configurations created before stopping.
+        explored: usize,
+    },
     /// Group enumeration is exponential in the number of pieces.
     #[error("{count} pieces: the solver handles at most {max}")]
     TooManyPieces {

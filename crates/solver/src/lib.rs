@@ -65,7 +65,7 @@ pub use search::{NodeId, SearchGraph};
 pub use shapes::MAX_SOLVER_DIM;
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
 use expand::Workspace;
@@ -83,6 +83,9 @@ pub struct SolverOptions {
     pub max_configs: usize,
     /// When the analysis must stop ([`SolveError::TimeLimit`]).
     pub deadline: Option<Instant>,
+    /// A flag another thread raises to stop the analysis ([`SolveError::Cancelled`]): Ctrl-C,
+    /// a Cancel button. Read with the deadline.
+    pub cancel: Option<Arc<AtomicBool>>,
     /// Configurations created so far, for a progress display on another thread.
     pub progress: Option<Arc<AtomicUsize>>,
     /// `None`: [`Solver::analyze`] builds the whole kernel graph (within `max_configs`).
@@ -108,7 +111,14 @@ impl SolverOptions {
 
     /// At most `max_configs` configurations, no deadline.
     pub fn with_budget(max_configs: usize) -> SolverOptions {
-        SolverOptions { max_configs, deadline: None, progress: None, kernel_budget: None, groups: Vec::new() }
+        SolverOptions {
+            max_configs,
+            deadline: None,
+            cancel: None,
+            progress: None,
+            kernel_budget: None,
+            groups: Vec::new(),
+        }
     }
 }
 
@@ -136,6 +146,7 @@ pub(crate) struct Budget {
     used: usize,
     limit: usize,
     deadline: Option<Instant>,
+    cancel: Option<Arc<AtomicBool>>,
     progress: Option<Arc<AtomicUsize>>,
     started: Instant,
     /// Expansion work since the clock was last read.
@@ -148,6 +159,7 @@ impl Budget {
             used: 0,
             limit: options.max_configs,
             deadline: options.deadline,
+            cancel: options.cancel.clone(),
             progress: options.progress.clone(),
             started: Instant::now(),
             work: 0,
@@ -167,6 +179,9 @@ impl Budget {
     }
 
     fn check_deadline(&self) -> Result<(), SolveError> {
+        if self.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
+            return Err(SolveError::Cancelled { explored: self.used });
+        }
         if self.deadline.is_some_and(|d| Instant::now() >= d) {
             return Err(SolveError::TimeLimit {
                 explored: self.used,
