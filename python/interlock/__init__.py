@@ -307,12 +307,14 @@ def voxelize(
     optimize: bool = True,
     seed: int = 1,
     out: Optional[PathLike] = None,
+    time_limit: Optional[float] = None,
 ) -> Voxelization:
     """Voxelises a mesh (OBJ, STL, PLY, 3MF; gzip too) into ``dims`` or ``resolution`` voxels
     along its longest side, with the grid search and deformation of Algorithm 1 unless
-    ``optimize=False``; with ``out``, writes volume.vol, optimized.obj and report.json there."""
+    ``optimize=False``; with ``out``, writes volume.vol, optimized.obj and report.json there.
+    ``time_limit`` (seconds) stops it with ``TaskError``."""
     shape, report, obj = _native.voxelize(
-        os.fspath(mesh), dims, resolution, optimize, seed, None if out is None else os.fspath(out)
+        os.fspath(mesh), dims, resolution, optimize, seed, None if out is None else os.fspath(out), time_limit
     )
     return Voxelization(Puzzle(shape), json.loads(report), obj)
 
@@ -328,12 +330,13 @@ def export(
     engrave: bool = False,
     layout: Optional[Tuple[float, float]] = None,
     mesh: Optional[PathLike] = None,
+    time_limit: Optional[float] = None,
 ) -> Dict[str, Any]:
     """Printable pieces in the folder ``out`` (replaced whole), as ``interlock export``: the gap
     ``tolerance`` and ``bevel`` as fractions of the voxel, ``engrave`` the piece numbers,
     ``layout=(X, Y)`` one plate for a bed of X x Y mm (needs ``voxel_mm``), ``mesh`` smooth
     pieces cut from it. Returns the record (pieces, files, checks); raises TaskError, after
-    writing, when a piece fails its check."""
+    writing, when a piece fails its check, and, writing nothing, past ``time_limit`` seconds."""
     return json.loads(
         _native.export(
             puzzle._p,
@@ -345,6 +348,7 @@ def export(
             engrave,
             layout,
             None if mesh is None else os.fspath(mesh),
+            time_limit,
         )
     )
 

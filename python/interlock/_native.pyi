@@ -35,6 +35,7 @@ def voxelize(
     optimize: bool = ...,
     seed: int = ...,
     out: Optional[str] = ...,
+    time_limit: Optional[float] = ...,
 ) -> Tuple[Puzzle, str, str]: ...
 def export(
     puzzle: Puzzle,
@@ -46,6 +47,7 @@ def export(
     engrave: bool = ...,
     layout: Optional[Tuple[float, float]] = ...,
     mesh: Optional[str] = ...,
+    time_limit: Optional[float] = ...,
 ) -> str: ...
 def analyze(puzzle: Puzzle, max_configs: int = ..., time_limit: Optional[float] = ..., name: str = ...) -> str: ...
 def design(

@@ -62,7 +62,8 @@ pub(crate) fn write(puzzle: &Puzzle, path: PathBuf) -> PyResult<()> {
 /// the shape, the report (JSON) and the placed mesh (OBJ text); with `out`, also writes
 /// volume.vol, optimized.obj and report.json there as `interlock voxelize` does.
 #[pyfunction]
-#[pyo3(signature = (path, dims = None, resolution = None, optimize = true, seed = 1, out = None))]
+#[pyo3(signature = (path, dims = None, resolution = None, optimize = true, seed = 1, out = None, time_limit = None))]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn voxelize(
     py: Python<'_>,
     path: PathBuf,
@@ -71,7 +72,9 @@ pub(crate) fn voxelize(
     optimize: bool,
     seed: u64,
     out: Option<PathBuf>,
+    time_limit: Option<f64>,
 ) -> PyResult<(Puzzle, String, String)> {
+    let deadline = crate::deadline_in(time_limit)?;
     let size = match (dims, resolution) {
         (Some((w, h, d)), None) => interlock_deform::GridSize::Dims([w, h, d]),
         (None, Some(n)) => interlock_deform::GridSize::Resolution(n),
@@ -80,8 +83,14 @@ pub(crate) fn voxelize(
     let mesh = py.detach(|| interlock_mesh::read_mesh(&path)).map_err(input_error)?;
     let input = path.display().to_string();
     let v = py
-        .detach(|| interlock_deform::voxelize_mesh(&mesh, &input, size, optimize, seed, &|_| {}))
-        .map_err(input_error)?;
+        .detach(|| interlock_deform::voxelize_mesh(&mesh, &input, size, optimize, seed, &|_| {}, deadline))
+        .map_err(|e| match e {
+            interlock_deform::VoxelizeMeshError::Stopped
+            | interlock_deform::VoxelizeMeshError::Voxelize(interlock_deform::VoxelizeError::Stopped) => {
+                task_error(format!("{e} (raise time_limit)"))
+            }
+            other => input_error(other),
+        })?;
     let report = interlock_formats::report_json(&v.report);
     let obj = interlock_mesh::write_obj(&[("optimized".to_string(), &v.placed_mesh)]);
     let vol = puzzle_to_string(&v.shape);
@@ -101,7 +110,7 @@ pub(crate) fn voxelize(
 /// options of `interlock export`. Returns the record (JSON): pieces, files, checks. A piece
 /// that fails its check raises [`TaskError`](crate::TaskError) after the files are written.
 #[pyfunction]
-#[pyo3(signature = (puzzle, out, format = "3mf", tolerance = interlock_mesh::DEFAULT_TOLERANCE, voxel_mm = None, bevel = 0.0, engrave = false, layout = None, mesh = None))]
+#[pyo3(signature = (puzzle, out, format = "3mf", tolerance = interlock_mesh::DEFAULT_TOLERANCE, voxel_mm = None, bevel = 0.0, engrave = false, layout = None, mesh = None, time_limit = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn export(
     py: Python<'_>,
@@ -114,7 +123,9 @@ pub(crate) fn export(
     engrave: bool,
     layout: Option<(f64, f64)>,
     mesh: Option<PathBuf>,
+    time_limit: Option<f64>,
 ) -> PyResult<String> {
+    let deadline = crate::deadline_in(time_limit)?;
     use interlock_print::{MeshFormat, PrintError, PrintOptions};
     let format = match format {
         "3mf" => MeshFormat::ThreeMf,
@@ -122,7 +133,8 @@ pub(crate) fn export(
         "obj" => MeshFormat::Obj,
         other => return Err(input_error(format!("format {other:?}: give \"3mf\", \"stl\" or \"obj\""))),
     };
-    let options = PrintOptions { tolerance, voxel_mm, format, bevel, engrave, layout: layout.map(|(x, y)| [x, y]) };
+    let options =
+        PrintOptions { tolerance, voxel_mm, format, bevel, engrave, layout: layout.map(|(x, y)| [x, y]), deadline };
     let smooth = match &mesh {
         Some(path) => Some(py.detach(|| interlock_mesh::read_mesh(path)).map_err(input_error)?),
         None => None,
@@ -140,6 +152,7 @@ pub(crate) fn export(
         })
         .map_err(|e| match e {
             PrintError::Write(w) => output_error(w),
+            e @ PrintError::Stopped(_) => task_error(format!("{e} (raise time_limit)")),
             other => input_error(other),
         })?;
     set.commit().map_err(output_error)?;

@@ -39,6 +39,18 @@ pub(crate) fn task_error(message: impl std::fmt::Display) -> PyErr {
     TaskError::new_err(message.to_string())
 }
 
+/// The deadline `time_limit` seconds from now (`None`: none), or the refusal of a limit that is
+/// not a positive number of seconds (at most 10^7, as every limit of the package).
+pub(crate) fn deadline_in(time_limit: Option<f64>) -> PyResult<Option<std::time::Instant>> {
+    match time_limit {
+        None => Ok(None),
+        Some(t) if t.is_finite() && t > 0.0 && t <= 1e7 => {
+            Ok(Some(std::time::Instant::now() + std::time::Duration::from_secs_f64(t)))
+        }
+        Some(t) => Err(input_error(format!("time_limit {t}: give seconds from 0 to 10000000"))),
+    }
+}
+
 /// The module.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -36,6 +36,24 @@ pub enum BooleanError {
     /// The backend failed on the operation itself.
     #[error("boolean failed: {0}")]
     Failed(String),
+    /// The deadline came before every piece was cut.
+    #[error("stopped at the time limit")]
+    Stopped,
+}
+
+/// A backend that refuses to start an operation past a deadline.
+struct Timed<'a> {
+    backend: &'a dyn MeshBoolean,
+    past: &'a (dyn Fn() -> bool + Sync),
+}
+
+impl MeshBoolean for Timed<'_> {
+    fn intersect(&self, a: &TriMesh, b: &TriMesh) -> Result<TriMesh, BooleanError> {
+        if (self.past)() {
+            return Err(BooleanError::Stopped);
+        }
+        self.backend.intersect(a, b)
+    }
 }
 
 /// Intersection of two closed meshes.
@@ -148,7 +166,8 @@ pub struct CheckedPieces {
 }
 
 /// [`smooth_pieces`] with the [`ManifoldBoolean`] and the [`mechanical_check`] at
-/// [`CHECK_SAMPLES`] and [`MIN_MATERIAL`]; `shown` names the mesh in the record.
+/// [`CHECK_SAMPLES`] and [`MIN_MATERIAL`]; `shown` names the mesh in the record. Past
+/// `deadline` (looked at before each piece's cut and before the check), [`BooleanError::Stopped`].
 ///
 /// # Errors
 /// [`BooleanError`] from the first piece that fails.
@@ -157,8 +176,14 @@ pub fn checked_smooth_pieces(
     mesh: &TriMesh,
     tolerance: f64,
     shown: &str,
+    deadline: Option<std::time::Instant>,
 ) -> Result<CheckedPieces, BooleanError> {
-    let cut = smooth_pieces(puzzle, mesh, tolerance, &ManifoldBoolean)?;
+    let past = || deadline.is_some_and(|d| std::time::Instant::now() >= d);
+    let on_time = Timed { backend: &ManifoldBoolean, past: &past };
+    let cut = smooth_pieces(puzzle, mesh, tolerance, &on_time)?;
+    if past() {
+        return Err(BooleanError::Stopped);
+    }
     let specks: Vec<usize> = cut.iter().map(|(_, s)| *s).collect();
     let pieces: Vec<TriMesh> = cut.into_iter().map(|(m, _)| m).collect();
     let checks = mechanical_check(puzzle, &pieces, CHECK_SAMPLES, MIN_MATERIAL);

@@ -436,6 +436,10 @@ pub struct ExportArgs {
     /// flat face, none overlapping, within a bed of X by Y mm; needs --voxel-mm.
     #[arg(long, value_name = "XxY", value_parser = parse_bed)]
     pub layout: Option<[f64; 2]>,
+    /// Stop after this many seconds (exit 1, nothing written): the smooth pieces' booleans
+    /// and checks are looked at between pieces.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds, allow_negative_numbers = true)]
+    pub time_limit: Option<f64>,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
@@ -471,6 +475,10 @@ pub struct VoxelizeArgs {
     /// Recorded in the report; the search itself uses no randomness.
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub seed: u64,
+    /// Stop after this many seconds (exit 1, nothing written): the grid search and every
+    /// deformation step look at the clock.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds, allow_negative_numbers = true)]
+    pub time_limit: Option<f64>,
     /// Output folder (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,

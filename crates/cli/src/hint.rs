@@ -14,8 +14,29 @@ pub fn solver(e: &SolveError) -> Option<&'static str> {
     }
 }
 
+/// Whether `err` is a time limit that came first (exit 1: the task, not the input, failed).
+pub fn is_time_limit(err: &anyhow::Error) -> bool {
+    use interlock_deform::{VoxelizeError, VoxelizeMeshError};
+    err.chain().any(|e| {
+        matches!(e.downcast_ref::<VoxelizeMeshError>(), Some(VoxelizeMeshError::Stopped))
+            || matches!(
+                e.downcast_ref::<VoxelizeMeshError>(),
+                Some(VoxelizeMeshError::Voxelize(VoxelizeError::Stopped))
+            )
+            || matches!(e.downcast_ref::<VoxelizeError>(), Some(VoxelizeError::Stopped))
+            || matches!(e.downcast_ref::<interlock_print::PrintError>(), Some(interlock_print::PrintError::Stopped(_)))
+            || matches!(
+                e.downcast_ref::<SolveError>(),
+                Some(SolveError::TimeLimit { .. } | SolveError::Cancelled { .. })
+            )
+    })
+}
+
 /// The flag to change for `err` or any error in its chain, if one helps.
 pub fn of(err: &anyhow::Error) -> Option<&'static str> {
+    if is_time_limit(err) {
+        return Some("raise --time-limit");
+    }
     err.chain().find_map(|e| {
         if let Some(s) = e.downcast_ref::<SolveError>() {
             return solver(s);

@@ -64,10 +64,34 @@ fn main() -> ExitCode {
             if is_broken_pipe(&err) {
                 return ExitCode::SUCCESS;
             }
-            say!("interlock: {}", hint::with(format!("{err:#}"), hint::of(&err)));
-            if is_write_failure(&err) { ExitCode::from(WRITE_FAILED) } else { ExitCode::from(2) }
+            say!("interlock: {}", hint::with(one_line(&err), hint::of(&err)));
+            if is_write_failure(&err) {
+                ExitCode::from(WRITE_FAILED)
+            } else if hint::is_time_limit(&err) {
+                ExitCode::from(1)
+            } else {
+                ExitCode::from(2)
+            }
         }
     }
+}
+
+/// `err` and its causes on one line, each cause once: many errors include their source in their
+/// own message (`cannot write F: No space left on device`), and anyhow's `{:#}` then printed the
+/// source again after it.
+fn one_line(err: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in err.chain() {
+        let text = cause.to_string();
+        if text.is_empty() || line.contains(&text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(&text);
+    }
+    line
 }
 
 /// The exit status when an output could not be written (read-only folder, full disk): not the

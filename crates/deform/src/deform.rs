@@ -1,6 +1,8 @@
 //! Deform to shell: the mesh moved as rigidly as possible into the shell of a voxelisation
 //! (ShellGeneration, ARAP, MeshOpt with L-BFGS), with its Hausdorff distance to the input.
 
+use std::time::Instant;
+
 use interlock_mesh::TriMesh;
 use rayon::prelude::*;
 
@@ -20,11 +22,28 @@ pub struct DeformOptions {
     pub lbfgs_iterations: u64,
     /// The outer limit of the shell lies this fraction of a voxel inside the voxel surface.
     pub margin: f64,
+    /// When the fitting must stop: checked at every ARAP iteration and bounding L-BFGS (a fit
+    /// cut short is no fit: [`deform_to_shell`] gives `None`, and callers say why).
+    pub deadline: Option<Instant>,
 }
 
 impl Default for DeformOptions {
     fn default() -> Self {
-        DeformOptions { beta: 0.5, stiffness: 5.0, arap_iterations: 30, lbfgs_iterations: 150, margin: 0.1 }
+        DeformOptions {
+            beta: 0.5,
+            stiffness: 5.0,
+            arap_iterations: 30,
+            lbfgs_iterations: 150,
+            margin: 0.1,
+            deadline: None,
+        }
+    }
+}
+
+impl DeformOptions {
+    /// Whether the deadline has passed.
+    pub fn past_deadline(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 }
 
@@ -89,6 +108,9 @@ pub(crate) fn fit(
     };
     record(&v, &rotations);
     for _ in 0..options.arap_iterations {
+        if options.past_deadline() {
+            return None;
+        }
         let targets: Vec<[f64; 3]> = v
             .par_iter()
             .enumerate()
@@ -99,7 +121,10 @@ pub(crate) fn fit(
         record(&v, &rotations);
     }
     if options.lbfgs_iterations > 0 {
-        v = mesh_opt::mesh_opt(solver, &shell, &rotations, anchors, v, options.lbfgs_iterations);
+        v = mesh_opt::mesh_opt(solver, &shell, &rotations, anchors, v, options.lbfgs_iterations, options.deadline);
+        if options.past_deadline() {
+            return None;
+        }
         rotations = solver.rotations(&v);
         record(&v, &rotations);
     }

@@ -104,8 +104,8 @@ impl Gradient for Problem<'_> {
     }
 }
 
-/// Runs L-BFGS from `v` for at most `iterations`; returns the best positions found (or `v`
-/// unchanged if the solver fails).
+/// Runs L-BFGS from `v` for at most `iterations` and until `deadline`; returns the best
+/// positions found (or `v` unchanged if the solver fails).
 pub(crate) fn mesh_opt(
     arap: &ArapSolver,
     shell: &Shell,
@@ -113,11 +113,16 @@ pub(crate) fn mesh_opt(
     anchors: &[Option<[f64; 3]>],
     v: Vec<[f64; 3]>,
     iterations: u64,
+    deadline: Option<std::time::Instant>,
 ) -> Vec<[f64; 3]> {
     let start: Vec<f64> = v.iter().flatten().copied().collect();
     let problem = Problem { arap, shell, rotations, anchors, cache: Mutex::new(None) };
     let solver = LBFGS::new(MoreThuenteLineSearch::new(), 7);
-    let result = Executor::new(problem, solver).configure(|s| s.param(start).max_iters(iterations)).run();
+    let mut executor = Executor::new(problem, solver).configure(|s| s.param(start).max_iters(iterations));
+    if let Some(d) = deadline {
+        executor = executor.timeout(d.saturating_duration_since(std::time::Instant::now()));
+    }
+    let result = executor.run();
     match result {
         Ok(r) => r.state().get_best_param().map(|p| unpack(p)).unwrap_or(v),
         Err(_) => v,
@@ -156,7 +161,7 @@ mod tests {
         let x0: Vec<f64> = mesh.positions().iter().flatten().copied().collect();
         let before = problem.cost(&x0).expect("cost");
         assert!(before > 0.0);
-        let after_v = mesh_opt(&arap, &shell, &rotations, &anchors, mesh.positions().to_vec(), 50);
+        let after_v = mesh_opt(&arap, &shell, &rotations, &anchors, mesh.positions().to_vec(), 50, None);
         let x1: Vec<f64> = after_v.iter().flatten().copied().collect();
         let after = problem.cost(&x1).expect("cost");
         assert!(after < 0.9 * before, "{before} -> {after}");

@@ -71,6 +71,9 @@ fn deform_best_in_pool(
     let mut best: Option<Deformation> = None;
     let mut chosen = *options;
     for margin in std::iter::once(options.margin).chain(margins.iter().copied()) {
+        if options.past_deadline() {
+            return None;
+        }
         let opts = DeformOptions { margin, ..*options };
         let Some(d) = fit(mesh, &solver, grid, &voxels.labels, &opts, &[], report_samples) else { continue };
         if better(&d, best.as_ref()) {
@@ -84,6 +87,9 @@ fn deform_best_in_pool(
     let first = best.clone()?;
     let refine = Refine { mesh, solver: &solver, grid, voxels, report_samples, options: chosen };
     for refill in REFILLS {
+        if options.past_deadline() {
+            return None;
+        }
         let d = refine.run(&first, refill);
         let done = d.as_ref().is_some_and(settled);
         if let Some(d) = d.filter(|d| better(d, best.as_ref())) {
@@ -142,6 +148,9 @@ impl Refine<'_> {
         let mut anchors: Vec<Option<[f64; 3]>> = vec![None; mesh.positions().len()];
         let mut leaked = false;
         for _ in 0..ROUNDS {
+            if options.past_deadline() {
+                return None;
+            }
             let mut changed = false;
             for (p0, p) in mesh.positions().iter().zip(current.mesh.positions()) {
                 let moved = (0..3).map(|a| (p[a] - p0[a]).powi(2)).sum::<f64>().sqrt();

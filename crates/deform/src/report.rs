@@ -256,10 +256,15 @@ pub enum VoxelizeMeshError {
     /// The labels do not make a volume.
     #[error("building the volume: {0}")]
     Shape(#[from] ParseError),
+    /// The deadline came while the mesh was being deformed.
+    #[error("stopped at the time limit while deforming the mesh into the voxels")]
+    Stopped,
 }
 
 /// Voxelises `mesh` (named `input` in the report) at `size`; with `optimize`, the grid placement
-/// is searched and the mesh deformed into the voxels' shell, as Algorithm 1 does.
+/// is searched and the mesh deformed into the voxels' shell, as Algorithm 1 does. Every stage
+/// ends at `deadline` (within a fraction of a second: between grids, ARAP iterations and
+/// L-BFGS steps) with [`VoxelizeMeshError::Stopped`] or [`VoxelizeError::Stopped`].
 ///
 /// # Errors
 /// [`VoxelizeMeshError`].
@@ -270,6 +275,7 @@ pub fn voxelize_mesh(
     optimize: bool,
     seed: u64,
     stage: &dyn Fn(Stage),
+    deadline: Option<Instant>,
 ) -> Result<Voxelized, VoxelizeMeshError> {
     let start = Instant::now();
     let topo = mesh.topology();
@@ -285,6 +291,7 @@ pub fn voxelize_mesh(
         warnings.push(Warning::InputSelfIntersects);
     }
     let mut options = VoxelizeOptions::new(size);
+    options.deadline = deadline;
     if !optimize {
         options.search = None;
     }
@@ -300,7 +307,11 @@ pub fn voxelize_mesh(
     let layer_fill_material = v.layer_fills.iter().map(|c| v.occupancy[cell_index(c)]).collect();
     let deformation = if optimize {
         stage(Stage::Deforming);
-        let d = crate::deform_best(mesh, &v, &DeformOptions::default(), &MARGINS, options.report_samples);
+        let deform = DeformOptions { deadline, ..DeformOptions::default() };
+        let d = crate::deform_best(mesh, &v, &deform, &MARGINS, options.report_samples);
+        if deform.past_deadline() {
+            return Err(VoxelizeMeshError::Stopped);
+        }
         Some(d.ok_or(VoxelizeMeshError::Factorization)?)
     } else {
         None

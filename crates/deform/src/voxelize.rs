@@ -19,6 +19,9 @@ pub enum VoxelizeError {
         "no voxel holds enough of the mesh to be filled; is it closed, outward oriented and large enough for the grid?"
     )]
     Empty,
+    /// [`VoxelizeOptions::deadline`] came first.
+    #[error("stopped at the time limit while choosing the grid")]
+    Stopped,
     /// No voxel size lets the mesh use every layer of the asked grid.
     #[error(
         "the mesh ({:.3} x {:.3} x {:.3}) cannot span that grid with cubic voxels: at every voxel size some outer layer stays empty; its proportions suit {}x{}x{}",
@@ -47,6 +50,9 @@ pub struct VoxelizeOptions {
     /// A voxel is filled when at least this fraction of it is inside the mesh
     /// ([`FILL_THRESHOLD`] by default).
     pub fill_threshold: f64,
+    /// When the search must stop ([`VoxelizeError::Stopped`]): checked between the grids tried
+    /// and the samplings.
+    pub deadline: Option<std::time::Instant>,
 }
 
 impl VoxelizeOptions {
@@ -58,6 +64,7 @@ impl VoxelizeOptions {
             search: Some(SearchLattice::default()),
             report_samples: 6,
             fill_threshold: FILL_THRESHOLD,
+            deadline: None,
         }
     }
 }
@@ -143,13 +150,23 @@ pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelizatio
     let pad = w_max * 1.5;
     let lattice = InsideLattice::new(mesh, lo.map(|v| v - pad), hi.map(|v| v + pad), w_min / lattice_per_voxel as f64);
     let threshold = options.fill_threshold;
-    let scores: Vec<(usize, f64)> = grids
+    let past_deadline = || options.deadline.is_some_and(|d| std::time::Instant::now() >= d);
+    if past_deadline() {
+        return Err(VoxelizeError::Stopped);
+    }
+    let scores: Vec<Option<(usize, f64)>> = grids
         .par_iter()
         .map(|g| {
+            if past_deadline() {
+                return None;
+            }
             let p = voxel_energy(&lattice, g, threshold);
-            (p.empty_outer_layers, p.energy)
+            Some((p.empty_outer_layers, p.energy))
         })
         .collect();
+    let Some(scores) = scores.into_iter().collect::<Option<Vec<(usize, f64)>>>() else {
+        return Err(VoxelizeError::Stopped);
+    };
     // With the search, the naive grid competes like any other: first the grids that use every
     // outer layer, then the least ambiguous per unit of surface (ties to the first tried:
     // deterministic). E_voxel counts voxels, and a surface crosses about area / w² of them, so
@@ -187,6 +204,9 @@ pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelizatio
             let suggestion = transformation_opt::proportional_dims(options.size, extent);
             return Err(VoxelizeError::CannotSpan { extent, suggestion });
         }
+    }
+    if past_deadline() {
+        return Err(VoxelizeError::Stopped);
     }
     let occupancy = sampled_occupancy(mesh, &grid, report_samples);
     let stats = occupancy_stats(&occupancy, &labels);

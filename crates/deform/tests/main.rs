@@ -188,7 +188,7 @@ fn the_voxelize_report_is_typed_and_names_what_is_wrong() {
     let dims = [2 * span[0] + 2, span[1], span[2]];
     let stages = std::sync::Mutex::new(Vec::new());
     let record = |s: Stage| stages.lock().expect("not poisoned").push(s);
-    let run = voxelize_mesh(&open, "open.obj", GridSize::Dims(dims), false, 7, &record).expect("voxelises");
+    let run = voxelize_mesh(&open, "open.obj", GridSize::Dims(dims), false, 7, &record, None).expect("voxelises");
     let r = &run.report;
     assert_eq!(r.warnings[0], Warning::NotClosed { boundary_edges: 3, non_manifold_edges: 0 }, "{:?}", r.warnings);
     assert!(r.warnings.iter().any(|w| matches!(w, Warning::EmptyOuterLayers(l) if !l.is_empty())), "{:?}", r.warnings);
@@ -204,7 +204,7 @@ fn the_voxelize_report_is_typed_and_names_what_is_wrong() {
     // The closed mesh on its own grid, searched and deformed: no warning at all.
     let stages = std::sync::Mutex::new(Vec::new());
     let record = |s: Stage| stages.lock().expect("not poisoned").push(s);
-    let run = voxelize_mesh(&closed, "closed.obj", GridSize::Dims(span), true, 1, &record).expect("voxelises");
+    let run = voxelize_mesh(&closed, "closed.obj", GridSize::Dims(span), true, 1, &record, None).expect("voxelises");
     assert!(run.report.warnings.is_empty(), "{:?}", run.report.warnings);
     assert!(run.report.deformed && run.report.iterations.as_ref().is_some_and(|i| !i.is_empty()));
     assert_eq!(run.shape.filled_voxels(), cells.len());

@@ -60,6 +60,9 @@ pub struct PrintOptions {
     pub engrave: bool,
     /// Lay every piece out on one plate of this bed size (x, y), in millimetres.
     pub layout: Option<[f64; 2]>,
+    /// When the work must stop ([`PrintError::Stopped`]): looked at between the stages and
+    /// before every piece's boolean.
+    pub deadline: Option<std::time::Instant>,
 }
 
 impl Default for PrintOptions {
@@ -71,6 +74,7 @@ impl Default for PrintOptions {
             bevel: 0.0,
             engrave: false,
             layout: None,
+            deadline: None,
         }
     }
 }
@@ -99,6 +103,9 @@ pub enum PrintError {
     /// A file could not be written.
     #[error(transparent)]
     Write(#[from] interlock_formats::OutputError),
+    /// [`PrintOptions::deadline`] came first.
+    #[error("stopped at the time limit while {0}")]
+    Stopped(&'static str),
 }
 
 /// One written piece.
@@ -218,7 +225,16 @@ pub fn print_pieces(
     mesh: Option<(&TriMesh, &str)>,
     dir: &Path,
 ) -> Result<Printed, PrintError> {
+    let past = |stage: &'static str| {
+        if options.deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+            Err(PrintError::Stopped(stage))
+        } else {
+            Ok(())
+        }
+    };
+    past("making the voxel pieces")?;
     let (meshes, voxel_check) = voxel_pieces(puzzle, options)?;
+    past("making the voxel pieces")?;
     let meshes = scaled(puzzle, meshes, options.voxel_mm);
     let pieces = meshes
         .iter()
@@ -240,10 +256,13 @@ pub fn print_pieces(
     }
     let smooth_check = match mesh {
         Some((smooth, shown)) => {
+            past("cutting the smooth pieces")?;
             let CheckedPieces { pieces, record, .. } =
-                interlock_boolean::checked_smooth_pieces(puzzle, smooth, options.tolerance, shown).map_err(
-                    |source| PrintError::Boolean { what: format!("cutting smooth pieces from {shown}"), source },
-                )?;
+                interlock_boolean::checked_smooth_pieces(puzzle, smooth, options.tolerance, shown, options.deadline)
+                    .map_err(|source| match source {
+                        interlock_boolean::BooleanError::Stopped => PrintError::Stopped("cutting the smooth pieces"),
+                        source => PrintError::Boolean { what: format!("cutting smooth pieces from {shown}"), source },
+                    })?;
             let pieces = scaled(puzzle, pieces, options.voxel_mm);
             files.extend(write_set(dir, options.format, "smooth_piece", "smooth_pieces", &pieces)?);
             files.push(write_json(dir, "check.json", &record)?);

@@ -164,8 +164,10 @@ pub(crate) fn voxelize_mesh_into(
     let Some((mesh, name)) = lock(&studio.mesh).clone() else {
         return Err(Refusal::unprocessable("open a mesh first"));
     };
-    let v =
-        voxelize_mesh(&mesh, &name, size, optimize, seed, stage).map_err(|e| Refusal::unprocessable(e.to_string()))?;
+    // The studio's longest job bounds a voxelisation too.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs_f64(studio.options.max_seconds);
+    let v = voxelize_mesh(&mesh, &name, size, optimize, seed, stage, Some(deadline))
+        .map_err(|e| Refusal::unprocessable(e.to_string()))?;
     check_cells(v.shape.dims().as_array(), &studio.options)?;
     let mut verdict = set_current(studio, v.shape, &name, Some(v.placed_mesh))?;
     verdict["voxelize"] = serde_json::to_value(&v.report).unwrap_or(Value::Null);
@@ -201,7 +203,8 @@ fn piece_meshes(puzzle: &Puzzle, gap: f64, voxel_mm: f64) -> Result<Vec<TriMesh>
 /// piece that fails still downloads (the user sees why and decides), the reasons in `check`.
 fn smooth_download(puzzle: &Puzzle, mesh: &TriMesh, name: &str, query: ExportQuery) -> Result<Download, Refusal> {
     check_sizes(query.gap, query.voxel_mm)?;
-    let cut = interlock_boolean::checked_smooth_pieces(puzzle, mesh, query.gap, name)
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs_f64(EXPORT_SECONDS);
+    let cut = interlock_boolean::checked_smooth_pieces(puzzle, mesh, query.gap, name, Some(deadline))
         .map_err(|e| Refusal::unprocessable(format!("cutting smooth pieces: {e}")))?;
     let scale = query.voxel_mm / puzzle.voxel_size()[0];
     let scaled: Vec<TriMesh> = cut.pieces.into_iter().map(|m| m.map_positions(|v| v.map(|c| c * scale))).collect();
@@ -223,6 +226,9 @@ fn smooth_download(puzzle: &Puzzle, mesh: &TriMesh, name: &str, query: ExportQue
         check: Some(check.chars().map(|c| if c.is_ascii() && !c.is_ascii_control() { c } else { '?' }).collect()),
     })
 }
+
+/// Longest a download may take to make (the smooth pieces' booleans): a request is not a job.
+const EXPORT_SECONDS: f64 = 120.0;
 
 /// A download: its file name, media type and bytes.
 pub(crate) struct Download {

@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -119,6 +119,8 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
     }
     let from_mesh = interlock_mesh::mesh_format(&args.volume).is_some();
     let opts = options(&args.search, args.pieces)?;
+    // --time-limit bounds the voxelisation of a mesh and the search together.
+    let deadline = Instant::now() + Duration::from_secs_f64(args.search.time_limit);
     // The output folder is checked before any work, so a bad --out costs nothing.
     let writer = Writer::new(&args.search, &opts, &args.volume, "design")?;
     let stage = |n: usize, what: &str| {
@@ -138,7 +140,7 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
         let dir = writer.dir().join("voxelize");
         let shown = args.search.out.join("voxelize");
         in_pool(args.search.jobs, || {
-            super::voxelize::voxelize_into(&args.volume, size, false, args.search.seed, &dir, &shown)
+            super::voxelize::voxelize_into(&args.volume, size, false, args.search.seed, Some(deadline), &dir, &shown)
         })??
     } else {
         let (shape, trailing) = read_volume(&args.volume)?;
@@ -172,7 +174,8 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
     };
     stage(2, "designing the pieces");
     let bar = Bar::new(args.search.quiet, opts.target_level, writer.hunting().then_some(&writer));
-    let outcome = in_pool(args.search.jobs, || design(&shape, &opts, &bar))??;
+    let search = DesignOptions { time_limit: Some(deadline.saturating_duration_since(Instant::now())), ..opts.clone() };
+    let outcome = in_pool(args.search.jobs, || design(&shape, &search, &bar))??;
     bar.finish();
     hunt_error(&bar)?;
     let shape = match outcome.emptied {

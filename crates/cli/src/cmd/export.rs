@@ -23,6 +23,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
         bevel: args.bevel,
         engrave: args.engrave,
         layout: args.layout,
+        deadline: args.time_limit.map(|t| std::time::Instant::now() + std::time::Duration::from_secs_f64(t)),
     };
     let (outcome, _) = export_into(&puzzle, mesh, &options, set.dir())?;
     set.commit()?;

@@ -18,18 +18,20 @@ pub fn run(args: VoxelizeArgs) -> anyhow::Result<Outcome> {
         (None, None) => unreachable!("clap requires --dims or --resolution"),
     };
     let set = OutputSet::begin(&args.out, "voxelize")?;
-    voxelize_into(&args.mesh, size, args.no_optimize, args.seed, set.dir(), &args.out)?;
+    let deadline = args.time_limit.map(|t| Instant::now() + std::time::Duration::from_secs_f64(t));
+    voxelize_into(&args.mesh, size, args.no_optimize, args.seed, deadline, set.dir(), &args.out)?;
     set.commit()?;
     Ok(Outcome::Success)
 }
 
-/// Voxelises the mesh at `mesh_path` into `dir` (volume.vol, optimized.obj, report.json) and
-/// returns the shape; messages call the folder `shown`.
+/// Voxelises the mesh at `mesh_path` into `dir` (volume.vol, optimized.obj, report.json) by
+/// `deadline` and returns the shape; messages call the folder `shown`.
 pub fn voxelize_into(
     mesh_path: &std::path::Path,
     size: GridSize,
     no_optimize: bool,
     seed: u64,
+    deadline: Option<Instant>,
     dir: &std::path::Path,
     shown: &std::path::Path,
 ) -> anyhow::Result<Puzzle> {
@@ -47,7 +49,7 @@ pub fn voxelize_into(
         Stage::Deforming => tell("deforming the mesh into the shell (ARAP, then L-BFGS)"),
     };
     let input = mesh_path.display().to_string();
-    let v = voxelize_mesh(&mesh, &input, size, !no_optimize, seed, &stage)?;
+    let v = voxelize_mesh(&mesh, &input, size, !no_optimize, seed, &stage, deadline)?;
     let r = &v.report;
     for (cell, material) in r.layer_fills.iter().zip(&v.layer_fill_material) {
         say!(
