@@ -39,6 +39,7 @@ pub enum Outcome {
 }
 
 fn main() -> ExitCode {
+    keep_writes_from_killing();
     let args = args::Args::parse();
     let result = match args.command {
         args::Command::Analyze(a) => cmd::analyze::run(a),
@@ -72,6 +73,19 @@ fn main() -> ExitCode {
             } else {
                 ExitCode::from(2)
             }
+        }
+    }
+}
+
+/// A file-size quota (`ulimit -f`) sends SIGXFSZ, whose default action kills the process with no
+/// message and exit 153. With a handler installed instead, the write fails with `EFBIG` ("File
+/// too large"), which is an output that could not be written: exit 3, with the path.
+fn keep_writes_from_killing() {
+    #[cfg(unix)]
+    {
+        let ignored = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        if let Err(e) = signal_hook::flag::register(signal_hook::consts::SIGXFSZ, ignored) {
+            say!("interlock: warning: a file-size limit may end the program without a message ({e})");
         }
     }
 }

@@ -112,3 +112,97 @@ fn a_write_failure_has_its_own_exit_code() {
     assert_eq!(run.code, 3, "{}", run.stderr);
     assert!(run.stderr.contains("cannot write"), "{}", run.stderr);
 }
+
+/// The commands that write, each into its own `out…` (a folder, or a file for `convert`).
+fn writers(puzzle: &str, out: &str) -> Vec<Vec<String>> {
+    let cow = arg(&interlock_testkit::reference_mesh("Cow_after_optimization"));
+    let [e, r, d, v, a] = ["e", "r", "d", "v", "a"].map(|k| format!("{out}{k}"));
+    let runs: Vec<Vec<&str>> = vec![
+        vec!["export", puzzle, "--format", "obj", "--out", &e],
+        vec!["render", puzzle, "--size", "320x240", "--out", &r],
+        vec!["design", puzzle, "--pieces", "3", "--level", "2", "--quiet", "--out", &d],
+        vec!["voxelize", &cow, "--dims", "4x7x8", "--no-optimize", "--out", &v],
+        vec!["analyze", puzzle, "--dot", &a],
+    ];
+    let mut runs: Vec<Vec<String>> = runs.into_iter().map(|r| r.into_iter().map(String::from).collect()).collect();
+    runs.push(vec!["convert".into(), puzzle.into(), format!("{out}.xmpuzzle")]);
+    runs
+}
+
+/// Every write refused by a full disk or a file-size limit ends with exit 3, one line naming
+/// what could not be written and why, once, and nothing left beside the output.
+fn check_refused(run: &crate::util::Run, dir: &Path, what: &str, says: &str) -> Vec<String> {
+    let mut failures = Vec::new();
+    let lines: Vec<&str> =
+        run.stderr.lines().filter(|l| l.starts_with("interlock: ") && !l.contains("warning")).collect();
+    let reason_once = lines.len() == 1 && lines[0].matches(says).count() == 1;
+    if run.code != 3 || !reason_once || !lines[0].contains("cannot write") || lines[0].contains("interlock-tmp") {
+        failures.push(format!("{what}: exit {}, {:?}", run.code, run.stderr));
+    }
+    let left: Vec<String> = others(dir, "").into_iter().filter(|n| n.contains("interlock-tmp")).collect();
+    if !left.is_empty() {
+        failures.push(format!("{what}: left {left:?}"));
+    }
+    failures
+}
+
+/// A file-size limit (`ulimit -f`) makes every write fail with EFBIG: exit 3 and the path, not
+/// death by SIGXFSZ (exit 153, no message).
+#[cfg(unix)]
+#[test]
+fn a_file_size_limit_is_a_write_failure_with_its_path() {
+    let row = &interlock_testkit::expected_rows()[0];
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut failures = Vec::new();
+    for (i, args) in writers(&arg(&row.path()), "out").into_iter().enumerate() {
+        let out = std::process::Command::new("sh")
+            .arg("-c")
+            .arg("ulimit -f 1; exec \"$0\" \"$@\"")
+            .arg(env!("CARGO_BIN_EXE_interlock"))
+            .args(&args)
+            .current_dir(dir.path())
+            .output()
+            .expect("sh runs");
+        let run = crate::util::Run {
+            code: out.status.code().unwrap_or(-1),
+            stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+            stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        };
+        failures.extend(check_refused(&run, dir.path(), &format!("{i}: {}", args[0]), "File too large"));
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A full disk: a 64 KiB tmpfs filled to its last pages, then each writer (exit 3, one line,
+/// nothing left). Needs the right to mount (root in CI); skipped, and said so, without it.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_disk_is_a_write_failure_and_leaves_nothing() {
+    struct Mounted(std::path::PathBuf);
+    impl Drop for Mounted {
+        fn drop(&mut self) {
+            let _ = Command::new("umount").arg(&self.0).status();
+        }
+    }
+    let row = &interlock_testkit::expected_rows()[0];
+    let dir = tempfile::tempdir().expect("tempdir");
+    let disk = dir.path().join("disk");
+    std::fs::create_dir(&disk).expect("mkdir");
+    let mounted = Command::new("mount").args(["-t", "tmpfs", "-o", "size=64k", "tmpfs"]).arg(&disk).status();
+    if !mounted.is_ok_and(|s| s.success()) {
+        eprintln!("skipped: cannot mount a tmpfs here (not root?)");
+        return;
+    }
+    let _guard = Mounted(disk.clone());
+    let mut failures = Vec::new();
+    for fill in [60 << 10, 64 << 10] {
+        let _ = std::fs::remove_file(disk.join("fill"));
+        let _ = std::fs::write(disk.join("fill"), vec![0u8; fill]);
+        for (i, args) in writers(&arg(&row.path()), &format!("out{fill}")).into_iter().enumerate() {
+            let args: Vec<&str> = args.iter().map(String::as_str).collect();
+            let run = interlock(&disk, &args);
+            failures.extend(check_refused(&run, &disk, &format!("{i} ({fill} B full): {}", args[0]), "No space left"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -33,7 +33,7 @@ fn case(name: &'static str, args: &[&str], codes: &'static [i32], says: &'static
 
 /// Runs `interlock` under the memory cap, killed after `seconds`; exit code (-1 for a
 /// signal), stderr, time taken.
-fn run_capped(dir: &Path, args: &[String], seconds: u64) -> (i32, String, Duration) {
+pub(crate) fn run_capped(dir: &Path, args: &[String], seconds: u64) -> (i32, String, Duration) {
     let mut child = Command::new("sh")
         .arg("-c")
         .arg(format!("ulimit -v {MEMORY_KIB}; exec \"$0\" \"$@\""))
@@ -79,7 +79,7 @@ fn gzip(bytes: &[u8]) -> Vec<u8> {
 }
 
 /// A `.puz`/`.vol` text.
-fn puz(dims: [usize; 3], size: &str, labels: impl Iterator<Item = u8>) -> Vec<u8> {
+pub(crate) fn puz(dims: [usize; 3], size: &str, labels: impl Iterator<Item = u8>) -> Vec<u8> {
     use std::fmt::Write as _;
     let mut s = format!("{} {} {}\n{size} {size} {size}\n", dims[0], dims[1], dims[2]);
     for l in labels {

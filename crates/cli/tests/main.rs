@@ -10,6 +10,7 @@ mod design;
 mod export;
 mod render;
 mod studio;
+mod time_limits;
 mod util;
 mod view;
 mod voxelize;

@@ -24,17 +24,40 @@ pub struct InsideLattice {
 impl InsideLattice {
     /// Samples `[lo, hi]` every `spacing` with the winding number of `mesh`.
     pub fn new(mesh: &TriMesh, lo: Point, hi: Point, spacing: f64) -> InsideLattice {
+        InsideLattice::new_until(mesh, lo, hi, spacing, None).unwrap_or_else(|| unreachable!("no deadline"))
+    }
+
+    /// [`InsideLattice::new`], or `None` once `deadline` has passed: the millions of winding
+    /// numbers are evaluated a few layers at a time, with a look at the clock between.
+    pub fn new_until(
+        mesh: &TriMesh,
+        lo: Point,
+        hi: Point,
+        spacing: f64,
+        deadline: Option<std::time::Instant>,
+    ) -> Option<InsideLattice> {
         let fwn = FastWindingNumber::new(mesh, FastWindingNumber::DEFAULT_BETA);
         let dims = [0, 1, 2].map(|a| (((hi[a] - lo[a]) / spacing).ceil() as usize).max(1));
         let first = [0, 1, 2].map(|a| lo[a] + 0.5 * spacing);
         let (nx, ny, nz) = (dims[0], dims[1], dims[2]);
-        let inside: Vec<bool> = (0..nx * ny * nz)
-            .into_par_iter()
-            .map(|i| {
-                let c = [i % nx, (i / nx) % ny, i / (nx * ny)];
-                fwn.evaluate([0, 1, 2].map(|a| first[a] + c[a] as f64 * spacing)) > 0.5
-            })
-            .collect();
+        let layer = nx * ny;
+        // About 2^18 points between two looks at the clock (tens of milliseconds).
+        let layers_per_check = ((1 << 18) / layer.max(1)).max(1);
+        let mut inside: Vec<bool> = Vec::with_capacity(layer * nz);
+        for z0 in (0..nz).step_by(layers_per_check) {
+            if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
+                return None;
+            }
+            let z1 = (z0 + layers_per_check).min(nz);
+            let chunk: Vec<bool> = (z0 * layer..z1 * layer)
+                .into_par_iter()
+                .map(|i| {
+                    let c = [i % nx, (i / nx) % ny, i / layer];
+                    fwn.evaluate([0, 1, 2].map(|a| first[a] + c[a] as f64 * spacing)) > 0.5
+                })
+                .collect();
+            inside.extend(chunk);
+        }
         let (px, py) = (nx + 1, ny + 1);
         let mut prefix = vec![0u32; px * py * (nz + 1)];
         for z in 0..nz {
@@ -51,7 +74,7 @@ impl InsideLattice {
                 }
             }
         }
-        InsideLattice { first, spacing, dims, prefix }
+        Some(InsideLattice { first, spacing, dims, prefix })
     }
 
     /// Number of lattice points.

@@ -148,12 +148,11 @@ pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelizatio
     let lattice_per_voxel = per_voxel(8e6, options.lattice_per_voxel);
     let report_samples = per_voxel(4e6, options.report_samples);
     let pad = w_max * 1.5;
-    let lattice = InsideLattice::new(mesh, lo.map(|v| v - pad), hi.map(|v| v + pad), w_min / lattice_per_voxel as f64);
-    let threshold = options.fill_threshold;
     let past_deadline = || options.deadline.is_some_and(|d| std::time::Instant::now() >= d);
-    if past_deadline() {
-        return Err(VoxelizeError::Stopped);
-    }
+    let spacing = w_min / lattice_per_voxel as f64;
+    let lattice = InsideLattice::new_until(mesh, lo.map(|v| v - pad), hi.map(|v| v + pad), spacing, options.deadline)
+        .ok_or(VoxelizeError::Stopped)?;
+    let threshold = options.fill_threshold;
     let scores: Vec<Option<(usize, f64)>> = grids
         .par_iter()
         .map(|g| {

@@ -228,7 +228,7 @@ impl CarvePlan {
         while order.len() < size {
             // Every step scans the frontier: look at the clock every few of them.
             grown = grown.wrapping_add(1);
-            if grown % 16 == 0 && stop.now() {
+            if grown.is_multiple_of(16) && stop.now() {
                 return None;
             }
             frontier.retain(|&n| !in_piece(&piece, n));

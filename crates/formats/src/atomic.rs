@@ -15,13 +15,16 @@ pub(crate) const TEMP_SUFFIX: &str = ".interlock-tmp";
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum OutputError {
-    /// The file system refused the write (read-only, full, no permission).
-    #[error("cannot write {}: {source}", path.display())]
+    /// The file system refused the write (read-only, full, no permission). The message names
+    /// the file as the user will find it: a staging folder or temporary file of this module is
+    /// shown as what it becomes ([`shown`]), and the system's reason once (so it is no
+    /// `source()`: a chain printed cause by cause would say it twice).
+    #[error("cannot write {}: {}", shown(path).display(), reason(error))]
     Write {
         /// What was being written.
         path: PathBuf,
         /// The operating system's reason.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The output path is something other than a folder.
     #[error("{} exists and is not a folder", path.display())]
@@ -53,8 +56,38 @@ pub enum OutputError {
 }
 
 impl OutputError {
-    pub(crate) fn write(path: &Path, source: std::io::Error) -> OutputError {
-        OutputError::Write { path: path.to_path_buf(), source }
+    /// The failure to write `path`.
+    pub fn write(path: &Path, error: std::io::Error) -> OutputError {
+        OutputError::Write { path: path.to_path_buf(), error }
+    }
+}
+
+/// `path` as the user will find it once written: every component that is one of this module's
+/// temporary names (`.{name}.{pid}.{random}.interlock-tmp`, a staging folder or file) becomes
+/// the `{name}` it stands for.
+pub fn shown(path: &Path) -> PathBuf {
+    path.components()
+        .filter(|c| !matches!(c, std::path::Component::CurDir))
+        .map(|c| {
+            let part = c.as_os_str().to_string_lossy();
+            let stands_for = part.strip_prefix('.').and_then(|p| p.strip_suffix(TEMP_SUFFIX)).and_then(|p| {
+                let mut fields = p.rsplitn(3, '.');
+                let (_random, pid, name) = (fields.next()?, fields.next()?, fields.next()?);
+                pid.parse::<u32>().ok().map(|_| name.to_string())
+            });
+            stands_for.map_or_else(|| c.as_os_str().to_os_string(), std::ffi::OsString::from)
+        })
+        .collect()
+}
+
+/// The system's reason for a failed write, without the temporary path `tempfile` adds to it
+/// (`No space left on device (os error 28) at path "/…/.x.123.Ab3dEf.interlock-tmp"`).
+fn reason(source: &std::io::Error) -> String {
+    // tempfile keeps the system's error private inside its own, so its text is all there is.
+    let text = source.to_string();
+    match text.split_once(" at path \"") {
+        Some((reason, path)) if path.contains(TEMP_SUFFIX) => reason.to_string(),
+        _ => text,
     }
 }
 
@@ -133,6 +166,29 @@ fn process_is_gone(pid: u32, path: &Path) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn messages_name_the_file_the_user_will_find() {
+        let staged = Path::new("/data/./.out.4242.Ab3dEf.interlock-tmp/print/.piece1.stl.4242.x9Yz0Q.interlock-tmp");
+        assert_eq!(shown(staged), Path::new("/data/out/print/piece1.stl"));
+        assert_eq!(shown(Path::new("out/.hidden")), Path::new("out/.hidden"), "a user's dot file stays");
+        assert_eq!(shown(Path::new(".a.b.interlock-tmp")), Path::new(".a.b.interlock-tmp"), "no pid: not ours");
+        // A full disk, as tempfile reports it: the reason once, with no temporary path.
+        let dir = tempfile::tempdir().expect("tempdir");
+        let full = std::io::Error::from_raw_os_error(28);
+        let wrapped = tempfile::Builder::new()
+            .prefix(".x.puz.1.")
+            .suffix(TEMP_SUFFIX)
+            .tempfile_in(dir.path().join("missing"))
+            .expect_err("no folder");
+        let e = OutputError::write(&dir.path().join(".out.1.aBcDeF.interlock-tmp/x.puz"), full);
+        assert_eq!(
+            e.to_string(),
+            format!("cannot write {}: No space left on device (os error 28)", dir.path().join("out/x.puz").display())
+        );
+        let e = OutputError::write(Path::new("x.puz"), wrapped);
+        assert!(!e.to_string().contains("at path"), "{e}");
+    }
 
     #[test]
     fn replaces_the_file_and_leaves_no_temporary() {

@@ -125,7 +125,11 @@ fn new_staging(target: &Path, command: &str) -> Result<PathBuf, OutputError> {
         .tempdir_in(parent)
         .map_err(|e| OutputError::write(target, e))?
         .keep();
-    std::fs::write(dir.join(MARKER), format!("{command}\n")).map_err(|e| OutputError::write(target, e))?;
+    // A full disk can refuse the marker after the folder was made: then the folder goes too.
+    if let Err(e) = std::fs::write(dir.join(MARKER), format!("{command}\n")) {
+        let _ = std::fs::remove_dir_all(&dir);
+        return Err(OutputError::write(target, e));
+    }
     Ok(dir)
 }
 

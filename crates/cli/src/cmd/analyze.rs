@@ -76,8 +76,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
         return super::cluster::analyze(&args);
     }
     for dir in [&args.dot, &args.motion].into_iter().flatten() {
-        std::fs::create_dir_all(dir)
-            .map_err(|source| interlock_formats::OutputError::Write { path: dir.clone(), source })?;
+        std::fs::create_dir_all(dir).map_err(|e| interlock_formats::OutputError::write(dir, e))?;
     }
     let names = output_names(&args.files);
     let progress = Arc::new(AtomicUsize::new(0));
@@ -117,7 +116,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
     let shown = shown_names(&args.files);
     for (r, shown) in results.iter().zip(&shown) {
         for (path, text) in &r.files {
-            write_atomic(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
+            write_atomic(path, text.as_bytes())?;
         }
         let rep = &r.report;
         outcome = outcome.max(match rep.state {

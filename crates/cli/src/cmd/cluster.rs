@@ -134,7 +134,7 @@ pub fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Outcome> {
         .map(|d| d.stats_given(configurations, links))
         .map(|s| CompleteSizes { nodes: s.nodes, edges: s.edges });
     if let (Some(dir), Some(d)) = (&args.motion, &analysis.disassembly) {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|e| interlock_formats::OutputError::write(dir, e))?;
         let path = dir.join("animation.motion.xml");
         interlock_formats::write_atomic(&path, interlock_formats::motion_xml(&puzzle, &d.plan).as_bytes())?;
     }

@@ -1,6 +1,6 @@
 //! `interlock convert`: `.puz`/`.vol` ↔ BurrTools `.xmpuzzle`.
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 use interlock_formats::write_atomic;
 use interlock_model::{Puzzle, puzzle_to_string, read_puzzle, read_volume};
 use interlock_xmpuzzle::{XmPuzzle, write_xmpuzzle};
@@ -35,7 +35,7 @@ pub fn run(args: ConvertArgs) -> anyhow::Result<Outcome> {
             args.output.display()
         ),
     };
-    write_atomic(&args.output, &bytes).with_context(|| format!("writing {}", args.output.display()))?;
+    write_atomic(&args.output, &bytes)?;
     println!("{} -> {}", args.input.display(), args.output.display());
     Ok(Outcome::Success)
 }

@@ -32,8 +32,7 @@ pub fn man(args: &ManArgs) -> anyhow::Result<Outcome> {
         std::io::stdout().write_all(&page(command)?)?;
         return Ok(Outcome::Success);
     };
-    std::fs::create_dir_all(dir)
-        .map_err(|source| interlock_formats::OutputError::Write { path: dir.clone(), source })?;
+    std::fs::create_dir_all(dir).map_err(|e| interlock_formats::OutputError::write(dir, e))?;
     let mut pages = vec![("interlock.1".to_string(), page(command.clone())?)];
     for sub in command.get_subcommands().filter(|s| s.get_name() != "help") {
         let name = format!("interlock-{}", sub.get_name());

@@ -1,7 +1,6 @@
 //! `interlock export`: voxel and smooth piece meshes for printing, with the mechanical check
 //! (the work is `interlock_print`'s; this module reads the inputs and says what was written).
 
-use anyhow::Context;
 use interlock_boolean::PrintCheck;
 use interlock_formats::OutputSet;
 use interlock_mesh::read_mesh;
@@ -49,7 +48,7 @@ pub fn export_into(
     dir: &std::path::Path,
 ) -> anyhow::Result<(Outcome, Option<PrintCheck>)> {
     let smooth = mesh.map(|(path, shown)| read_mesh(path).map(|m| (m, shown))).transpose()?;
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|e| interlock_formats::OutputError::write(dir, e))?;
     // A write failure stays an OutputError at the top of the chain, so it exits with 3.
     let printed = print_pieces(puzzle, options, smooth.as_ref().map(|(m, s)| (m, *s)), dir).map_err(|e| match e {
         interlock_print::PrintError::Write(w) => anyhow::Error::from(w),

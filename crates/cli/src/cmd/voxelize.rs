@@ -2,7 +2,6 @@
 
 use std::time::Instant;
 
-use anyhow::Context;
 use interlock_deform::{GridSize, Stage, voxelize_mesh};
 use interlock_formats::{OutputSet, report_json, write_atomic};
 use interlock_mesh::{read_mesh, write_obj};
@@ -56,10 +55,10 @@ pub fn voxelize_into(
             "interlock: filled the voxel {cell:?}, which holds {material:.2} of material, so that its outer layer is used (no grid size fills it more)"
         );
     }
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|e| interlock_formats::OutputError::write(dir, e))?;
     let write = |name: &str, bytes: &[u8]| {
         let path = dir.join(name);
-        write_atomic(&path, bytes).with_context(|| format!("writing {}", path.display()))
+        write_atomic(&path, bytes).map_err(anyhow::Error::from)
     };
     write("volume.vol", puzzle_to_string(&v.shape).as_bytes())?;
     write("optimized.obj", write_obj(&[("optimized".to_string(), &v.placed_mesh)]).as_bytes())?;
