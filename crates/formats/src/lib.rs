@@ -15,7 +15,7 @@ mod motion;
 mod output_set;
 mod report;
 
-pub use atomic::{OutputError, write_atomic};
+pub use atomic::{OutputError, shown, write_atomic};
 pub use dot::{complete_graph_dot, kernel_graph_dot};
 pub use motion::{format_g9, motion_xml};
 pub use output_set::{MARKER, OutputSet};

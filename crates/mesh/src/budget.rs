@@ -6,10 +6,10 @@
 //! ply-rs, stl_io) allocate for what they read, so such a file used to exhaust memory before
 //! [`TriMesh::new`](crate::TriMesh::new) could count its triangles. Here every file is read in
 //! chunks (through gzip when it is compressed) into at most [`MAX_UNPACKED`] bytes, and a
-//! [`Gate`] for its format counts what each chunk adds: vertex and face lines of OBJ and ASCII
+//! `Gate` for its format counts what each chunk adds: vertex and face lines of OBJ and ASCII
 //! STL, the element counts of a PLY header, the count in a binary STL header. The read stops
 //! at the first chunk that takes a count over [`MAX_VERTICES`] or
-//! [`MAX_TRIANGLES`](crate::MAX_TRIANGLES), so no input costs more than its budget whatever it
+//! [`MAX_TRIANGLES`], so no input costs more than its budget whatever it
 //! claims. (3MF is counted by its own streaming reader, `three_mf`.)
 
 use std::io::Read;

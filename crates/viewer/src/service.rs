@@ -52,7 +52,7 @@ pub const CONTENT_SECURITY_POLICY: &str = "default-src 'self'; script-src 'self'
 
 /// Serves `router` on `listener` (bound on loopback) until `shutdown`, with the deadlines of
 /// the module text: connections silent for `idle` are closed, heads must arrive within
-/// [`HEADER_DEADLINE`]. After `shutdown`, open connections get [`SHUTDOWN_GRACE`] to end.
+/// [`HEADER_DEADLINE`]. After `shutdown`, open connections get 2 s to end.
 ///
 /// # Errors
 /// The listener's I/O errors (none once bound: a failed accept is retried).
