@@ -184,3 +184,56 @@ def test_a_mesh_is_voxelised_into_a_shape_for_design(tmp_path):
     assert np.array_equal(back.labels, v.shape.labels)
     assert back.voxel_size == pytest.approx(v.shape.voxel_size, rel=1e-5)
     assert json.loads((tmp_path / "v" / "report.json").read_text())["dims"] == list(v.shape.dims)
+
+
+def _loose_cubes_in_a_closed_box(cavity: int, loose: int) -> interlock.Puzzle:
+    """Loose unit cubes in a closed box: nothing ever comes out, the kernel graph is every
+    placement of the cubes (10^7 for a 6³ cavity and 3 cubes)."""
+    n = cavity + 2
+    labels = np.full((n, n, n), loose + 1, dtype=np.uint8)
+    labels[1:-1, 1:-1, 1:-1] = 0
+    for k in range(loose):
+        labels[1 + k, 1, 1] = k + 1
+    return interlock.Puzzle(labels)
+
+
+@pytest.mark.parametrize(
+    "what",
+    ["analyze", "assemble", "design", "voxelize", "export"],
+)
+def test_every_time_limit_holds(what, tmp_path):
+    """Each long run on an input built to be slow stops within its time limit and 2 s (plus a
+    margin for a busy machine), as the CLI does."""
+    import time
+
+    limit = 1.0
+    moai_puzzle = next(r for r in expected_rows() if "Moai" in r["puzzle"])
+    runs = {
+        "analyze": lambda: interlock.analyze(_loose_cubes_in_a_closed_box(6, 3), time_limit=limit),
+        "assemble": lambda: interlock.assemble(
+            interlock.Puzzle(np.repeat(np.arange(1, 33, dtype=np.uint8), 2).reshape(4, 4, 4)), time_limit=limit
+        ),
+        "design": lambda: interlock.design(cube(24), pieces=4, level=200, time_limit=limit),
+        "voxelize": lambda: interlock.voxelize(REFERENCE / "meshes" / "Moai.obj.gz", dims=(8, 6, 9), time_limit=limit),
+        "export": lambda: interlock.export(
+            interlock.read(REFERENCE / "puzzles" / moai_puzzle["puzzle"]),
+            tmp_path / "print",
+            mesh=REFERENCE / "meshes" / "Moai.obj.gz",
+            time_limit=0.3,
+        ),
+    }
+    start = time.monotonic()
+    try:
+        result = runs[what]()
+    except interlock.TaskError as e:
+        assert "time" in str(e), e
+    else:
+        # A search that runs out of time returns its best (or none); a count says it is incomplete.
+        if what == "design":
+            assert not result.reached
+        elif what == "assemble":
+            assert not result["complete"]
+        else:
+            pytest.fail(f"{what} finished within {limit} s: not a slow input")
+    took = time.monotonic() - start
+    assert took < limit + 2 + 3, f"{what} took {took:.2f} s with a limit of {limit} s"

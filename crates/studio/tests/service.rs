@@ -228,3 +228,20 @@ fn an_upload_that_unpacks_to_a_gigabyte_is_refused_and_the_server_stays_up() {
     assert!(body["error"].as_str().is_some_and(|e| e.contains("vertices")), "{body}");
     assert_eq!(get(addr, "/api/state").0, 200, "the server still answers");
 }
+
+#[test]
+fn a_design_jobs_time_limit_holds_on_a_slow_shape() {
+    let addr = start(StudioOptions::default());
+    let port = addr.port();
+    // The largest solid the studio takes (32³): carving a piece out of it and every evaluation
+    // are slow, and no level-200 puzzle is there to find.
+    let begun = Instant::now();
+    let (status, started) = post(addr, "/api/design", &json!({ "shape": cube(32), "pieces": 4, "level": 200, "seconds": 2 }));
+    assert_eq!(status, 202, "{started}");
+    let (_, stream) = raw(addr, "GET", "/api/job/events", &format!("Host: 127.0.0.1:{port}\r\n"), b"");
+    let took = begun.elapsed();
+    let text = String::from_utf8_lossy(&stream);
+    assert!(text.contains("event: done") || text.contains("event: failed"), "{text}");
+    // The bar (2 s past the limit) and room for a busy machine.
+    assert!(took < Duration::from_secs(2 + 2 + 3), "the 2 s job ended after {took:?}");
+}
