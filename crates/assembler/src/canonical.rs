@@ -161,26 +161,20 @@ mod tests {
     use super::*;
     use crate::placements::shape_classes;
 
-    fn problem(dims: [usize; 3], pieces: Vec<Vec<Cell>>) -> AssemblyProblem {
-        let [w, h, d] = dims.map(|v| v as i32);
-        let required = (0..d).flat_map(|z| (0..h).flat_map(move |y| (0..w).map(move |x| [x, y, z]))).collect();
-        AssemblyProblem {
-            dims,
-            required,
-            optional: Vec::new(),
-            pieces,
-            skippable: Vec::new(),
-            groups: Vec::new(),
-            colours: None,
-            max_holes: None,
-        }
+    /// The pieces of the labelled `dims` box into its own cells.
+    fn problem(dims: [usize; 3], labels: &[u8]) -> AssemblyProblem {
+        let p = interlock_model::Puzzle::new(
+            interlock_model::Dims::new(dims[0], dims[1], dims[2]),
+            [1.0; 3],
+            labels.to_vec(),
+        );
+        AssemblyProblem::from_puzzle(&p.expect("a valid puzzle"))
     }
 
     #[test]
     fn turned_and_swapped_assemblies_share_a_key_and_other_layouts_do_not() {
         // Two dominoes in a 2 × 2 × 1 box.
-        let domino = vec![[0, 0, 0], [1, 0, 0]];
-        let p = problem([2, 2, 1], vec![domino.clone(), domino]);
+        let p = problem([2, 2, 1], &[1, 1, 2, 2]);
         let symmetry = Symmetry::of(&p);
         let canonical = Canonical::new(&p, &symmetry);
         let classes = shape_classes(&p);
@@ -193,8 +187,7 @@ mod tests {
         // A stop before the first image gives no key.
         assert_eq!(canonical.key(&[1, 1, 2, 2], &[], &classes, None, &|| true), None);
         // Two dominoes and two cubes in a 3 × 2 × 1 box: layouts of the same pieces.
-        let cube = vec![[0, 0, 0]];
-        let q = problem([3, 2, 1], vec![vec![[0, 0, 0], [1, 0, 0]], vec![[0, 0, 0], [1, 0, 0]], cube.clone(), cube]);
+        let q = problem([3, 2, 1], &[1, 1, 3, 2, 2, 4]);
         let symmetry = Symmetry::of(&q);
         let canonical = Canonical::new(&q, &symmetry);
         let classes = shape_classes(&q);

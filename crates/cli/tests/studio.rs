@@ -4,10 +4,10 @@
 //! and, after a kill, by the next start.
 
 use std::fmt::Write as _;
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{Read, Write};
 use std::net::TcpStream;
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Command};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -17,21 +17,13 @@ const CEILING_KIB: u64 = 1 << 20;
 
 /// A studio started with its temporary folder in `tmp`; the child and its port.
 fn studio(tmp: &Path) -> (Child, u16) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_interlock"))
-        .args(["studio", "--no-open", "--port", "0"])
-        .env("TMPDIR", tmp)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("starts");
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().expect("stdout")).read_line(&mut line).expect("a line");
-    let port = line
+    let (child, url) = crate::util::serve(tmp, &["studio", "--no-open", "--port", "0"], &[("TMPDIR", tmp)]);
+    let port = url
         .split("127.0.0.1:")
         .nth(1)
         .and_then(|rest| rest.split('/').next())
         .and_then(|p| p.parse().ok())
-        .unwrap_or_else(|| panic!("no URL in {line:?}"));
+        .unwrap_or_else(|| panic!("no port in {url:?}"));
     (child, port)
 }
 

@@ -32,3 +32,21 @@ pub fn file(dir: &Path, name: &str, content: &[u8]) -> PathBuf {
     std::fs::write(&p, content).expect("write fixture");
     p
 }
+
+/// Starts `interlock ARGS` (a server: `view` or `studio` with `--no-open`) in `dir` with the
+/// environment `env`, and reads the URL it prints first; the child and the URL.
+pub fn serve(dir: &Path, args: &[&str], env: &[(&str, &Path)]) -> (std::process::Child, String) {
+    use std::io::BufRead;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_interlock"))
+        .args(args)
+        .envs(env.iter().map(|&(k, v)| (k, v)))
+        .current_dir(dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("starts");
+    let mut line = String::new();
+    std::io::BufReader::new(child.stdout.take().expect("stdout")).read_line(&mut line).expect("a line");
+    let url = line.split_whitespace().find(|w| w.starts_with("http://")).expect("a URL").to_string();
+    (child, url)
+}

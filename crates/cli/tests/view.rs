@@ -1,24 +1,14 @@
 //! `interlock view`: prints its loopback URL, serves the page and the API, refuses bad input.
 
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{Read, Write};
 use std::net::TcpStream;
-use std::process::{Command, Stdio};
 
-use crate::util::{arg, interlock};
+use crate::util::{arg, interlock, serve};
 
 /// Starts `interlock view PATH --no-open` in `dir`, reads the URL it prints, asks it for
 /// `/api/puzzle` and stops it; the URL and the raw HTTP reply.
 fn view_and_get_puzzle(dir: &std::path::Path, path: &str) -> (String, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_interlock"))
-        .args(["view", path, "--no-open"])
-        .current_dir(dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("starts");
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().expect("stdout")).read_line(&mut line).expect("a line");
-    let url = line.split_whitespace().find(|w| w.starts_with("http://")).expect("a URL").to_string();
+    let (mut child, url) = serve(dir, &["view", path, "--no-open"], &[]);
     let host = url.trim_start_matches("http://").trim_end_matches('/');
     let mut s = TcpStream::connect(host).expect("connects");
     let request = format!("GET /api/puzzle HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n");

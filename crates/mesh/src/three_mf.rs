@@ -57,6 +57,18 @@ struct Counts {
     triangles: usize,
 }
 
+impl Counts {
+    fn add_vertex(&mut self) -> Result<(), MeshError> {
+        self.vertices += 1;
+        if self.vertices > MAX_VERTICES { Err(MeshError::TooManyVertices { max: MAX_VERTICES }) } else { Ok(()) }
+    }
+
+    fn add_triangle(&mut self) -> Result<(), MeshError> {
+        self.triangles += 1;
+        if self.triangles > MAX_TRIANGLES { Err(MeshError::OverTriangleBudget { max: MAX_TRIANGLES }) } else { Ok(()) }
+    }
+}
+
 fn attribute<T: std::str::FromStr>(e: &BytesStart, name: &[u8]) -> Result<T, MeshError> {
     // Without the duplicate check: it is quadratic in the attributes of one element.
     for a in e.attributes().with_checks(false) {
@@ -89,20 +101,14 @@ fn read_model(source: impl std::io::BufRead, counts: &mut Counts, parts: &mut Ve
                 match e.local_name().as_ref() {
                     b"mesh" if !empty => mesh = Some((Vec::new(), Vec::new())),
                     b"vertex" if mesh.is_some() => {
-                        counts.vertices += 1;
-                        if counts.vertices > MAX_VERTICES {
-                            return Err(MeshError::TooManyVertices { max: MAX_VERTICES });
-                        }
+                        counts.add_vertex()?;
                         let p = [attribute(e, b"x")?, attribute(e, b"y")?, attribute(e, b"z")?];
                         if let Some(m) = mesh.as_mut() {
                             m.0.push(p);
                         }
                     }
                     b"triangle" if mesh.is_some() => {
-                        counts.triangles += 1;
-                        if counts.triangles > MAX_TRIANGLES {
-                            return Err(MeshError::OverTriangleBudget { max: MAX_TRIANGLES });
-                        }
+                        counts.add_triangle()?;
                         let t = [attribute(e, b"v1")?, attribute(e, b"v2")?, attribute(e, b"v3")?];
                         if let Some(m) = mesh.as_mut() {
                             m.1.push(t);

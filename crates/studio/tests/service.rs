@@ -236,7 +236,8 @@ fn a_design_jobs_time_limit_holds_on_a_slow_shape() {
     // The largest solid the studio takes (32³): carving a piece out of it and every evaluation
     // are slow, and no level-200 puzzle is there to find.
     let begun = Instant::now();
-    let (status, started) = post(addr, "/api/design", &json!({ "shape": cube(32), "pieces": 4, "level": 200, "seconds": 2 }));
+    let (status, started) =
+        post(addr, "/api/design", &json!({ "shape": cube(32), "pieces": 4, "level": 200, "seconds": 2 }));
     assert_eq!(status, 202, "{started}");
     let (_, stream) = raw(addr, "GET", "/api/job/events", &format!("Host: 127.0.0.1:{port}\r\n"), b"");
     let took = begun.elapsed();

@@ -42,37 +42,37 @@ pub fn zip_claiming(claimed: u32) -> Vec<u8> {
 fn zip_entry(name: &str, method: u16, crc: u32, data: &[u8], size: u32) -> Vec<u8> {
     let name = name.as_bytes();
     let packed = u32::try_from(data.len()).expect("under 4 GiB");
-    let mut z = Vec::new();
     let le16 = |v: u16| v.to_le_bytes();
     let le32 = |v: u32| v.to_le_bytes();
-    // Local file header: signature, version, flags, method, time, date, crc, sizes, name.
+    // What the local header and the central directory both say: method, time, date, crc, sizes,
+    // name length.
+    let common = |z: &mut Vec<u8>| {
+        z.extend(le16(method));
+        z.extend([0; 4]);
+        z.extend(le32(crc));
+        z.extend(le32(packed));
+        z.extend(le32(size));
+        z.extend(le16(name.len() as u16));
+    };
+    let mut z = Vec::new();
+    // Local file header: signature, version needed, flags, the common fields, extra length.
     z.extend(le32(0x0403_4b50));
     z.extend(le16(20));
     z.extend(le16(0));
-    z.extend(le16(method));
-    z.extend(le16(0));
-    z.extend(le16(0));
-    z.extend(le32(crc));
-    z.extend(le32(packed));
-    z.extend(le32(size));
-    z.extend(le16(name.len() as u16));
+    common(&mut z);
     z.extend(le16(0));
     z.extend(name);
     z.extend(data);
+    // Central directory: signature, versions made by and needed, flags, the common fields, then
+    // extra, comment, disk, internal and external attributes, and the local header's offset.
     let central = z.len() as u32;
     z.extend(le32(0x0201_4b50));
     z.extend(le16(20));
     z.extend(le16(20));
     z.extend(le16(0));
-    z.extend(le16(method));
-    z.extend(le16(0));
-    z.extend(le16(0));
-    z.extend(le32(crc));
-    z.extend(le32(packed));
-    z.extend(le32(size));
-    z.extend(le16(name.len() as u16));
-    z.extend([0; 12]); // extra, comment, disk, internal and external attributes
-    z.extend(le32(0)); // offset of the local header
+    common(&mut z);
+    z.extend([0; 12]);
+    z.extend(le32(0));
     z.extend(name);
     let directory = z.len() as u32 - central;
     z.extend(le32(0x0605_4b50));
