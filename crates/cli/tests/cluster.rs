@@ -47,6 +47,10 @@ fn bad_hostfiles_specs_and_launches_are_refused_with_exit_2() {
         (vec!["analyze", &p, "--cluster", "two", "--process", "2"], vec!["--process 2", "0 to 1"]),
         (vec!["analyze", &p, &p, "--cluster", "two", "--process", "0"], vec!["one FILE"]),
         (vec!["analyze", &p, "--cluster", "missing", "--process", "0"], vec!["missing"]),
+        (
+            vec!["analyze", &p, "--cluster", "two", "--process", "0", "--time-limit", "5"],
+            vec!["--time-limit is not supported"],
+        ),
         (vec!["cluster", "--processes", "2", "--", "render", "x.puz"], vec!["analyze, design, modify"]),
         (vec!["cluster", "--processes", "2", "--", "analyze", &p, "--process", "1"], vec!["leave --cluster"]),
     ] {

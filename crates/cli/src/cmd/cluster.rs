@@ -68,6 +68,13 @@ pub fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Outcome> {
     if args.dot.is_some() {
         bail!("--dot needs the whole kernel graph on one machine; leave it out with --cluster");
     }
+    // The processes count in lock-step rounds: one stopping at its own clock would leave the
+    // others waiting on it. Refused rather than ignored, so no limit seems to hold that does not.
+    if args.time_limit.is_some() {
+        bail!(
+            "--time-limit is not supported with --cluster yet (the processes count in lock-step rounds); bound the count with --max-configs, or stop it with Ctrl-C"
+        );
+    }
     let shown = file.display().to_string();
     let (puzzle, groups) = interlock_xmpuzzle::load_puzzle_with_groups(file, args.problem)?;
     if puzzle.num_pieces() < 2 {
