@@ -199,7 +199,7 @@ def _loose_cubes_in_a_closed_box(cavity: int, loose: int) -> interlock.Puzzle:
 
 @pytest.mark.parametrize(
     "what",
-    ["analyze", "assemble", "design", "voxelize", "export"],
+    ["analyze", "assemble", "design", "modify", "voxelize", "export"],
 )
 def test_every_time_limit_holds(what, tmp_path):
     """Each long run on an input built to be slow stops within its time limit and 2 s (plus a
@@ -214,6 +214,9 @@ def test_every_time_limit_holds(what, tmp_path):
             interlock.Puzzle(np.repeat(np.arange(1, 33, dtype=np.uint8), 2).reshape(4, 4, 4)), time_limit=limit
         ),
         "design": lambda: interlock.design(cube(24), pieces=4, level=200, time_limit=limit),
+        "modify": lambda: interlock.modify(
+            interlock.read(ROOT / "examples" / "puzzles" / "slider_lock_l187.puz"), level=100000, time_limit=limit
+        ),
         "voxelize": lambda: interlock.voxelize(REFERENCE / "meshes" / "Moai.obj.gz", dims=(8, 6, 9), time_limit=limit),
         "export": lambda: interlock.export(
             interlock.read(REFERENCE / "puzzles" / moai_puzzle["puzzle"]),
@@ -229,7 +232,7 @@ def test_every_time_limit_holds(what, tmp_path):
         assert "time" in str(e), e
     else:
         # A search that runs out of time returns its best (or none); a count says it is incomplete.
-        if what == "design":
+        if what in ("design", "modify"):
             assert not result.reached
         elif what == "assemble":
             assert not result["complete"]
