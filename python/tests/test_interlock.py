@@ -118,9 +118,9 @@ def test_design_reaches_its_level_deterministically_and_round_trips(tmp_path):
     assert interlock.analyze(interlock.read(tmp_path / "d.puz")).level == result.level
     assert result.report["piece_sizes"] == result.puzzle.piece_sizes and result.report["reached"]
     raised = interlock.modify(result.puzzle, level=result.level + 1, seed=3, time_limit=30)
-    assert raised.puzzle is None or raised.level >= result.level
-    if raised.puzzle is not None:
-        assert np.array_equal(raised.puzzle.labels > 0, result.puzzle.labels > 0), "modify keeps the shape"
+    # Modify starts from the puzzle it is given, so it always has one at least as good.
+    assert raised.puzzle is not None and raised.level >= result.level
+    assert np.array_equal(raised.puzzle.labels > 0, result.puzzle.labels > 0), "modify keeps the shape"
 
 
 def test_a_progress_callback_that_raises_stops_the_run():
@@ -144,8 +144,9 @@ def test_ctrl_c_interrupts_a_hunt():
 def test_assemble_counts_a_unique_reference_assembly():
     row = expected_rows()[0]
     found = interlock.assemble(interlock.read(REFERENCE / "puzzles" / row["puzzle"]), time_limit=120)
-    assert found["assemblies"] >= 1 and found["solutions"] >= 1
-    assert int(row["level"]) in found["levels"]
+    # Every published puzzle goes together exactly one way (the CLI's assembler test counts all 52).
+    assert (found["assemblies"], found["solutions"], found["unique"], found["complete"]) == (1, 1, True, True)
+    assert found["levels"] == [int(row["level"])]
 
 
 def test_assemble_follows_burrtools_rotation_settings():

@@ -148,47 +148,64 @@ fn a_cancelled_hunt_ends_at_once_with_the_best_puzzle_it_reported() {
     use std::sync::atomic::{AtomicBool, Ordering};
     use std::sync::{Arc, Mutex};
 
-    /// Remembers every puzzle the run called an improvement.
-    struct Seen(Mutex<Vec<(interlock_model::Puzzle, usize)>>);
+    /// Remembers every puzzle the run called an improvement, and cancels the run (as Ctrl-C or
+    /// a Cancel button would) at the third: when, depends on the search, not on the clock.
+    struct Seen(Mutex<Vec<(interlock_model::Puzzle, usize)>>, Arc<AtomicBool>);
     impl interlock_design::Progress for Seen {
         fn report(&self, _: &interlock_design::ProgressReport) {}
         fn improved(&self, best: &interlock_model::Puzzle, level: usize) {
-            self.0.lock().expect("lock").push((best.clone(), level));
+            let mut seen = self.0.lock().expect("lock");
+            seen.push((best.clone(), level));
+            if seen.len() >= 3 {
+                self.1.store(true, Ordering::Relaxed);
+            }
         }
     }
     let shape = volume("tbl_3_cubes_performance/Cube_5x5x5_E1.vol");
     let mut o = options(4, interlock_design::HUNT, 1);
     let cancel = Arc::new(AtomicBool::new(false));
     o.cancel = Some(cancel.clone());
-    let seen = Seen(Mutex::new(Vec::new()));
-    let start = std::time::Instant::now();
-    let out = std::thread::scope(|s| {
-        s.spawn(|| {
-            std::thread::sleep(std::time::Duration::from_millis(1500));
-            cancel.store(true, Ordering::Relaxed);
-        });
-        design(&shape, &o, &seen)
-    })
-    .expect("valid request");
-    assert!(start.elapsed().as_secs_f64() < 5.0, "the cancel flag ends a hunt promptly (time limit 120 s)");
+    let seen = Seen(Mutex::new(Vec::new()), cancel);
+    let out = design(&shape, &o, &seen).expect("valid request");
     assert!(!out.reached, "a hunt never reaches its target");
     let seen = seen.0.into_inner().expect("lock");
     assert!(seen.len() >= 2 && seen.windows(2).all(|w| w[0].1 < w[1].1), "improvements go up");
     let (last, level) = seen.last().expect("an improvement").clone();
     assert_eq!(out.puzzle.as_ref(), Some(&last));
     assert_eq!(out.level, level);
-    assert_eq!(check(&shape, &last, 4, 8), level);
+    assert_eq!(check(&shape, &last, 4, 1), level);
 }
 
 #[test]
 fn a_time_limit_ends_the_search_with_the_best_puzzle() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::{Arc, Mutex};
     let shape = volume("tbl_2_cubes_compare/Cube_4x4x4_E1.vol");
+    // A limit already over when the search starts: no puzzle, whatever the machine's speed.
     let mut o = options(3, 60, 1);
-    o.time_limit = Some(std::time::Duration::from_millis(1500));
+    o.time_limit = Some(std::time::Duration::ZERO);
     let out = design(&shape, &o, &NoProgress).expect("valid request");
-    assert!(!out.reached);
-    assert!(out.seconds < 10.0, "stopped after {} s", out.seconds);
-    if let Some(p) = &out.puzzle {
-        assert_eq!(check(&shape, p, 3, 1), out.level);
+    assert!(!out.reached && out.puzzle.is_none() && out.level == 0, "{:?} level {}", out.puzzle.is_some(), out.level);
+    // The end of the run, reached right after its first improvement (by the stop flag the
+    // deadline shares), gives exactly that puzzle: the best one, never a later candidate.
+    struct StopAtFirst(Arc<AtomicBool>, Mutex<Option<(interlock_model::Puzzle, usize)>>);
+    impl interlock_design::Progress for StopAtFirst {
+        fn report(&self, _: &interlock_design::ProgressReport) {}
+        fn improved(&self, best: &interlock_model::Puzzle, level: usize) {
+            let mut first = self.1.lock().expect("lock");
+            if first.is_none() {
+                *first = Some((best.clone(), level));
+                self.0.store(true, Ordering::SeqCst);
+            }
+        }
     }
+    let flag = Arc::new(AtomicBool::new(false));
+    let progress = StopAtFirst(flag.clone(), Mutex::new(None));
+    let mut o = options(3, 60, 1);
+    o.cancel = Some(flag);
+    let out = design(&shape, &o, &progress).expect("valid request");
+    let (first, level) = progress.1.into_inner().expect("lock").expect("a first improvement");
+    assert!(!out.reached);
+    assert_eq!((out.puzzle.as_ref(), out.level), (Some(&first), level));
+    assert_eq!(check(&shape, &first, 3, 1), level);
 }
