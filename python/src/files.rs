@@ -43,11 +43,7 @@ pub(crate) fn write(puzzle: &Puzzle, path: PathBuf) -> PyResult<()> {
     let p = &puzzle.inner;
     let bytes = match extension(&path).as_str() {
         "puz" => puzzle_to_string(p).into_bytes(),
-        "vol" => {
-            let labels = p.labels().iter().map(|&l| u8::from(l > 0)).collect();
-            let shape = interlock_model::Puzzle::new(p.dims(), p.voxel_size(), labels).map_err(input_error)?;
-            puzzle_to_string(&shape).into_bytes()
-        }
+        "vol" => puzzle_to_string(&p.shape()).into_bytes(),
         "xmpuzzle" => {
             let name = path.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
             interlock_xmpuzzle::write_xmpuzzle(&interlock_xmpuzzle::XmPuzzle::from_puzzle(p, &name))

@@ -221,9 +221,7 @@ pub(crate) fn modify(
     opts.cancel = Some(cancel.clone());
     let run = supervised(py, progress, &cancel, |pr| in_pool(search.jobs, || interlock_design::modify(p, &opts, pr)))?;
     let outcome = run.map_err(input_error)?.map_err(input_error)?;
-    let cells: Vec<u8> = p.labels().iter().map(|&l| u8::from(l > 0)).collect();
-    let shape = interlock_model::Puzzle::new(p.dims(), p.voxel_size(), cells).map_err(input_error)?;
-    finish("modify", &shape, &opts, search.time_limit, &outcome)
+    finish("modify", &p.shape(), &opts, search.time_limit, &outcome)
 }
 
 /// The assemblies of `puzzle`'s pieces into its shape (24 rotations, up to the shape's

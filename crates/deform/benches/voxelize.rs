@@ -79,7 +79,7 @@ fn main() {
         let dims = paper.dims().as_array();
         let w = paper.voxel_size()[0];
         v.grid = Grid { origin: [0, 1, 2].map(|a| -(dims[a] as f64) * w / 2.0), voxel_size: w, dims };
-        v.labels = paper.labels().iter().map(|&l| u8::from(l > 0)).collect();
+        v.labels = paper.shape().labels().to_vec();
         let before = sampled_occupancy(&mesh, &v.grid, 6);
         let filled: Vec<f64> = before.iter().zip(&v.labels).filter(|(_, l)| **l > 0).map(|(o, _)| *o).collect();
         let under = |t: f64| filled.iter().filter(|&&o| o < t).count();

@@ -353,8 +353,7 @@ pub fn design(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress) 
 /// The checks of [`design`] and the shape it cuts: the filled cells of `shape`, with a voxel
 /// emptied when the key has no room otherwise.
 fn prepare(shape: &Puzzle, options: &DesignOptions) -> Result<(Puzzle, Option<interlock_model::Cell>), DesignError> {
-    let labels: Vec<u8> = shape.labels().iter().map(|&l| u8::from(l > 0)).collect();
-    let shape = Puzzle::new(shape.dims(), shape.voxel_size(), labels).map_err(DesignError::Shape)?;
+    let shape = shape.shape();
     check_request(shape.filled_voxels(), options)?;
     let components = shape.shape_components();
     if components > 1 {

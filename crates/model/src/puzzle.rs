@@ -133,6 +133,15 @@ impl Puzzle {
         sizes
     }
 
+    /// The puzzle's shape: its filled cells as one piece (label 1), same grid and voxel size, as
+    /// a `.vol` holds it. Design starts from it; a designed puzzle is checked against it.
+    pub fn shape(&self) -> Puzzle {
+        let labels = self.labels.iter().map(|&l| u8::from(l > 0)).collect();
+        // A puzzle has a filled cell, so its shape is one valid piece.
+        Puzzle::new(self.dims, self.voxel_size, labels)
+            .expect("invariant: the filled cells of a puzzle are a valid shape")
+    }
+
     /// Number of filled cells.
     pub fn filled_voxels(&self) -> usize {
         self.labels.iter().filter(|&&l| l > 0).count()

@@ -94,3 +94,14 @@ fn voxel_sizes_out_of_range_are_refused() {
         parse_puzzle(format!("2 1 1\n{size} 1 1\n1 2\n").as_bytes()).expect(size);
     }
 }
+
+#[test]
+fn a_puzzles_shape_is_its_filled_cells_as_one_piece() {
+    for row in expected_rows().iter().take(8) {
+        let p = read_puzzle(&row.path()).expect("reads");
+        let shape = p.shape();
+        assert_eq!((shape.num_pieces(), shape.dims(), shape.voxel_size()), (1, p.dims(), p.voxel_size()));
+        assert!(shape.labels().iter().zip(p.labels()).all(|(&s, &l)| s == u8::from(l > 0)), "{}", row.puzzle);
+        assert_eq!(shape.shape().labels(), shape.labels(), "a shape is its own shape");
+    }
+}

@@ -2,7 +2,7 @@
 
 use anyhow::bail;
 use interlock_formats::write_atomic;
-use interlock_model::{Puzzle, puzzle_to_string, read_puzzle, read_volume};
+use interlock_model::{puzzle_to_string, read_puzzle, read_volume};
 use interlock_xmpuzzle::{XmPuzzle, write_xmpuzzle};
 
 use crate::Outcome;
@@ -18,7 +18,7 @@ pub fn run(args: ConvertArgs) -> anyhow::Result<Outcome> {
     let bytes = match (from.as_str(), to.as_str()) {
         ("xmpuzzle", "puz" | "vol") => {
             let puzzle = load_puzzle(&args.input, args.problem)?;
-            let puzzle = if to == "vol" { shape_of(&puzzle)? } else { puzzle };
+            let puzzle = if to == "vol" { puzzle.shape() } else { puzzle };
             puzzle_to_string(&puzzle).into_bytes()
         }
         ("puz" | "vol", "xmpuzzle") => {
@@ -38,10 +38,4 @@ pub fn run(args: ConvertArgs) -> anyhow::Result<Outcome> {
     write_atomic(&args.output, &bytes)?;
     println!("{} -> {}", args.input.display(), args.output.display());
     Ok(Outcome::Success)
-}
-
-/// The shape of a puzzle as a one-label volume.
-fn shape_of(puzzle: &Puzzle) -> anyhow::Result<Puzzle> {
-    let labels = puzzle.labels().iter().map(|&l| u8::from(l > 0)).collect();
-    Ok(Puzzle::new(puzzle.dims(), puzzle.voxel_size(), labels)?)
 }

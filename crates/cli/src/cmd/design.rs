@@ -342,8 +342,7 @@ impl<'a> Writer<'a> {
     /// progress), so a kill at any moment leaves a valid puzzle. It is checked against its own
     /// filled cells here; the final write checks it against the shape.
     fn write_best(&self, puzzle: &Puzzle, level: usize) -> anyhow::Result<()> {
-        let cells: Vec<u8> = puzzle.labels().iter().map(|&l| u8::from(l > 0)).collect();
-        let shape = Puzzle::new(puzzle.dims(), puzzle.voxel_size(), cells)?;
+        let shape = puzzle.shape();
         let mut report = self.report();
         report.in_progress = Some(true);
         let found_at = Some(self.start.elapsed().as_secs_f64());
