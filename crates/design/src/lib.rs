@@ -315,7 +315,14 @@ pub fn without_voxel(shape: &Puzzle, cell: interlock_model::Cell) -> Puzzle {
     Puzzle::new(shape.dims(), shape.voxel_size(), labels).unwrap_or_else(|_| shape.clone())
 }
 
-fn check_request(filled: usize, options: &DesignOptions) -> Result<(), DesignError> {
+/// Whether [`design`] takes `options` for a shape of `filled` voxels: K from 2 to the solver's
+/// limit and at most half the voxels (every piece needs room to be carved), a level of 1 or
+/// more. Front ends ask before they start a run, so a bad request is refused at once with the
+/// same words everywhere.
+///
+/// # Errors
+/// The [`DesignError`] [`design`] would return.
+pub fn check_request(filled: usize, options: &DesignOptions) -> Result<(), DesignError> {
     if options.pieces < 2 {
         return Err(DesignError::TooFewPieces(options.pieces));
     }

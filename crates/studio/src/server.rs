@@ -269,17 +269,10 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
         };
         let filled = GridInput { labels: grid.labels.iter().map(|&l| u8::from(l > 0)).collect(), ..grid.clone() };
         let shape = filled.to_puzzle(&studio.options)?;
-        let max = interlock_solver::MAX_SOLVER_PIECES;
-        if !(2..=max).contains(&request.pieces) {
-            return Err(Refusal::unprocessable(format!("{} pieces: give K from 2 to {max}", request.pieces)));
-        }
-        if request.pieces > shape.filled_voxels() {
-            return Err(Refusal::unprocessable(format!(
-                "{} pieces from a shape of {} voxels: draw more voxels or ask for fewer pieces",
-                request.pieces,
-                shape.filled_voxels()
-            )));
-        }
+        // The library's own rule (K from 2 to 20, at most half the voxels), asked before the job.
+        let asked = DesignOptions::new(request.pieces, request.level.unwrap_or(HUNT));
+        interlock_design::check_request(shape.filled_voxels(), &asked)
+            .map_err(|e| Refusal::unprocessable(e.to_string()))?;
         let mesh = studio.mesh_for(shape.dims());
         (shape, mesh, grid.name.clone().unwrap_or_else(|| "puzzle".into()))
     };
@@ -303,6 +296,14 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
                 format!("no valid {pieces}-piece puzzle found in {seconds:.0} s: try fewer pieces or more time")
             });
         };
+        // Checked from scratch before the page gets it, as the CLI checks what it writes: the
+        // shape's cells, K pieces each in one part, interlocking, coming fully apart.
+        let against = match outcome.emptied {
+            Some(cell) => interlock_design::without_voxel(&start.shape(), cell),
+            None => start.shape(),
+        };
+        interlock_design::verify_design(&against, &puzzle, pieces, 1)
+            .map_err(|e| format!("the designed puzzle failed verification: {e}"))?;
         let verdict = set_current(&studio, puzzle, &name, mesh).map_err(|r| r.message)?;
         Ok(json!({
             "verdict": verdict,

@@ -246,3 +246,15 @@ fn a_design_jobs_time_limit_holds_on_a_slow_shape() {
     // The bar (2 s past the limit) and room for a busy machine.
     assert!(took < Duration::from_secs(2 + 2 + 3), "the 2 s job ended after {took:?}");
 }
+
+#[test]
+fn design_requests_follow_the_librarys_rule_for_k() {
+    let addr = start(StudioOptions::default());
+    // Four voxels hold at most two pieces of two voxels or more (the studio once let three through).
+    let grid = json!({ "dims": [2, 2, 1], "labels": [1, 1, 1, 1] });
+    let (status, body) = post(addr, "/api/design", &json!({ "shape": grid, "pieces": 3, "level": 1 }));
+    assert_eq!(status, 422, "{body}");
+    assert!(body["error"].as_str().is_some_and(|e| e.contains("at most 2 pieces")), "{body}");
+    let (status, body) = post(addr, "/api/design", &json!({ "shape": cube(2), "pieces": 21, "level": 1 }));
+    assert_eq!(status, 422, "{body}");
+}
