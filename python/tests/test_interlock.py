@@ -172,7 +172,7 @@ def test_pictures_and_printable_pieces(tmp_path):
     assert record["passes"] and record["voxel_check"]["passes"]
     assert {"pieces.3mf", "plate.3mf", "voxel_check.json"} <= set(record["files"])
     assert zipfile.is_zipfile(tmp_path / "print" / "plate.3mf")
-    with pytest.raises(interlock.InputError, match="--voxel-mm"):
+    with pytest.raises(interlock.InputError, match="voxel size in mm"):
         interlock.export(p, tmp_path / "x", layout=(250, 250))
 
 

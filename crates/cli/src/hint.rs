@@ -57,6 +57,20 @@ pub fn of(err: &anyhow::Error) -> Option<&'static str> {
                 _ => None,
             };
         }
+        if let Some(p) = e.downcast_ref::<interlock_print::PrintError>() {
+            use interlock_print::{PrintError, PrintOption};
+            return match p {
+                PrintError::BadOption { option: PrintOption::Tolerance, .. } => Some("change --tolerance"),
+                PrintError::BadOption { option: PrintOption::VoxelMm, .. } => Some("change --voxel-mm"),
+                PrintError::BadOption { option: PrintOption::Bevel, .. } => Some("change --bevel or --tolerance"),
+                PrintError::BadOption { option: PrintOption::Layout, .. } => Some("check --layout and --voxel-mm"),
+                PrintError::Layout(_) => Some("a larger --layout or a smaller --voxel-mm"),
+                _ => None,
+            };
+        }
+        if let Some(interlock_cluster::ClusterError::BadSpec { option, .. }) = e.downcast_ref() {
+            return Some(option);
+        }
         match e.downcast_ref::<DesignError>()? {
             DesignError::TooFewPieces(_) | DesignError::TooManyPieces { .. } => Some("change --pieces"),
             DesignError::BadLevel(_) => Some("change --level"),

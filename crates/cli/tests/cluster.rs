@@ -44,7 +44,7 @@ fn bad_hostfiles_specs_and_launches_are_refused_with_exit_2() {
     std::fs::write(dir.path().join("two"), "127.0.0.2:39001\n127.0.0.1:39002\n").expect("hostfile");
     for (args, words) in [
         (vec!["analyze", &p, "--cluster", "bad", "--process", "0"], vec!["bad line 2", "host:port"]),
-        (vec!["analyze", &p, "--cluster", "two", "--process", "2"], vec!["--process 2", "0 to 1"]),
+        (vec!["analyze", &p, "--cluster", "two", "--process", "2"], vec!["process 2", "0 to 1", "(change --process)"]),
         (vec!["analyze", &p, &p, "--cluster", "two", "--process", "0"], vec!["one FILE"]),
         (vec!["analyze", &p, "--cluster", "missing", "--process", "0"], vec!["missing"]),
         (

@@ -193,7 +193,10 @@ fn check_lines(lines: u64) -> Result<(), ClusterError> {
     if (1..=MAX_LINES).contains(&lines) {
         Ok(())
     } else {
-        Err(ClusterError::BadSpec(format!("{lines} search lines: give 1 to {MAX_LINES}")))
+        Err(ClusterError::BadSpec {
+            option: "change --lines",
+            message: format!("{lines} search lines: give 1 to {MAX_LINES}"),
+        })
     }
 }
 

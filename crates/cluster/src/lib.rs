@@ -60,9 +60,15 @@ pub enum ClusterError {
         /// What is wrong.
         why: String,
     },
-    /// The process index or worker count does not fit the hostfile.
-    #[error("{0}")]
-    BadSpec(String),
+    /// The process index or worker count does not fit the hostfile: the front end's name for the
+    /// setting (`--process`, `--workers` on the command line) and what is wrong.
+    #[error("{message}")]
+    BadSpec {
+        /// How the front end names the setting, for its hint.
+        option: &'static str,
+        /// What is wrong, in no front end's words.
+        message: String,
+    },
     /// The other processes did not all connect in time.
     #[error(
         "process {process} could not reach all {processes} processes within {seconds} s (are they all started, with the same hostfile, and can they reach {address}?)"
@@ -100,14 +106,20 @@ impl ClusterSpec {
     /// [`ClusterError::BadSpec`].
     pub fn check(&self) -> Result<(), ClusterError> {
         if self.process >= self.addresses.len() {
-            return Err(ClusterError::BadSpec(format!(
-                "--process {}: the hostfile lists processes 0 to {}",
-                self.process,
-                self.addresses.len().saturating_sub(1)
-            )));
+            return Err(ClusterError::BadSpec {
+                option: "change --process",
+                message: format!(
+                    "process {}: the hostfile lists processes 0 to {}",
+                    self.process,
+                    self.addresses.len().saturating_sub(1)
+                ),
+            });
         }
         if !(1..=256).contains(&self.workers) {
-            return Err(ClusterError::BadSpec(format!("--workers {}: give 1 to 256 threads", self.workers)));
+            return Err(ClusterError::BadSpec {
+                option: "change --workers",
+                message: format!("{} workers: give 1 to 256 threads", self.workers),
+            });
         }
         Ok(())
     }

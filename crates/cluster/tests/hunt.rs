@@ -86,5 +86,5 @@ fn a_time_limit_ends_a_hunt_with_a_valid_best_and_bad_line_counts_are_refused() 
         assert_eq!(verify_design(&shape, p, 4, 1).map(|v| v.level).ok(), Some(h.outcome.level));
     }
     let e = design_local(LineContext::design(&shape, &opts).expect("valid"), 0, 1, &NoProgress);
-    assert!(matches!(e, Err(interlock_cluster::ClusterError::BadSpec(_))), "{e:?}");
+    assert!(matches!(e, Err(interlock_cluster::ClusterError::BadSpec { .. })), "{e:?}");
 }

@@ -101,5 +101,5 @@ fn a_missing_process_is_reported_within_the_timeout() {
     assert!(matches!(err, ClusterError::Unreachable { process: 1, processes: 2, .. }), "{err}");
     assert!(start.elapsed() < Duration::from_secs(20));
     let bad = ClusterSpec { process: 5, ..spec };
-    assert!(matches!(kernel_counts(&bad, &puzzle, 1000, 0), Err(ClusterError::BadSpec(_))));
+    assert!(matches!(kernel_counts(&bad, &puzzle, 1000, 0), Err(ClusterError::BadSpec { .. })));
 }

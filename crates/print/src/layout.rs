@@ -19,7 +19,7 @@ pub const PLATE_SPACING: f64 = 3.0;
 pub enum LayoutError {
     /// The bed is too small for these pieces (numbered from 1).
     #[error(
-        "pieces {} do not fit on a {bed_x}×{bed_y} bed with {PLATE_SPACING} mm between pieces (they need about {needed_x:.0}×{needed_y:.0}); give a larger --layout or a smaller --voxel-mm",
+        "pieces {} do not fit on a {bed_x}×{bed_y} bed with {PLATE_SPACING} mm between pieces (they need about {needed_x:.0}×{needed_y:.0}); give a larger bed or a smaller voxel size",
         .pieces.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
     )]
     DoesNotFit {

@@ -83,9 +83,15 @@ impl Default for PrintOptions {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum PrintError {
-    /// An option out of range.
-    #[error("{0}")]
-    BadOption(String),
+    /// An option out of range: which one, and why (in words of no front end: the command line
+    /// and Python name the option their own way).
+    #[error("{message}")]
+    BadOption {
+        /// The option.
+        option: PrintOption,
+        /// What is wrong and what would do.
+        message: String,
+    },
     /// The pieces do not fit the bed.
     #[error(transparent)]
     Layout(#[from] LayoutError),
@@ -106,6 +112,20 @@ pub enum PrintError {
     /// [`PrintOptions::deadline`] came first.
     #[error("stopped at the time limit while {0}")]
     Stopped(&'static str),
+}
+
+/// The option of [`PrintOptions`] a [`PrintError::BadOption`] is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum PrintOption {
+    /// [`PrintOptions::tolerance`].
+    Tolerance,
+    /// [`PrintOptions::voxel_mm`].
+    VoxelMm,
+    /// [`PrintOptions::bevel`] (alone, or with the tolerance).
+    Bevel,
+    /// [`PrintOptions::layout`] (or the voxel size it needs).
+    Layout,
 }
 
 /// One written piece.
@@ -145,31 +165,40 @@ impl Printed {
 }
 
 fn check_options(o: &PrintOptions) -> Result<(), PrintError> {
-    let bad = |m: String| Err(PrintError::BadOption(m));
+    let bad = |option: PrintOption, message: String| Err(PrintError::BadOption { option, message });
     if !(0.0..0.5).contains(&o.tolerance) {
-        return bad(format!(
-            "--tolerance {}: give a fraction of the voxel size from 0 up to (not including) 0.5",
-            o.tolerance
-        ));
+        return bad(
+            PrintOption::Tolerance,
+            format!("gap {}: give a fraction of the voxel size from 0 up to (not including) 0.5", o.tolerance),
+        );
     }
     if let Some(mm) = o.voxel_mm.filter(|mm| !VOXEL_MM_RANGE.contains(mm)) {
-        return bad(format!("--voxel-mm {mm}: give a voxel size from 0.001 mm to 100000 mm"));
+        return bad(PrintOption::VoxelMm, format!("voxel size {mm} mm: give a voxel size from 0.001 mm to 100000 mm"));
     }
     if !(0.0..=0.25).contains(&o.bevel) {
-        return bad(format!("--bevel {}: give a fraction of the voxel size from 0 to 0.25", o.bevel));
+        return bad(PrintOption::Bevel, format!("bevel {}: give a fraction of the voxel size from 0 to 0.25", o.bevel));
     }
     if o.bevel > 0.0 && o.tolerance + o.bevel >= 0.5 {
-        return bad(format!(
-            "--bevel {} with --tolerance {}: together they must stay under half a voxel, or a thin piece is cut through",
-            o.bevel, o.tolerance
-        ));
+        return bad(
+            PrintOption::Bevel,
+            format!(
+                "bevel {} with a gap of {}: together they must stay under half a voxel, or a thin piece is cut through",
+                o.bevel, o.tolerance
+            ),
+        );
     }
     if let Some(bed) = o.layout {
         if o.voxel_mm.is_none() {
-            return bad("--layout needs --voxel-mm: the bed is in millimetres".into());
+            return bad(
+                PrintOption::Layout,
+                "a plate layout needs the voxel size in mm: the bed is in millimetres".into(),
+            );
         }
         if bed.iter().any(|b| !(1.0..=1e5).contains(b)) {
-            return bad(format!("--layout {}x{}: give the bed's sides in mm, 1 to 100000", bed[0], bed[1]));
+            return bad(
+                PrintOption::Layout,
+                format!("bed {}x{}: give the bed's sides in mm, 1 to 100000", bed[0], bed[1]),
+            );
         }
     }
     Ok(())

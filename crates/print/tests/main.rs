@@ -50,13 +50,22 @@ fn a_bevel_cuts_each_convex_edge_by_the_expected_volume() {
 }
 
 #[test]
-fn options_out_of_range_name_the_flag_that_fixes_them() {
+fn options_out_of_range_name_the_option_that_fixes_them_in_no_front_ends_words() {
+    use interlock_print::{PrintError, PrintOption};
     let puzzle = reference(0);
-    let message = |o: PrintOptions| voxel_pieces(&puzzle, &o).err().map(|e| e.to_string()).unwrap_or_default();
-    assert!(message(PrintOptions { bevel: 0.4, ..PrintOptions::default() }).contains("--bevel"));
-    assert!(message(PrintOptions { tolerance: 0.3, bevel: 0.22, ..PrintOptions::default() }).contains("--tolerance"));
-    assert!(message(PrintOptions { layout: Some([200.0, 200.0]), ..PrintOptions::default() }).contains("--voxel-mm"));
-    assert!(message(PrintOptions { tolerance: 0.7, ..PrintOptions::default() }).contains("--tolerance"));
+    let refusal = |o: PrintOptions| match voxel_pieces(&puzzle, &o) {
+        Err(PrintError::BadOption { option, message }) => {
+            assert!(!message.contains("--"), "a library message names no command-line flag: {message}");
+            (option, message)
+        }
+        other => panic!("not refused: {:?}", other.map(|_| ())),
+    };
+    assert_eq!(refusal(PrintOptions { bevel: 0.4, ..PrintOptions::default() }).0, PrintOption::Bevel);
+    let (option, message) = refusal(PrintOptions { tolerance: 0.3, bevel: 0.22, ..PrintOptions::default() });
+    assert!(option == PrintOption::Bevel && message.contains("gap of 0.3"), "{message}");
+    let (option, message) = refusal(PrintOptions { layout: Some([200.0, 200.0]), ..PrintOptions::default() });
+    assert!(option == PrintOption::Layout && message.contains("voxel size in mm"), "{message}");
+    assert_eq!(refusal(PrintOptions { tolerance: 0.7, ..PrintOptions::default() }).0, PrintOption::Tolerance);
 }
 
 #[test]
@@ -91,7 +100,7 @@ fn a_plate_puts_every_piece_flat_on_the_bed_without_overlap() {
         }
         // A bed too small names the pieces that do not fit.
         let err = lay_out(&meshes, [40.0, 40.0]).expect_err("40 mm is too small");
-        assert!(err.to_string().contains("--layout"), "{err}");
+        assert!(err.to_string().contains("do not fit on a 40×40 bed") && !err.to_string().contains("--"), "{err}");
     }
 }
 
