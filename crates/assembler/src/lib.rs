@@ -1,7 +1,7 @@
 //! How many ways the pieces of a puzzle go together: the assemblies of K voxel pieces, each
 //! rotated (the 24 rotations of the cube) and translated, into a target shape, counted up to the
 //! rotations of the whole shape and with identical pieces interchangeable, as BurrTools'
-//! assembler counts them (peers.md §1.9). A designer wants exactly one; the authors' tool never
+//! assembler counts them (docs/notes/solver.md §7). A designer wants exactly one; the authors' tool never
 //! asks.
 //!
 //! The search is Knuth's Algorithm X with dancing links ([`xcov`], minimum-remaining-values

@@ -1,7 +1,7 @@
 //! BurrTools' three rules for rotated copies of an assembly (its solver settings "Keep Rotated
 //! Solutions" and "Expnsv Rot Check", beside "Keep Mirror Solutions"), reproduced from what its
-//! assembler does (`assembler_0/1::prepare`, `assembly_c::smallerRotationExists`; peers.md and
-//! the BurrTools-notes of the reference list):
+//! assembler does (`assembler_0/1::prepare`, `assembly_c::smallerRotationExists`; docs/notes/solver.md
+//! §7):
 //!
 //! * by default an assembly is dropped when an image of it under a symmetry of the result is
 //!   smaller, so one assembly per orbit under the result's rotations remains (our canonical

@@ -1,4 +1,4 @@
-//! Smooth puzzle pieces (official-implementation.md §5): each piece is the smooth mesh
+//! Smooth puzzle pieces (docs/notes/fabrication.md): each piece is the smooth mesh
 //! intersected with the piece's voxel cells shrunk by the fabrication gap, so that the printed
 //! pieces look like the model and still move like the voxel pieces.
 //!

@@ -43,7 +43,7 @@ fn cow_pieces_add_up_to_the_mesh_and_match_the_authors() {
 fn self_intersections_are_detected() {
     use interlock_boolean::has_self_intersections;
     let bird = read_mesh(&reference_mesh("AngryBird_after_optimization")).expect("bird");
-    assert_eq!(has_self_intersections(&bird), Some(true), "rust-crates.md: AngryBird self-intersects");
+    assert_eq!(has_self_intersections(&bird), Some(true), "docs/notes/dependencies.md: AngryBird self-intersects");
     let cow = read_mesh(&reference_mesh("Cow_after_optimization")).expect("cow");
     assert_eq!(has_self_intersections(&cow), Some(false));
 }

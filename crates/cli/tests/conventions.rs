@@ -58,3 +58,60 @@ fn errors_name_the_flag_that_fixes_them() {
     assert_eq!(run.code, 1, "{}", run.stderr);
     assert!(run.stderr.contains("--time-limit") && run.stderr.contains("--seed"), "{}", run.stderr);
 }
+
+/// Every `docs/notes/<page>.md §N` that a source file cites names a page of the repository and a
+/// section `## N.` of it, and no file cites a design document from outside the repository.
+#[test]
+fn every_design_note_the_code_cites_is_in_the_repository() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut sources = Vec::new();
+    let mut stack = vec![root.join("crates"), root.join("python/src")];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).expect("a source folder").flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                sources.push(path);
+            }
+        }
+    }
+    let mut cited = 0;
+    let mut failures = Vec::new();
+    // This file names the patterns it looks for.
+    let this = root.join("crates/cli/tests/conventions.rs");
+    for path in sources.iter().filter(|p| p.canonicalize().ok() != this.canonicalize().ok()) {
+        let text = std::fs::read_to_string(path).expect("source");
+        // Doc comments wrap: join the lines of a comment before looking for references.
+        let joined: String = text
+            .lines()
+            .map(|l| l.trim_start().trim_start_matches("//!").trim_start_matches("///").trim_start_matches("//"))
+            .collect::<Vec<_>>()
+            .join(" ");
+        for outside in ["official-implementation.md", "peers.md", "rust-crates.md", "../shared"] {
+            if joined.contains(outside) {
+                failures.push(format!("{} cites {outside}, which a clone does not have", path.display()));
+            }
+        }
+        for (at, _) in joined.match_indices("docs/notes/") {
+            let rest = &joined[at + "docs/notes/".len()..];
+            let page: String =
+                rest.chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '-' || *c == '.').collect();
+            let page = page.trim_end_matches('.').to_string();
+            let Ok(note) = std::fs::read_to_string(root.join("docs/notes").join(&page)) else {
+                failures.push(format!("{}: docs/notes/{page} does not exist", path.display()));
+                continue;
+            };
+            cited += 1;
+            let after = rest[page.len()..].trim_start();
+            if let Some(section) = after.strip_prefix('§') {
+                let number: String = section.chars().take_while(char::is_ascii_digit).collect();
+                if !note.lines().any(|l| l.starts_with(&format!("## {number}."))) {
+                    failures.push(format!("{}: docs/notes/{page} has no section {number}", path.display()));
+                }
+            }
+        }
+    }
+    assert!(cited >= 25, "only {cited} references found: is the pattern still the one the code uses?");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

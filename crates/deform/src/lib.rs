@@ -1,5 +1,5 @@
 //! From a smooth mesh to a voxel shape for puzzle design (Algorithm 1 of the paper's
-//! supplementary material; our formulation in shape-optimization.md).
+//! supplementary material; our formulation in docs/notes/shape-optimization.md).
 //!
 //! [`voxelize`] samples the mesh's inside on a fine lattice once ([`InsideLattice`], fast
 //! winding numbers), searches the grid placement that spans the grid (every outer layer used)

@@ -1,4 +1,4 @@
-//! TransformationOpt of Algorithm 1 (supplementary §1; shape-optimization.md): the voxel grid
+//! TransformationOpt of Algorithm 1 (supplementary §1; docs/notes/shape-optimization.md): the voxel grid
 //! (origin and voxel size) under which the mesh's voxelisation is least ambiguous.
 //!
 //! E_voxel(t, w) = Σ_v min(occ(v), 1 − occ(v)) over the voxels of the grid with origin t and

@@ -107,7 +107,7 @@ pub const MAX_EMPTY: f64 = 0.02;
 /// A voxel is filled when it holds at least this much of the mesh: halfway between the two
 /// targets, so the label of every voxel is the one that the deformation reaches by moving the
 /// least material (filling it up to [`MIN_FILLED`] or emptying it down to [`MAX_EMPTY`]). The
-/// rule "at least half full" of shape-optimization.md would empty voxels a third full, whose
+/// rule "at least half full" of docs/notes/shape-optimization.md would empty voxels a third full, whose
 /// material the deformation must then push out; the paper's own volumes fill voxels that hold
 /// almost nothing (a fifth of the Cow's filled voxels hold under a tenth).
 pub const FILL_THRESHOLD: f64 = (MIN_FILLED + MAX_EMPTY) / 2.0;

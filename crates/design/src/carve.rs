@@ -1,19 +1,19 @@
 //! Carving the next piece out of the last ("rest") piece, after the paper's sequential
-//! construction (official-implementation.md §3.5).
+//! construction (docs/notes/design.md §3).
 //!
 //! The idea: in the current puzzle nothing can be removed, and the configurations furthest from
 //! the assembled state are the hardest to reach. Cut a new piece `N` from the rest piece `R` so
 //! that `N` can start sliding (along a chosen direction `a`) only there: its leading cells head
 //! into a *contact set*, one or two cells that are empty in the far configuration `C_t` but
-//! filled in every configuration before it in BFS order (§3.5.2 step 3). For the key piece,
-//! where there is no graph yet, they head into a concavity or hole of the shape (§3.5.1).
+//! filled in every configuration before it in BFS order (docs/notes/design.md §3). For the key piece,
+//! where there is no graph yet, they head into a concavity or hole of the shape (docs/notes/design.md §3).
 //! `N` then grows cell by cell, only by cells whose neighbour along `a` is in `N` or free in
-//! `C_t`, so it can always take that first step (§3.5.1 step 7).
+//! `C_t`, so it can always take that first step (docs/notes/design.md §3).
 //!
 //! Departures from the authors: no "block path" is carved to stop `N` leaving along other
-//! axes (§3.5.2 steps 6–7); instead many candidates are generated and the exact solver rejects
+//! axes (docs/notes/design.md §3); instead many candidates are generated and the exact solver rejects
 //! the ones that misbehave. Growth prefers cells near the surface of `R` with weight
-//! `(7 − same-piece neighbours)²`, a stand-in for the authors' reachability weights (§3.3).
+//! `(7 − same-piece neighbours)²`, a stand-in for the authors' reachability weights (docs/notes/design.md §3).
 
 use std::collections::{HashSet, VecDeque};
 

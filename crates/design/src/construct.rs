@@ -1,4 +1,4 @@
-//! "Construct" (official-implementation.md §3.1–§3.6) as a beam search.
+//! "Construct" (docs/notes/design.md §1–§3) as a beam search.
 //!
 //! The authors restart from scratch until one random trial reaches the target level. Here every
 //! stage (one more piece) generates many candidate cuts from each of the best partial puzzles
@@ -34,7 +34,7 @@ struct Partial {
 }
 
 /// Target piece sizes: as equal as possible, the larger ones last (the authors' split for
-/// variance 0, §3.2).
+/// variance 0, docs/notes/design.md §2).
 pub(crate) fn piece_sizes(voxels: usize, pieces: usize) -> Vec<usize> {
     let base = voxels / pieces;
     let extra = voxels % pieces;
@@ -49,7 +49,7 @@ const MAX_BATCHES: u64 = 4;
 /// The size of the piece a candidate cuts from a rest of `rest` voxels that must still give
 /// `left` pieces (this one included): the equal share for even candidates; for odd ones a size
 /// drawn from ±50 % of it, so thin shapes, where equal pieces cannot hold each other, get
-/// uneven splits too (the authors' size variance, §3.2). Every later piece keeps at least half
+/// uneven splits too (the authors' size variance, docs/notes/design.md §2). Every later piece keeps at least half
 /// the equal share.
 fn candidate_size(rest: usize, left: usize, candidate: usize, rng: &mut impl rand::Rng) -> usize {
     let equal = piece_sizes(rest, left)[0];

@@ -1,5 +1,5 @@
 //! Scoring a candidate puzzle with the exact solver: the acceptance tests of the paper's
-//! sequential construction (official-implementation.md §3.6) and of Modify (§3.7).
+//! sequential construction (docs/notes/design.md §2) and of Modify (§4).
 
 use interlock_model::Puzzle;
 use interlock_solver::{Completion, KernelGraph, LockState, Solver, SolverOptions};
@@ -38,7 +38,7 @@ pub(crate) struct Intermediate {
 
 /// Accepts an intermediate puzzle of `p` pieces: the key can move (p = 2) or the puzzle
 /// interlocks (p ≥ 3), and no group can ever be removed. `None` when it fails, or when its
-/// graph exceeds `budget` configurations (the authors' code let those through, §7.2 item 2).
+/// graph exceeds `budget` configurations (the authors' code let those through, docs/notes/design.md §2).
 pub(crate) fn intermediate(slot: &mut SolverSlot, puzzle: &Puzzle, budget: usize, stop: &Stop) -> Option<Intermediate> {
     let solver = slot.load(puzzle, budget, stop)?;
     let lock = solver.lock_state();

@@ -1,12 +1,12 @@
-//! Designing high-level interlocking puzzles (Chen et al. 2022, §3 of
-//! official-implementation.md): from a voxel shape, K pieces whose level of difficulty is at
+//! Designing high-level interlocking puzzles (Chen et al. 2022; docs/notes/design.md): from a
+//! voxel shape, K pieces whose level of difficulty is at
 //! least L; and raising the level of an existing puzzle.
 //!
 //! [`design`] runs the paper's two steps as one pipeline:
 //! 1. **Construct** ([`construct`](self)): cut the key, then each next piece from the
-//!    configurations furthest from the assembled state (§3.5), as a beam search over stages
-//!    instead of the authors' pure random restarts (§3.1).
-//! 2. **Modify** ([`modify`](self), §3.7): parallel local-search chains that hand voxels across
+//!    configurations furthest from the assembled state (docs/notes/design.md §3), as a beam search over stages
+//!    instead of the authors' pure random restarts (docs/notes/design.md §1).
+//! 2. **Modify** ([`modify`](self), docs/notes/design.md §4): parallel local-search chains that hand voxels across
 //!    piece boundaries and keep every change that leaves the puzzle valid and its level no lower.
 //!
 //! Both steps only accept puzzles the exact solver ([`interlock_solver`]) has checked, and the

@@ -1,4 +1,4 @@
-//! "Modify" (official-implementation.md §3.7, Section 4 of the paper): a local search that
+//! "Modify" (docs/notes/design.md §4, Section 4 of the paper): a local search that
 //! hands single voxels from one piece to a neighbouring one and keeps the change when the puzzle
 //! stays valid (pieces connected, interlocking, fully disassemblable) and its level does not drop.
 //!

@@ -1,6 +1,6 @@
 //! The checks every designed puzzle must pass, done from scratch on the result (never from the
 //! designer's own bookkeeping): same filled cells as the shape, exactly K pieces, each
-//! 6-connected, interlocking (§2.10), fully disassemblable, level at least L.
+//! 6-connected, interlocking (docs/notes/solver.md §5), fully disassemblable, level at least L.
 
 use interlock_model::Puzzle;
 use interlock_solver::{Analysis, Completion, LockState, Solver, SolverOptions};
@@ -40,7 +40,7 @@ pub enum VerifyError {
     /// A piece falls apart.
     #[error("piece {0} is not one 6-connected solid")]
     Disconnected(usize),
-    /// The assembled puzzle does not interlock (§2.10).
+    /// The assembled puzzle does not interlock (docs/notes/solver.md §5).
     #[error("the assembled puzzle does not interlock: {0}")]
     NotInterlocking(LockState),
     /// No group can ever be taken out.

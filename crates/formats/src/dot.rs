@@ -1,5 +1,5 @@
-//! Disassembly graphs as Graphviz files, in the authors' style (official-implementation.md
-//! §1.2): one node per configuration labelled with every piece's offset, the assembled state
+//! Disassembly graphs as Graphviz files, in the authors' style (docs/notes/formats.md
+//! §2): one node per configuration labelled with every piece's offset, the assembled state
 //! green, targets red, single pieces pink, and the edges of the disassembly path blue.
 //!
 //! Kernel file: node IDs in BFS order from the root; each target is followed by a pseudo node

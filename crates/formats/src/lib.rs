@@ -1,9 +1,9 @@
 //! Result and exchange files of Interlock.
 //!
 //! * [`kernel_graph_dot`] / [`complete_graph_dot`]: disassembly graphs for Graphviz in the
-//!   authors' style (official-implementation.md §1.2), with the same node and edge counts as
+//!   authors' style (docs/notes/formats.md §2), with the same node and edge counts as
 //!   their files.
-//! * [`motion_xml`]: the authors' `animation.motion.xml` (§1.3) from a plan.
+//! * [`motion_xml`]: the authors' `animation.motion.xml` (docs/notes/formats.md §3) from a plan.
 //! * [`FileReport`]: the JSON object `interlock analyze --json` prints per file;
 //!   [`report_json`]: every report.json (sorted keys).
 //! * [`write_atomic`]: a single output file (exclusive temporary file, then rename).

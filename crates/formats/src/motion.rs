@@ -1,4 +1,4 @@
-//! The authors' animation file `animation.motion.xml` (official-implementation.md §1.3), made
+//! The authors' animation file `animation.motion.xml` (docs/notes/formats.md §3), made
 //! from a [`Plan`].
 //!
 //! A move action carries the move vector in world units (cells × voxel size) and

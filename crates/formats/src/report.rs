@@ -8,7 +8,7 @@ use serde::Serialize;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum State {
-    /// A group can be removed and the assembled puzzle interlocks (§2.10).
+    /// A group can be removed and the assembled puzzle interlocks (docs/notes/solver.md §5).
     Interlocking,
     /// A group can be removed but the assembled puzzle does not interlock.
     NotInterlocking,

@@ -11,7 +11,7 @@
 //! ([`crate::winding_number`]).
 //! Built once in O(#F log #F), evaluated many times in about O(log #F) per point.
 //!
-//! Written here because no crate implements it (see rust-crates.md); the tests compare it with
+//! Written here because no crate implements it (see docs/notes/dependencies.md); the tests compare it with
 //! the exact sum on random points.
 //!
 //! # Reference

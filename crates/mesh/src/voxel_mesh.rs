@@ -1,4 +1,4 @@
-//! Printable meshes of voxel pieces (official-implementation.md §5, done differently).
+//! Printable meshes of voxel pieces (docs/notes/fabrication.md, done differently).
 //!
 //! A piece is the union of its voxels, shrunk by the fabrication gap: with `tolerance` t (a
 //! fraction of the voxel size, as in the authors' code) every face, edge and corner that does not

@@ -1,5 +1,5 @@
 //! The three axes and six sliding directions of the voxel grid, numbered as in the authors' code
-//! (official-implementation.md §2.1): 0 −x, 1 +x, 2 −y, 3 +y, 4 −z, 5 +z; the opposite of
+//! (docs/notes/solver.md §1): 0 −x, 1 +x, 2 −y, 3 +y, 4 −z, 5 +z; the opposite of
 //! direction `d` is `d ^ 1`.
 
 use std::fmt;

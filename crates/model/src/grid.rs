@@ -1,5 +1,5 @@
 //! The box of cells a puzzle lives in, and its x-fastest cell numbering
-//! (official-implementation.md §1.1: `index = z·H·W + y·W + x`).
+//! (docs/notes/formats.md §1: `index = z·H·W + y·W + x`).
 
 use crate::Direction;
 

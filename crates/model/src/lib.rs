@@ -4,7 +4,7 @@
 //! labels; it is built only through [`Puzzle::new`], which checks the labels, so the solver and
 //! the designer can trust it. [`Direction`] and [`Axis`] name the six sliding directions in the
 //! order the authors' solver tries them. [`read_puzzle`] / [`puzzle_to_string`] read and write
-//! the authors' `.vol`/`.puz` files byte for byte (official-implementation.md §1.1).
+//! the authors' `.vol`/`.puz` files byte for byte (docs/notes/formats.md §1).
 //!
 //! ```
 //! use interlock_model::{parse_puzzle, puzzle_to_string};

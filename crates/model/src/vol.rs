@@ -1,4 +1,4 @@
-//! Reading and writing the authors' `.vol` and `.puz` files (official-implementation.md §1.1).
+//! Reading and writing the authors' `.vol` and `.puz` files (docs/notes/formats.md §1).
 //!
 //! Both are whitespace-separated text read with `fscanf` in the original, so line breaks carry
 //! no meaning: an optional `# <minutes>` header (only when the very first byte is `#`), the dims

@@ -1,4 +1,4 @@
-//! The complete disassembly after the first removal (official-implementation.md §2.7).
+//! The complete disassembly after the first removal (docs/notes/solver.md §4).
 //!
 //! Starting from the chosen target, the puzzle splits into the pieces that stay and the group
 //! that leaves. The staying part is searched again from where it is, up to its first

@@ -1,4 +1,4 @@
-//! The moves out of one configuration (official-implementation.md §2.2–§2.4), computed
+//! The moves out of one configuration (docs/notes/solver.md §2), computed
 //! exactly.
 //!
 //! Groups are the non-empty subsets of the listed pieces that leave out the last (pinned) one,
@@ -6,14 +6,14 @@
 //! movable ones are visited, found by closure, [`crate::closure`]). A group must be connected by
 //! face contact. For the first group that can leave to infinity along some direction the
 //! configuration is *removal-capable*: the search stops there, keeping the moves that earlier
-//! groups produced (this is what decides the kernel graph's unexpanded nodes, §2.6). Otherwise
+//! groups produced (this is what decides the kernel graph's unexpanded nodes, docs/notes/solver.md §3). Otherwise
 //! every connected group yields one neighbour per direction and per distance `k = 1 … S`, where
 //! `S` is the number of free steps before it would touch a piece outside the group.
 //!
 //! Everything comes from the matrix of pairwise slide limits: piece `i` touches `j` in
 //! direction `d` when its limit is 0, a group can move along `d` when no member touches a
 //! non-member that way, and its free distance is the minimum limit over member/non-member pairs.
-//! Unlike the authors' sweep through a finite box (§2.4, artefacts 1 and 2) this is exact.
+//! Unlike the authors' sweep through a finite box (docs/notes/solver.md §2, the box artefacts) this is exact.
 
 use interlock_model::{Direction, DirectionSet};
 
@@ -196,7 +196,7 @@ fn fill_subset_contacts(table: &mut Vec<[u32; 6]>, contact: &[[u32; 6]], first: 
 const SUBSET_LOOP_BITS: u32 = 10;
 
 /// Generates the moves out of the configuration prepared in `ws` into `ws.moves`, in the
-/// authors' order, and returns the first removable group if there is one (§2.3).
+/// authors' order, and returns the first removable group if there is one (docs/notes/solver.md §2).
 pub(crate) fn expand(ws: &mut Workspace, n: usize) -> Option<Removal> {
     expand_by(ws, n, SUBSET_LOOP_BITS)
 }

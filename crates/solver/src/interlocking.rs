@@ -1,4 +1,4 @@
-//! Whether the assembled puzzle interlocks (official-implementation.md §2.10).
+//! Whether the assembled puzzle interlocks (docs/notes/solver.md §5).
 //!
 //! The authors' test looks at one-step freedom in the assembled state only: every subset of the
 //! pieces without the last one (connected or not) is checked for a direction in which it can

@@ -1,4 +1,4 @@
-//! The kernel disassembly graph and the level of difficulty (official-implementation.md §2.6).
+//! The kernel disassembly graph and the level of difficulty (docs/notes/solver.md §3).
 //!
 //! The kernel graph holds every configuration reachable from the assembled state with all K
 //! pieces present. A configuration from which some group can be removed is a *target* and is

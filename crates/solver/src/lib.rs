@@ -8,8 +8,8 @@
 //! with all pieces present, where configurations from which some group can leave to infinity are
 //! *targets* and are not expanded. The **level** is the distance to the nearest target plus one
 //! for the removal. After that first removal both parts are taken apart the same way
-//! ([`Disassembly`], official-implementation.md §2.7), which gives the complete graph and a
-//! [`Plan`] down to single pieces. [`LockState`] is the authors' interlocking test (§2.10).
+//! ([`Disassembly`], docs/notes/solver.md §4), which gives the complete graph and a
+//! [`Plan`] down to single pieces. [`LockState`] is the authors' interlocking test (docs/notes/solver.md §5).
 //!
 //! ```
 //! use interlock_model::parse_puzzle;
@@ -25,7 +25,7 @@
 //!   from 64-bit line masks and memoised ([`movement_cache`](self), BurrTools' movement cache).
 //! * Configurations are flat `i16` offsets in one arena, deduplicated by an Fx-hashed table.
 //! * Removal is exact ("the group never meets a non-member along the ray"), not the authors'
-//!   sweep through a finite box, which declares false removals at box scaler 1 (§2.4). The
+//!   sweep through a finite box, which declares false removals at box scaler 1 (docs/notes/solver.md §2). The
 //!   results equal theirs at scaler 2 on every published puzzle.
 //! * The authors' 2000-configuration cap is a [`SolverOptions::max_configs`] budget whose breach
 //!   is a [`SolveError::GraphTooLarge`], never an out-of-memory crash.
@@ -292,7 +292,7 @@ impl Solver {
         ((0..self.num_pieces as u8).collect(), vec![[0; 3]; self.num_pieces])
     }
 
-    /// The interlocking test of the assembled state (§2.10).
+    /// The interlocking test of the assembled state (docs/notes/solver.md §5).
     pub fn lock_state(&mut self) -> LockState {
         let (pieces, offsets) = self.assembled();
         self.ws.prepare(&mut self.cache, &pieces, &offsets);

@@ -1,5 +1,5 @@
 //! Pairwise slide limits, memoised by relative offset (BurrTools' movement cache,
-//! peers.md §1.2).
+//! docs/notes/solver.md §6).
 //!
 //! Whether and how far a group can slide depends only on how far each of its pieces can slide
 //! relative to each piece outside it, and that depends only on the two pieces and their relative

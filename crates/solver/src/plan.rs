@@ -7,7 +7,7 @@ use crate::search::{NodeId, SearchGraph};
 /// One step of a plan.
 ///
 /// A group of `n` pieces moving one way is the same as the other pieces moving the other way;
-/// like the authors' animation (§2.8, re-referencing), a step shows whichever side has fewer
+/// like the authors' animation (docs/notes/solver.md §4), a step shows whichever side has fewer
 /// pieces (the moved group on a tie).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct PlanStep {

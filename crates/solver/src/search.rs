@@ -1,5 +1,5 @@
 //! Breadth-first search over the configurations of one (sub)assembly: the building block of
-//! the kernel graph (§2.6) and of every step of the complete disassembly (§2.7).
+//! the kernel graph (docs/notes/solver.md §3) and of every step of the complete disassembly (§4 there).
 //!
 //! Configurations are stored as flat `i16` offset triples in one arena and deduplicated with a
 //! hash table of (packed key, arena index) pairs, so a node costs `6·n` bytes plus its bookkeeping; the authors'
@@ -37,7 +37,7 @@ use crate::{Budget, SolveError};
 pub(crate) enum SearchMode {
     /// Expand everything reachable; removal-capable nodes are leaves (the kernel graph).
     Exhaustive,
-    /// Stop at the first removal-capable node popped (each sub-search of §2.7).
+    /// Stop at the first removal-capable node popped (each sub-search of docs/notes/solver.md §4).
     StopAtFirstRemoval,
     /// [`SearchMode::Exhaustive`] while the graph has at most this many configurations; past
     /// that, [`SearchMode::StopAtFirstRemoval`] (or stop at once when the first removal is
@@ -298,7 +298,7 @@ pub(crate) struct SearchScratch {
     reached: Vec<NodeId>,
 }
 
-/// Runs the search of §2.6 (or §2.7) from `root` for the listed `pieces`.
+/// Runs the search of docs/notes/solver.md §3 (or §4) from `root` for the listed `pieces`.
 pub(crate) fn search(
     cache: &mut MovementCache,
     ws: &mut Workspace,

@@ -39,7 +39,7 @@ fn all_published_puzzles_match_expected_tsv() {
 #[test]
 fn the_papers_own_designs_pass_the_interlocking_test() {
     use interlock_solver::LockState;
-    // The authors' designer accepts only INTER_LOCK puzzles (§3.6); the GA baselines of Table 2
+    // The authors' designer accepts only INTER_LOCK puzzles (docs/notes/design.md §2); the GA baselines of Table 2
     // come from another method, and the "Our" 4x4x4 K3 L8 is the GA puzzle again (same graphs).
     for row in expected_rows() {
         let puzzle = read_puzzle(&row.path()).expect("reads");

@@ -1,4 +1,4 @@
-//! BurrTools' `.xmpuzzle` files (peers.md §2): gzip-compressed (or plain) XML holding voxel
+//! BurrTools' `.xmpuzzle` files (docs/notes/formats.md §4): gzip-compressed (or plain) XML holding voxel
 //! shapes, problems (which shapes, how many, into which result) and saved assemblies.
 //!
 //! [`read_xmpuzzle`] takes what BurrTools writes for cube grids: several problems, variable

@@ -1,4 +1,4 @@
-//! Reading `.xmpuzzle` files (peers.md §2) with quick-xml's event reader.
+//! Reading `.xmpuzzle` files (docs/notes/formats.md §4) with quick-xml's event reader.
 
 use quick_xml::Reader;
 use quick_xml::events::{BytesStart, Event};
