@@ -286,8 +286,8 @@ def modify(
 def assemble(
     puzzle: Puzzle,
     max: Optional[int] = None,
-    time_limit: float = 60.0,
-    max_configs: int = 2_000_000,
+    time_limit: float = 600.0,
+    max_configs: int = 10_000_000,
     keep_mirrors: bool = False,
     rotations: str = "merged",
 ) -> Dict[str, Any]:

@@ -39,16 +39,21 @@ pub(crate) fn task_error(message: impl std::fmt::Display) -> PyErr {
     TaskError::new_err(message.to_string())
 }
 
-/// The deadline `time_limit` seconds from now (`None`: none), or the refusal of a limit that is
-/// not a positive number of seconds (at most 10^7, as every limit of the package).
-pub(crate) fn deadline_in(time_limit: Option<f64>) -> PyResult<Option<std::time::Instant>> {
-    match time_limit {
-        None => Ok(None),
-        Some(t) if t.is_finite() && t > 0.0 && t <= 1e7 => {
-            Ok(Some(std::time::Instant::now() + std::time::Duration::from_secs_f64(t)))
-        }
-        Some(t) => Err(input_error(format!("time_limit {t}: give seconds from 0 to 10000000"))),
+/// `time_limit` checked as every front end checks it: seconds above 0 and at most the library's
+/// [`interlock_design::MAX_TIME_LIMIT`].
+pub(crate) fn seconds(time_limit: f64) -> PyResult<std::time::Duration> {
+    let max = interlock_design::MAX_TIME_LIMIT;
+    if time_limit.is_finite() && time_limit > 0.0 && time_limit <= max {
+        Ok(std::time::Duration::from_secs_f64(time_limit))
+    } else {
+        Err(input_error(format!("time_limit {time_limit}: give a number of seconds above 0 and at most {max:e}")))
     }
+}
+
+/// The deadline `time_limit` seconds from now (`None`: none), or the refusal of a bad limit
+/// ([`seconds`]).
+pub(crate) fn deadline_in(time_limit: Option<f64>) -> PyResult<Option<std::time::Instant>> {
+    time_limit.map(|t| seconds(t).map(|d| std::time::Instant::now() + d)).transpose()
 }
 
 /// The module.

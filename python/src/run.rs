@@ -95,11 +95,7 @@ pub(crate) fn analyze(
     if max_configs == 0 {
         return Err(input_error("max_configs 0: give a configuration budget of at least 1"));
     }
-    let deadline = match time_limit {
-        Some(t) if !(t.is_finite() && t > 0.0) => return Err(input_error(format!("time_limit {t}: give seconds > 0"))),
-        Some(t) => Instant::now().checked_add(Duration::from_secs_f64(t.min(1e9))),
-        None => None,
-    };
+    let deadline = crate::deadline_in(time_limit)?;
     let cancel = Arc::new(AtomicBool::new(false));
     let options = SolverOptions { deadline, cancel: Some(cancel.clone()), ..SolverOptions::with_budget(max_configs) };
     let p = &puzzle.inner;
@@ -124,16 +120,14 @@ pub(crate) struct Search {
 }
 
 fn options(search: &Search, pieces: usize) -> PyResult<DesignOptions> {
-    if !(search.time_limit.is_finite() && search.time_limit > 0.0 && search.time_limit <= 1e7) {
-        return Err(input_error(format!("time_limit {}: give seconds from 0 to 10000000", search.time_limit)));
-    }
+    let limit = crate::seconds(search.time_limit)?;
     if search.jobs == Some(0) {
         return Err(input_error("jobs 0: give at least one worker thread"));
     }
     let mut o = DesignOptions::new(pieces, search.level.unwrap_or(HUNT));
     o.seed = search.seed;
     o.unique = search.unique;
-    o.time_limit = Some(Duration::from_secs_f64(search.time_limit));
+    o.time_limit = Some(limit);
     Ok(o)
 }
 
@@ -228,7 +222,7 @@ pub(crate) fn modify(
 /// symmetries; identical pieces interchangeable) and the level of each that comes apart, as
 /// `interlock assemble` counts them (JSON).
 #[pyfunction]
-#[pyo3(signature = (puzzle, max = None, time_limit = 60.0, max_configs = 2_000_000, keep_mirrors = false, rotations = "merged"))]
+#[pyo3(signature = (puzzle, max = None, time_limit = interlock_assembler::DEFAULT_TIME_LIMIT, max_configs = interlock_solver::DEFAULT_MAX_CONFIGS, keep_mirrors = false, rotations = "merged"))]
 pub(crate) fn assemble(
     py: Python<'_>,
     puzzle: &Puzzle,
@@ -240,10 +234,7 @@ pub(crate) fn assemble(
 ) -> PyResult<String> {
     use interlock_assembler::{AssembleOptions, AssemblyProblem, Disassembly, RotationRule, check_disassembly};
     let rotations: RotationRule = rotations.parse().map_err(input_error)?;
-    if !(time_limit.is_finite() && time_limit > 0.0) {
-        return Err(input_error(format!("time_limit {time_limit}: give seconds > 0")));
-    }
-    let deadline = Instant::now() + Duration::from_secs_f64(time_limit.min(1e7));
+    let deadline = Instant::now() + crate::seconds(time_limit)?;
     let problem = AssemblyProblem::from_puzzle(&puzzle.inner);
     let options =
         AssembleOptions { max, deadline: Some(deadline), keep_mirrors, rotations, ..AssembleOptions::default() };

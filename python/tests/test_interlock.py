@@ -241,3 +241,20 @@ def test_every_time_limit_holds(what, tmp_path):
             pytest.fail(f"{what} finished within {limit} s: not a slow input")
     took = time.monotonic() - start
     assert took < limit + 2 + 3, f"{what} took {took:.2f} s with a limit of {limit} s"
+
+
+def test_time_limits_are_the_librarys_as_in_the_cli():
+    """The longest limit any front end takes is the library's (10^9 s, about 30 years); none,
+    zero, negative, NaN or larger is refused the same way by every call."""
+    small = interlock.read(REFERENCE / "puzzles" / expected_rows()[0]["puzzle"])
+    assert interlock.analyze(small, time_limit=1e9).level == int(expected_rows()[0]["level"])
+    assert interlock.assemble(small, time_limit=1e9)["unique"]
+    for bad in (0.0, -1.0, 1.1e9, float("nan"), float("inf")):
+        for run in (
+            lambda: interlock.analyze(small, time_limit=bad),
+            lambda: interlock.assemble(small, time_limit=bad),
+            lambda: interlock.design(cube(3), pieces=2, level=1, time_limit=bad),
+            lambda: interlock.voxelize(REFERENCE / "meshes" / "Moai.obj.gz", resolution=3, time_limit=bad),
+        ):
+            with pytest.raises(interlock.InputError, match="time_limit"):
+                run()

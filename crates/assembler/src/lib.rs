@@ -104,6 +104,9 @@ pub struct AssembleOptions {
     pub max_kept_bytes: usize,
 }
 
+/// The time limit of a count when none is given, in seconds (the CLI's and Python's).
+pub const DEFAULT_TIME_LIMIT: f64 = 600.0;
+
 /// The default of [`AssembleOptions::max_kept_bytes`]: 256 MiB.
 pub const DEFAULT_MAX_KEPT_BYTES: usize = 256 << 20;
 

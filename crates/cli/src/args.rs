@@ -197,7 +197,7 @@ pub struct AssembleArgs {
     #[arg(long, value_name = "N", default_value_t = interlock_solver::SolverOptions::default().max_configs)]
     pub max_configs: usize,
     /// Stop counting after this many seconds per file and report what was found (exit 1).
-    #[arg(long, value_name = "SECONDS", default_value = "600", value_parser = parse_seconds, allow_negative_numbers = true)]
+    #[arg(long, value_name = "SECONDS", default_value_t = interlock_assembler::DEFAULT_TIME_LIMIT, value_parser = parse_seconds, allow_negative_numbers = true)]
     pub time_limit: f64,
     /// Count an assembly and its mirror image as two (BurrTools' "keep mirror solutions").
     /// By default they are one, as BurrTools counts, whenever every piece's mirror image is a
@@ -259,7 +259,7 @@ pub struct AnalyzeArgs {
     #[arg(long, value_name = "DIR")]
     pub motion: Option<PathBuf>,
     /// Most configurations the searches of one file may create.
-    #[arg(long, value_name = "N", default_value_t = 10_000_000, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, value_name = "N", default_value_t = interlock_solver::DEFAULT_MAX_CONFIGS as u64, value_parser = clap::value_parser!(u64).range(1..))]
     pub max_configs: u64,
     /// Worker threads (default: all cores; at most 256). The output does not depend on it.
     #[arg(long, value_name = "N", value_parser = parse_jobs)]
@@ -328,7 +328,7 @@ pub struct SearchArgs {
     pub seed: u64,
     /// Stop after this many seconds and keep the best valid puzzle found (exit 1, or 0 when
     /// hunting with --level max). Ctrl-C stops the same way.
-    #[arg(long, value_name = "SECONDS", default_value = "120", value_parser = parse_seconds, allow_negative_numbers = true)]
+    #[arg(long, value_name = "SECONDS", default_value_t = interlock_design::DEFAULT_TIME_LIMIT, value_parser = parse_seconds, allow_negative_numbers = true)]
     pub time_limit: f64,
     /// Worker threads (default: all cores; at most 256).
     #[arg(long, value_name = "N", value_parser = parse_jobs)]
@@ -484,8 +484,8 @@ pub struct VoxelizeArgs {
     pub out: PathBuf,
 }
 
-/// Longest time limit accepted: about 30 years, so every deadline fits the clock.
-pub const MAX_SECONDS: f64 = 1e9;
+/// Longest time limit accepted: the library's, about 30 years, so every deadline fits the clock.
+pub const MAX_SECONDS: f64 = interlock_design::MAX_TIME_LIMIT;
 
 /// Most worker threads: more only costs memory and start-up time.
 pub const MAX_JOBS: usize = 256;

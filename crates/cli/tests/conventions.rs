@@ -115,3 +115,29 @@ fn every_design_note_the_code_cites_is_in_the_repository() {
     assert!(cited >= 25, "only {cited} references found: is the pattern still the one the code uses?");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The longest time limit is the library's (`interlock_design::MAX_TIME_LIMIT`, 10^9 s) on every
+/// command that takes one; just above it is a usage error, as in Python.
+#[test]
+fn time_limits_are_the_librarys() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let puz = crate::util::arg(&interlock_testkit::expected_rows()[0].path());
+    let max = format!("{:e}", interlock_design::MAX_TIME_LIMIT);
+    let over = format!("{:e}", interlock_design::MAX_TIME_LIMIT * 1.1);
+    for command in ["analyze", "assemble"] {
+        let run = interlock(dir.path(), &[command, puz.as_str(), "--time-limit", &max]);
+        assert_eq!(run.code, 0, "{command} --time-limit {max}: {}", run.stderr);
+        let run = interlock(dir.path(), &[command, puz.as_str(), "--time-limit", &over]);
+        assert_eq!(run.code, 2, "{command} --time-limit {over}: {}", run.stderr);
+    }
+    for args in [
+        vec!["design", puz.as_str(), "--pieces", "2", "--level", "1", "--out", "d"],
+        vec!["modify", puz.as_str(), "--level", "1", "--out", "m"],
+        vec!["export", puz.as_str(), "--out", "e"],
+    ] {
+        let mut args: Vec<&str> = args.clone();
+        args.extend(["--time-limit", over.as_str()]);
+        let run = interlock(dir.path(), &args);
+        assert!(run.code == 2 && run.stderr.contains("at most 1e9"), "{args:?}: {}", run.stderr);
+    }
+}

@@ -106,6 +106,13 @@ impl DesignOptions {
 /// The target level of a hunt: keep raising the level until the time limit or cancellation.
 pub const HUNT: usize = usize::MAX;
 
+/// The time limit of a design or modify run when none is given, in seconds (every front end's).
+pub const DEFAULT_TIME_LIMIT: f64 = 120.0;
+
+/// The longest time limit any front end takes, in seconds (about 30 years): every deadline then
+/// fits the clock. The studio's jobs have their own, shorter bound (`StudioOptions::max_seconds`).
+pub const MAX_TIME_LIMIT: f64 = 1e9;
+
 /// What a run reports while it works.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ProgressReport {

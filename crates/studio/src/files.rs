@@ -252,7 +252,7 @@ pub(crate) struct ExportQuery {
 }
 
 fn default_gap() -> f64 {
-    0.05
+    interlock_mesh::DEFAULT_TOLERANCE
 }
 
 fn default_voxel_mm() -> f64 {
