@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use pyo3::prelude::*;
 
-use interlock_formats::write_atomic;
 use interlock_model::puzzle_to_string;
+use interlock_output::write_atomic;
 
 use crate::puzzle::Puzzle;
 use crate::{input_error, task_error};
@@ -16,7 +16,7 @@ fn extension(path: &std::path::Path) -> String {
 }
 
 /// An `OSError` for a file that could not be written, a bad-input error otherwise.
-fn output_error(e: interlock_formats::OutputError) -> PyErr {
+fn output_error(e: interlock_output::OutputError) -> PyErr {
     pyo3::exceptions::PyOSError::new_err(e.to_string())
 }
 
@@ -87,7 +87,7 @@ pub(crate) fn voxelize(
             }
             other => input_error(other),
         })?;
-    let report = interlock_formats::report_json(&v.report);
+    let report = interlock_output::report_json(&v.report);
     let obj = interlock_mesh::write_obj(&[("optimized".to_string(), &v.placed_mesh)]);
     let vol = puzzle_to_string(&v.shape);
     if let Some(dir) = out {
@@ -136,7 +136,7 @@ pub(crate) fn export(
         None => None,
     };
     let shown = mesh.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
-    let set = interlock_formats::OutputSet::begin(&out, "export").map_err(output_error)?;
+    let set = interlock_output::OutputSet::begin(&out, "export").map_err(output_error)?;
     let printed = py
         .detach(|| {
             interlock_print::print_pieces(
@@ -165,5 +165,5 @@ pub(crate) fn export(
             out.display()
         )));
     }
-    Ok(interlock_formats::report_json(&record))
+    Ok(interlock_output::report_json(&record))
 }

@@ -8,10 +8,9 @@ use std::time::{Duration, Instant};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use interlock_design::{
-    DesignOptions, DesignOutcome, DesignReport, HUNT, Progress, ProgressReport, PuzzleRecord, SearchRecord,
-};
-use interlock_formats::{FileReport, report_json};
+use interlock_design::{HUNT, HiddenHole, Job, JobError, Progress, ProgressReport, Request};
+use interlock_formats::FileReport;
+use interlock_output::report_json;
 use interlock_solver::{Solver, SolverOptions};
 
 use crate::puzzle::Puzzle;
@@ -119,56 +118,35 @@ pub(crate) struct Search {
     jobs: Option<usize>,
 }
 
-fn options(search: &Search, pieces: usize) -> PyResult<DesignOptions> {
-    let limit = crate::seconds(search.time_limit)?;
+/// The library's job of `request` with the search settings, checked with Python's names for
+/// them; the run verifies its puzzle from its `.puz` text as the CLI does.
+fn job(mut request: Request, search: &Search, cancel: &Arc<AtomicBool>) -> PyResult<Job> {
+    crate::seconds(search.time_limit)?;
     if search.jobs == Some(0) {
         return Err(input_error("jobs 0: give at least one worker thread"));
     }
-    let mut o = DesignOptions::new(pieces, search.level.unwrap_or(HUNT));
-    o.seed = search.seed;
-    o.unique = search.unique;
-    o.time_limit = Some(limit);
-    Ok(o)
+    request.options.target_level = search.level.unwrap_or(HUNT);
+    request = request.with(search.seed, search.unique, Some(cancel.clone()));
+    request.time_limit = search.time_limit;
+    request.threads = search.jobs;
+    Job::new(request).map_err(|e| match e {
+        JobError::NoEnclosedVoxel => input_error(format!("e1: {e}")),
+        e => input_error(e),
+    })
 }
 
-/// Runs `f` on `jobs` threads (all cores without).
-fn in_pool<T: Send>(jobs: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T, String> {
-    match jobs {
-        Some(n) => {
-            rayon::ThreadPoolBuilder::new().num_threads(n).build().map(|p| p.install(f)).map_err(|e| e.to_string())
-        }
-        None => Ok(f()),
-    }
-}
-
-/// A run's puzzle and report (JSON), the best puzzle verified from its `.puz` text as the CLI
-/// verifies what it writes.
-fn finish(
-    command: &str,
-    shape: &interlock_model::Puzzle,
-    opts: &DesignOptions,
-    time_limit: f64,
-    outcome: &DesignOutcome,
+/// Runs `job` with progress and Ctrl-C: its puzzle and report (JSON).
+fn run_job(
+    py: Python<'_>,
+    job: &Job,
+    cancel: &Arc<AtomicBool>,
+    progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<(Option<Puzzle>, String)> {
-    let mut report = DesignReport::new(command, "python", opts, time_limit);
-    let target = report.target_level;
-    let level = match &outcome.puzzle {
-        Some(puzzle) => {
-            let text = interlock_model::puzzle_to_string(puzzle);
-            let written = interlock_model::parse_puzzle(text.as_bytes()).map_err(task_error)?;
-            let verified = interlock_design::verify_design(shape, &written, opts.pieces, 1)
-                .map_err(|e| task_error(format!("the designed puzzle failed verification: {e}")))?;
-            let deadline = Instant::now() + Duration::from_secs(2);
-            let unique = interlock_design::assembly_is_unique(&written, Some(deadline));
-            let found_at = outcome.history.last().map(|h| h.0);
-            report.puzzle = Some(PuzzleRecord::of(&written, &verified.analysis, unique, found_at));
-            Some(verified.level)
-        }
-        None => None,
-    };
-    report.level = level;
-    report.search = Some(SearchRecord::of(outcome, level, target, outcome.emptied));
-    Ok((outcome.puzzle.clone().map(Puzzle::of), report_json(&report)))
+    let designed = supervised(py, progress, cancel, |p| job.run(p))?.map_err(|e| match e {
+        e @ (JobError::Verification(_) | JobError::Text(_)) => task_error(e),
+        e => input_error(e),
+    })?;
+    Ok((designed.puzzle.map(|v| Puzzle::of(v.puzzle)), report_json(&designed.report)))
 }
 
 /// Designs `pieces` pieces of level at least `level` (None: as high as possible within the
@@ -183,21 +161,10 @@ pub(crate) fn design(
     e1: bool,
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<(Option<Puzzle>, String)> {
-    let mut opts = options(&search, pieces)?;
-    let shape = if e1 {
-        interlock_design::with_hidden_hole(&shape.inner)
-            .map(|(holed, _)| holed)
-            .ok_or_else(|| input_error("e1: no voxel is enclosed on all six sides, so none can be emptied for a key"))?
-    } else {
-        shape.inner.clone()
-    };
+    let mut request = Request::design("python", shape.inner.clone(), pieces, HUNT);
+    request.hidden_hole = if e1 { HiddenHole::Always } else { HiddenHole::IfNoRoom };
     let cancel = Arc::new(AtomicBool::new(false));
-    opts.cancel = Some(cancel.clone());
-    let run =
-        supervised(py, progress, &cancel, |p| in_pool(search.jobs, || interlock_design::design(&shape, &opts, p)))?;
-    let outcome = run.map_err(input_error)?.map_err(input_error)?;
-    let shape = outcome.emptied.map_or(shape.clone(), |cell| interlock_design::without_voxel(&shape, cell));
-    finish("design", &shape, &opts, search.time_limit, &outcome)
+    run_job(py, &job(request, &search, &cancel)?, &cancel, progress)
 }
 
 /// Raises the level of `puzzle` as `interlock modify` does.
@@ -209,13 +176,9 @@ pub(crate) fn modify(
     search: Search,
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<(Option<Puzzle>, String)> {
-    let p = &puzzle.inner;
-    let mut opts = options(&search, p.num_pieces())?;
+    let request = Request::modify("python", puzzle.inner.clone(), HUNT);
     let cancel = Arc::new(AtomicBool::new(false));
-    opts.cancel = Some(cancel.clone());
-    let run = supervised(py, progress, &cancel, |pr| in_pool(search.jobs, || interlock_design::modify(p, &opts, pr)))?;
-    let outcome = run.map_err(input_error)?.map_err(input_error)?;
-    finish("modify", &p.shape(), &opts, search.time_limit, &outcome)
+    run_job(py, &job(request, &search, &cancel)?, &cancel, progress)
 }
 
 /// The assemblies of `puzzle`'s pieces into its shape (24 rotations, up to the shape's

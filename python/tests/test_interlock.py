@@ -258,3 +258,42 @@ def test_time_limits_are_the_librarys_as_in_the_cli():
         ):
             with pytest.raises(interlock.InputError, match="time_limit"):
                 run()
+
+
+def interlock_binary() -> Path:
+    """The CLI built beside this package (CI names it in INTERLOCK_BIN)."""
+    path = Path(os.environ.get("INTERLOCK_BIN", ROOT / "target" / "release" / "interlock"))
+    assert path.is_file(), f"no interlock binary at {path}: build it (cargo build --release) or set INTERLOCK_BIN"
+    return path
+
+
+def without_times(report: dict) -> dict:
+    """A report less what differs between two runs of one request: times, the input's name."""
+    kept = {k: v for k, v in report.items() if k not in ("input", "seconds", "found_at_seconds", "cluster")}
+    kept["history"] = [{k: v for k, v in rise.items() if k != "seconds"} for rise in kept.get("history", [])]
+    return kept
+
+
+def test_design_and_modify_report_as_the_cli_does(tmp_path):
+    """One library job behind both front ends: the same request gives the same report, field by
+    field, times and the input's name aside (the CLI's own test compares it with the studio's
+    and the cluster's)."""
+    import subprocess
+
+    solid = tmp_path / "solid.vol"
+    solid.write_text("5 5 5\n1 1 1\n" + "1 " * 125)
+    cli = [str(interlock_binary()), "design", str(solid), "--pieces", "4", "--level", "6", "--seed", "3"]
+    cli += ["--time-limit", "300", "--quiet", "--out", str(tmp_path / "cli")]
+    subprocess.run(cli, check=True, capture_output=True)
+    from_cli = json.loads((tmp_path / "cli" / "report.json").read_text())
+    result = interlock.design(interlock.read(solid), pieces=4, level=6, seed=3, time_limit=300)
+    assert result.report["emptied_voxel"] is not None, "the solid cube had a voxel emptied"
+    assert result.report["input"] == "python"
+    assert without_times(result.report) == without_times(from_cli)
+    start = tmp_path / "cli" / "puzzle.puz"
+    cli = [str(interlock_binary()), "modify", str(start), "--level", "8", "--seed", "2", "--time-limit", "300"]
+    subprocess.run(cli + ["--quiet", "--out", str(tmp_path / "mod")], check=True, capture_output=True)
+    from_cli = json.loads((tmp_path / "mod" / "report.json").read_text())
+    raised = interlock.modify(interlock.read(start), level=8, seed=2, time_limit=300)
+    assert raised.report["command"] == "modify" and raised.level >= 8
+    assert without_times(raised.report) == without_times(from_cli)

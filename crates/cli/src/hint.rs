@@ -32,6 +32,12 @@ pub fn is_time_limit(err: &anyhow::Error) -> bool {
     })
 }
 
+/// Whether `err` is a cluster run that lost another process (exit 1: the task failed; a
+/// design's best so far stays written).
+pub fn is_lost_peer(err: &anyhow::Error) -> bool {
+    err.chain().any(|e| matches!(e.downcast_ref(), Some(interlock_cluster::ClusterError::LostPeer { .. })))
+}
+
 /// The flag to change for `err` or any error in its chain, if one helps.
 pub fn of(err: &anyhow::Error) -> Option<&'static str> {
     if is_time_limit(err) {
@@ -69,7 +75,12 @@ pub fn of(err: &anyhow::Error) -> Option<&'static str> {
             };
         }
         if let Some(interlock_cluster::ClusterError::BadSpec { option, .. }) = e.downcast_ref() {
-            return Some(option);
+            use interlock_cluster::ClusterSetting;
+            return Some(match option {
+                ClusterSetting::Process => "change --process",
+                ClusterSetting::Workers => "change --workers",
+                ClusterSetting::Lines => "change --lines",
+            });
         }
         match e.downcast_ref::<DesignError>()? {
             DesignError::TooFewPieces(_) | DesignError::TooManyPieces { .. } => Some("change --pieces"),

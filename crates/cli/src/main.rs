@@ -68,7 +68,7 @@ fn main() -> ExitCode {
             say!("interlock: {}", hint::with(one_line(&err), hint::of(&err)));
             if is_write_failure(&err) {
                 ExitCode::from(WRITE_FAILED)
-            } else if hint::is_time_limit(&err) {
+            } else if hint::is_time_limit(&err) || hint::is_lost_peer(&err) {
                 ExitCode::from(1)
             } else {
                 ExitCode::from(2)
@@ -114,7 +114,7 @@ const WRITE_FAILED: u8 = 3;
 
 fn is_write_failure(err: &anyhow::Error) -> bool {
     err.chain().any(|e| {
-        matches!(e.downcast_ref::<interlock_formats::OutputError>(), Some(interlock_formats::OutputError::Write { .. }))
+        matches!(e.downcast_ref::<interlock_output::OutputError>(), Some(interlock_output::OutputError::Write { .. }))
     })
 }
 

@@ -83,12 +83,12 @@ fn processes_started_with_different_settings_refuse_to_run() {
     }
 }
 
-/// Runs two processes in `dir` on a fresh loopback hostfile `hosts`, process i with
-/// `commands[i]` and `--cluster hosts --process i`, and waits for both.
-fn both_processes(dir: &std::path::Path, commands: [Vec<String>; 2]) -> Vec<std::process::Output> {
+/// Starts two processes in `dir` on a fresh loopback hostfile `hosts`, process i with
+/// `commands[i]` and `--cluster hosts --process i`.
+fn start_two(dir: &std::path::Path, commands: [Vec<String>; 2]) -> Vec<std::process::Child> {
     let addresses = interlock_cluster::hostfile::loopback_hostfile(2).expect("ports");
     std::fs::write(dir.join("hosts"), addresses.join("\n")).expect("hostfile");
-    let children: Vec<_> = commands
+    commands
         .iter()
         .enumerate()
         .map(|(i, args)| {
@@ -101,8 +101,72 @@ fn both_processes(dir: &std::path::Path, commands: [Vec<String>; 2]) -> Vec<std:
                 .spawn()
                 .expect("starts")
         })
-        .collect();
-    children.into_iter().map(|c| c.wait_with_output().expect("ends")).collect()
+        .collect()
+}
+
+/// [`start_two`], waiting for both.
+fn both_processes(dir: &std::path::Path, commands: [Vec<String>; 2]) -> Vec<std::process::Output> {
+    start_two(dir, commands).into_iter().map(|c| c.wait_with_output().expect("ends")).collect()
+}
+
+/// `child`'s output once it ends, within `seconds`.
+fn ends_within(mut child: std::process::Child, seconds: u64) -> std::process::Output {
+    let start = std::time::Instant::now();
+    while child.try_wait().expect("waits").is_none() {
+        if start.elapsed().as_secs() >= seconds {
+            let _ = child.kill();
+            panic!("still running {seconds} s after its peer was killed");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    child.wait_with_output().expect("ends")
+}
+
+/// A process killed mid-run (kill -9: no goodbye on the connection) stops the other within
+/// seconds with one line naming the lost process, exit 1, no panic and nothing on standard
+/// output; a design's best so far stays written and whole. Both ways: process 1 lost in a
+/// design hunt, process 0 lost in a kernel count.
+#[test]
+fn a_killed_process_stops_the_other_with_a_clear_error() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let hunt = |out: &str| -> Vec<String> {
+        let args = ["design", &cube5(), "--pieces", "4", "--level", "max", "--time-limit", "600", "--quiet"];
+        args.iter().map(|s| s.to_string()).chain(["--out".to_string(), out.to_string()]).collect()
+    };
+    let mut children = start_two(dir.path(), [hunt("out"), hunt("unused")]);
+    let start = std::time::Instant::now();
+    while !dir.path().join("out/puzzle.puz").exists() {
+        assert!(start.elapsed().as_secs() < 120, "a first best is written");
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    std::thread::sleep(std::time::Duration::from_secs(1));
+    children[1].kill().expect("kill -9");
+    let _ = children[1].wait();
+    let out = ends_within(children.remove(0), 30);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("process 0: lost the connection to process 1"), "{stderr}");
+    assert!(!stderr.contains("panicked") && !stderr.contains("timely"), "{stderr}");
+    let level = report(&dir.path().join("out"))["level"].as_u64().expect("level");
+    let analysed = interlock(dir.path(), &["analyze", "--json", "out/puzzle.puz"]);
+    assert_eq!(without_file(&analysed.stdout)["level"].as_u64(), Some(level), "the written best is whole");
+
+    let boxed = dir.path().join("box.puz");
+    let puzzle = interlock_testkit::loose_cubes_in_box(6, 3);
+    std::fs::write(&boxed, interlock_model::puzzle_to_string(&puzzle)).expect("write");
+    let count: Vec<String> =
+        ["analyze", "--json", "--max-configs", "100000000", &arg(&boxed)].iter().map(|s| s.to_string()).collect();
+    let mut children = start_two(dir.path(), [count.clone(), count]);
+    std::thread::sleep(std::time::Duration::from_secs(3));
+    assert!(children[1].try_wait().expect("waits").is_none(), "the count is still running");
+    children[0].kill().expect("kill -9");
+    let _ = children[0].wait();
+    let out = ends_within(children.remove(1), 30);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("process 1: lost the connection to process 0"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(out.stdout.is_empty(), "nothing on standard output: {}", String::from_utf8_lossy(&out.stdout));
 }
 
 fn cube5() -> String {

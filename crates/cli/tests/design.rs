@@ -263,7 +263,7 @@ fn a_hunt_that_finds_no_valid_puzzle_exits_1_and_says_why() {
         .map(|e| e.file_name().to_string_lossy().into_owned())
         .collect();
     left.sort();
-    assert_eq!(left, [interlock_formats::MARKER, "report.json"]);
+    assert_eq!(left, [interlock_output::MARKER, "report.json"]);
 }
 
 /// Starts a hunt in `dir/out` and waits until its first best puzzle is on disk.

@@ -8,6 +8,7 @@ mod convert;
 mod crafted;
 mod design;
 mod export;
+mod front_ends;
 mod render;
 mod studio;
 mod time_limits;

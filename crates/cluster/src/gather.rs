@@ -3,11 +3,14 @@
 
 use std::cell::RefCell;
 use std::rc::Rc;
+use std::sync::Arc;
 
 use timely::dataflow::channels::pact::Exchange;
 use timely::dataflow::operators::Input;
 use timely::dataflow::{InputHandle, ProbeHandle};
 use timely::worker::Worker;
+
+use crate::network::Links;
 
 /// An input of records `D` at round numbers.
 pub(crate) type In<D> = InputHandle<u64, timely::container::CapacityContainerBuilder<Vec<D>>>;
@@ -29,12 +32,13 @@ pub(crate) struct Gather<D: timely::ExchangeData + Clone> {
     probe: ProbeHandle<u64>,
     round: u64,
     peers: u64,
+    links: Arc<Links>,
 }
 
 impl<D: timely::ExchangeData + Clone> Gather<D> {
     /// Builds the exchange's dataflow on `worker` (every worker must build the same ones, in the
     /// same order).
-    pub(crate) fn new(worker: &mut Worker) -> Gather<D> {
+    pub(crate) fn new(worker: &mut Worker, links: &Arc<Links>) -> Gather<D> {
         let mut input: In<Addressed<D>> = InputHandle::new();
         let buffer: Arrived<Addressed<D>> = Rc::default();
         let probe = ProbeHandle::new();
@@ -42,12 +46,13 @@ impl<D: timely::ExchangeData + Clone> Gather<D> {
             let stream = scope.input_from(&mut input).container::<Vec<_>>();
             collect(stream, Exchange::new(|a: &Addressed<D>| a.dest), &buffer, &probe);
         });
-        Gather { input, buffer, probe, round: 0, peers: worker.peers() as u64 }
+        Gather { input, buffer, probe, round: 0, peers: worker.peers() as u64, links: links.clone() }
     }
 
     /// Sends `records` to every worker and returns what every worker sent this round (this
-    /// one's included), in the order they arrived: callers sort or sum.
-    pub(crate) fn exchange(&mut self, worker: &mut Worker, records: Vec<D>) -> Vec<D> {
+    /// one's included), in the order they arrived: callers sort or sum. `None` when a
+    /// connection to another process broke meanwhile (see [`wait`]).
+    pub(crate) fn exchange(&mut self, worker: &mut Worker, records: Vec<D>) -> Option<Vec<D>> {
         for dest in 0..self.peers {
             for record in &records {
                 self.input.send(Addressed { dest, record: record.clone() });
@@ -55,10 +60,26 @@ impl<D: timely::ExchangeData + Clone> Gather<D> {
         }
         self.round += 1;
         self.input.advance_to(self.round);
-        while self.probe.less_than(self.input.time()) {
-            worker.step();
+        wait(worker, &self.links, || self.probe.less_than(self.input.time()))?;
+        Some(take_round(&self.buffer, self.round - 1).into_iter().map(|a| a.record).collect())
+    }
+}
+
+/// Steps `worker` while `pending`; `None`, with the worker's dataflows dropped so that it can
+/// end, as soon as a connection to another process has broken (nothing more will come from it;
+/// checked before `pending`, so `|| false` is a check alone).
+pub(crate) fn wait(worker: &mut Worker, links: &Links, mut pending: impl FnMut() -> bool) -> Option<()> {
+    loop {
+        if links.is_lost() {
+            for dataflow in worker.installed_dataflows() {
+                worker.drop_dataflow(dataflow);
+            }
+            return None;
         }
-        take_round(&self.buffer, self.round - 1).into_iter().map(|a| a.record).collect()
+        if !pending() {
+            return Some(());
+        }
+        worker.step();
     }
 }
 

@@ -18,7 +18,8 @@ use interlock_model::Puzzle;
 use timely::worker::Worker;
 
 use crate::gather::Gather;
-use crate::{ClusterError, ClusterSpec, Communication, connect, local};
+use crate::network::{Communication, connect};
+use crate::{ClusterError, ClusterSpec};
 
 /// A line's best, sent to every worker when it beats the agreed one.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -135,11 +136,11 @@ pub fn design_local(
     progress: &dyn Progress,
 ) -> Result<Hunt, ClusterError> {
     check_lines(lines)?;
-    run(local(workers)?, cx, lines, 0, (1, workers.max(1)), progress)
+    run(Communication::local(workers)?, cx, lines, 0, (1, workers.max(1)), progress)
 }
 
 fn run(
-    (builders, others): Communication,
+    mut communication: Communication,
     cx: LineContext,
     lines: u64,
     settings: u64,
@@ -149,13 +150,17 @@ fn run(
     let cx = Arc::new(cx);
     let (tx, rx) = std::sync::mpsc::channel();
     let shared = cx.clone();
-    let guards = timely::execute::execute_from(builders, others, timely::WorkerConfig::default(), move |w| {
-        hunt_worker(w, &shared, lines, settings, &tx)
+    let builders = std::mem::take(&mut communication.builders);
+    let links = communication.links.clone();
+    let guards = timely::execute::execute_from(builders, Box::new(()), timely::WorkerConfig::default(), move |w| {
+        hunt_worker(w, &shared, lines, settings, &tx, &links)
     })
     .map_err(ClusterError::Timely)?;
     relay(&rx, progress);
     let ends: Vec<Option<WorkerEnd>> =
         guards.join().into_iter().collect::<Result<_, _>>().map_err(ClusterError::Timely)?;
+    // A worker that stopped because a connection broke ends with `None` too: the loss first.
+    communication.end()?;
     let end = ends.into_iter().next().flatten().ok_or(ClusterError::Mismatch)?;
     let per_process = (0..processes)
         .map(|p| {
@@ -194,7 +199,7 @@ fn check_lines(lines: u64) -> Result<(), ClusterError> {
         Ok(())
     } else {
         Err(ClusterError::BadSpec {
-            option: "change --lines",
+            option: crate::ClusterSetting::Lines,
             message: format!("{lines} search lines: give 1 to {MAX_LINES}"),
         })
     }
@@ -210,21 +215,23 @@ fn relay(rx: &Receiver<Event>, progress: &dyn Progress) {
     }
 }
 
-/// One worker's part, as the module says; `None` when the processes disagree on the settings.
+/// One worker's part, as the module says; `None` when the processes disagree on the settings
+/// or a connection of `network` broke.
 fn hunt_worker(
     worker: &mut Worker,
     cx: &LineContext,
     lines: u64,
     settings: u64,
     events: &Sender<Event>,
+    network: &Arc<crate::network::Links>,
 ) -> Option<WorkerEnd> {
     let index = worker.index() as u64;
     let peers = worker.peers() as u64;
     let speaker = index == 0;
-    let mut offers: Gather<Offer> = Gather::new(worker);
-    let mut tallies: Gather<Tally> = Gather::new(worker);
+    let mut offers: Gather<Offer> = Gather::new(worker, network);
+    let mut tallies: Gather<Tally> = Gather::new(worker, network);
     // Agree on the input and settings before any work.
-    if tallies.exchange(worker, vec![[settings, 0, 0, 0, index, 0, 0]]).iter().any(|t| t[SETTINGS] != settings) {
+    if tallies.exchange(worker, vec![[settings, 0, 0, 0, index, 0, 0]])?.iter().any(|t| t[SETTINGS] != settings) {
         return None;
     }
     let mut mine: Vec<SearchLine> =
@@ -259,7 +266,7 @@ fn hunt_worker(
                 labels: b.puzzle.labels().to_vec(),
             })
             .collect();
-        let received = offers.exchange(worker, sent);
+        let received = offers.exchange(worker, sent)?;
         if let Some(best) = received.into_iter().max_by_key(Offer::key) {
             let puzzle = Puzzle::new(shape.dims(), shape.voxel_size(), best.labels).ok()?;
             let best = LineBest { puzzle, level: best.level as usize, nearest_targets: best.nearest as usize };
@@ -282,7 +289,7 @@ fn hunt_worker(
         waiting += worked.elapsed();
         let micros = |d: Duration| u64::try_from(d.as_micros()).unwrap_or(u64::MAX);
         let tally = [settings, u64::from(cx.stopped()), trials, evaluations, index, micros(working), micros(waiting)];
-        let last = tallies.exchange(worker, vec![tally]);
+        let last = tallies.exchange(worker, vec![tally])?;
         let level = agreed.as_ref().map_or(0, |b| b.level);
         if speaker {
             let _ = events.send(Event::Progress(ProgressReport {

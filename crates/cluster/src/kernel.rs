@@ -21,6 +21,7 @@
 use std::cell::RefCell;
 use std::hash::Hasher;
 use std::rc::Rc;
+use std::sync::Arc;
 
 use hashbrown::HashTable;
 use interlock_model::Puzzle;
@@ -31,7 +32,8 @@ use timely::dataflow::operators::Input;
 use timely::dataflow::{InputHandle, ProbeHandle};
 use timely::worker::Worker;
 
-use crate::gather::{Gather, In, collect};
+use crate::gather::{Gather, In, collect, wait};
+use crate::network::Links;
 
 /// A configuration reached from another, sent to its owner.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -191,6 +193,19 @@ impl Share {
 /// # Panics
 /// Never on input (the puzzle has been checked by the caller's [`Expander::new`]).
 pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, settings: u64) -> KernelOutcome {
+    // Its own links: a worker run by the caller's timely computation has no connections of ours.
+    count_kernel_watching(worker, puzzle, max_configs, settings, &Arc::default())
+        .expect("invariant: connections the run does not have cannot break")
+}
+
+/// [`count_kernel`] that stops, with `None`, when a connection of `network` breaks.
+pub(crate) fn count_kernel_watching(
+    worker: &mut Worker,
+    puzzle: &Puzzle,
+    max_configs: u64,
+    settings: u64,
+    network: &Arc<Links>,
+) -> Option<KernelOutcome> {
     let index = worker.index() as u64;
     let peers = worker.peers() as u64;
     let mut expander = Expander::new(puzzle).expect("invariant: the caller checked the puzzle");
@@ -206,7 +221,7 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
         let stream = scope.input_from(&mut reach_in).container::<Vec<_>>();
         collect(stream, Exchange::new(|m: &Reached| m.hash), &received, &reach_probe);
     });
-    let mut tally: Gather<[u64; TALLY]> = Gather::new(worker);
+    let mut tally: Gather<[u64; TALLY]> = Gather::new(worker, network);
     let mut share = Share {
         width,
         table: HashTable::new(),
@@ -269,43 +284,44 @@ pub fn count_kernel(worker: &mut Worker, puzzle: &Puzzle, max_configs: u64, sett
             // wait in buffers at once.
             expanded += 1;
             if expanded.is_multiple_of(STEP_EVERY) {
+                wait(worker, network, || false)?;
                 worker.step();
                 share.absorb(&received);
             }
         }
         round += 1;
         reach_in.advance_to(round);
-        while reach_probe.less_than(reach_in.time()) {
-            worker.step();
+        wait(worker, network, || {
             share.absorb(&received);
-        }
+            reach_probe.less_than(reach_in.time())
+        })?;
         share.absorb(&received);
         // Counts to every worker, then the sums.
         let held = share.hashes.len() as u64;
         let values =
             [share.frontier.len() as u64, held, share.links, share.targets, u64::from(held > max_configs), settings];
-        let all = tally.exchange(worker, vec![values]);
+        let all = tally.exchange(worker, vec![values])?;
         if all.iter().any(|v| v[SETTINGS] != settings) {
-            return KernelOutcome::Mismatch;
+            return Some(KernelOutcome::Mismatch);
         }
         let sum = |k: usize| all.iter().map(|v| v[k]).sum::<u64>();
         if sum(OVER_BUDGET) > 0 {
-            return KernelOutcome::OverBudget { held: sum(NODES) };
+            return Some(KernelOutcome::OverBudget { held: sum(NODES) });
         }
         if sum(FRONTIER) == 0 {
             // Links still waiting belong to configurations that were never expanded: seen
             // from one end only.
             let mut values = [0; TALLY];
             values[EDGES] = share.waiting.values().map(|v| v.len() as u64).sum();
-            let links = sum(EDGES) + tally.exchange(worker, vec![values]).iter().map(|v| v[EDGES]).sum::<u64>();
+            let links = sum(EDGES) + tally.exchange(worker, vec![values])?.iter().map(|v| v[EDGES]).sum::<u64>();
             let targets = sum(TARGETS);
-            return KernelOutcome::Counted(KernelCounts {
+            return Some(KernelOutcome::Counted(KernelCounts {
                 nodes: sum(NODES) + targets,
                 edges: links + targets,
                 targets,
                 rounds: round,
                 held,
-            });
+            }));
         }
     }
 }

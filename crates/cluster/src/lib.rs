@@ -1,7 +1,8 @@
 //! Interlock on many machines, on timely-dataflow (the engine under Materialize): processes
-//! listed in a hostfile, each with some worker threads, exchanging data over TCP. No protocol
-//! of our own: the connections, the exchange by hash and the progress tracking that ends each
-//! round are timely's.
+//! listed in a hostfile, each with some worker threads, exchanging data over TCP. The exchange
+//! by hash and the progress tracking that ends each round are timely's; the connections are
+//! made here ([`network`](self), quiet and bounded in time) and watched, so that a process lost
+//! mid-run is an error ([`ClusterError::LostPeer`]) on every other process, not a panic.
 //!
 //! * [`hostfile`]: the hostfile, checked line by line before anything connects; free loopback
 //!   ports for a launcher on one machine.
@@ -14,12 +15,14 @@
 //! Every process checks that all were started on the same input and settings (a hash exchanged
 //! in the first round) and stops with [`ClusterError::Mismatch`] otherwise; a process that
 //! cannot reach the others within [`ClusterSpec::timeout`] stops with
-//! [`ClusterError::Unreachable`].
+//! [`ClusterError::Unreachable`]. Nothing here prints, touches the process's standard streams
+//! or installs a panic hook.
 
 mod gather;
 pub mod hostfile;
 pub mod hunt;
 pub mod kernel;
+mod network;
 
 use std::hash::Hasher;
 use std::sync::Arc;
@@ -28,6 +31,8 @@ use std::time::Duration;
 pub use hunt::{Hunt, HuntRecord, MAX_LINES, ProcessWork, design_local, design_on_cluster};
 use interlock_model::Puzzle;
 use interlock_solver::{Expander, SolveError};
+use network::{Communication, connect};
+
 pub use kernel::{KernelCounts, KernelOutcome, count_kernel};
 
 /// Where this process is in a cluster.
@@ -60,12 +65,12 @@ pub enum ClusterError {
         /// What is wrong.
         why: String,
     },
-    /// The process index or worker count does not fit the hostfile: the front end's name for the
-    /// setting (`--process`, `--workers` on the command line) and what is wrong.
+    /// The process index, worker count or number of lines does not fit: which setting (a front
+    /// end names it in its own words) and what is wrong.
     #[error("{message}")]
     BadSpec {
-        /// How the front end names the setting, for its hint.
-        option: &'static str,
+        /// The setting to change.
+        option: ClusterSetting,
         /// What is wrong, in no front end's words.
         message: String,
     },
@@ -83,6 +88,17 @@ pub enum ClusterError {
         /// This process's address.
         address: String,
     },
+    /// The connection to another process broke during the run (a process killed, a machine
+    /// gone); what a design wrote before (its best so far) stays as it was.
+    #[error("process {process}: lost the connection to process {peer} of the cluster ({reason}); the run stopped")]
+    LostPeer {
+        /// This process.
+        process: usize,
+        /// The process it lost.
+        peer: usize,
+        /// What the connection said.
+        reason: String,
+    },
     /// The processes were started on different inputs or settings.
     #[error(
         "the processes were started with different inputs or settings (each must get the same command but for --process)"
@@ -99,6 +115,17 @@ pub enum ClusterError {
     Io(String),
 }
 
+/// A setting of a cluster run, as [`ClusterError::BadSpec`] names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ClusterSetting {
+    /// [`ClusterSpec::process`].
+    Process,
+    /// [`ClusterSpec::workers`].
+    Workers,
+    /// The number of search lines of a design ([`design_on_cluster`]).
+    Lines,
+}
+
 impl ClusterSpec {
     /// Checks the index and the worker count against the hostfile.
     ///
@@ -107,7 +134,7 @@ impl ClusterSpec {
     pub fn check(&self) -> Result<(), ClusterError> {
         if self.process >= self.addresses.len() {
             return Err(ClusterError::BadSpec {
-                option: "change --process",
+                option: ClusterSetting::Process,
                 message: format!(
                     "process {}: the hostfile lists processes 0 to {}",
                     self.process,
@@ -117,7 +144,7 @@ impl ClusterSpec {
         }
         if !(1..=256).contains(&self.workers) {
             return Err(ClusterError::BadSpec {
-                option: "change --workers",
+                option: ClusterSetting::Workers,
                 message: format!("{} workers: give 1 to 256 threads", self.workers),
             });
         }
@@ -134,45 +161,6 @@ pub fn settings_hash(parts: &[&[u8]]) -> u64 {
         h.write(p);
     }
     h.finish()
-}
-
-pub(crate) type Communication =
-    (Vec<timely::communication::allocator::AllocatorBuilder>, Box<dyn std::any::Any + Send>);
-
-/// Connects this process to the others, within the timeout. Timely reports its connection
-/// attempts on standard output; they go to standard error meanwhile, so that what a command
-/// prints on standard output stays its own.
-pub(crate) fn connect(spec: &ClusterSpec) -> Result<Communication, ClusterError> {
-    spec.check()?;
-    let config = timely::CommunicationConfig::Cluster {
-        threads: spec.workers,
-        process: spec.process,
-        addresses: spec.addresses.clone(),
-        report: false,
-        zerocopy: false,
-    };
-    let saved = rustix::io::dup(std::io::stdout()).ok();
-    if saved.is_some() {
-        let _ = rustix::stdio::dup2_stdout(std::io::stderr());
-    }
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(config.try_build());
-    });
-    let result = rx.recv_timeout(spec.timeout);
-    if let Some(fd) = saved {
-        let _ = rustix::stdio::dup2_stdout(&fd);
-    }
-    match result {
-        Ok(Ok(built)) => Ok(built),
-        Ok(Err(e)) => Err(ClusterError::Timely(e)),
-        Err(_) => Err(ClusterError::Unreachable {
-            process: spec.process,
-            processes: spec.addresses.len(),
-            seconds: spec.timeout.as_secs(),
-            address: spec.addresses[spec.process].clone(),
-        }),
-    }
 }
 
 /// What this process learnt from a distributed count: the outcome (the same on every process)
@@ -212,18 +200,12 @@ pub fn kernel_counts(
 /// As [`kernel_counts`].
 pub fn kernel_counts_local(puzzle: &Puzzle, workers: usize, max_configs: u64) -> Result<ProcessCounts, ClusterError> {
     Expander::new(puzzle)?;
-    run_workers(local(workers)?, puzzle, workers.max(1), max_configs, 0)
-}
-
-/// Timely's communication among `workers` threads of this process alone.
-pub(crate) fn local(workers: usize) -> Result<Communication, ClusterError> {
-    let config = if workers <= 1 { timely::Config::thread() } else { timely::Config::process(workers) };
-    config.communication.try_build().map_err(ClusterError::Timely)
+    run_workers(Communication::local(workers)?, puzzle, workers.max(1), max_configs, 0)
 }
 
 /// Runs [`count_kernel`] on the workers of `communication`, `max_configs` shared among them.
 fn run_workers(
-    (builders, others): Communication,
+    mut communication: Communication,
     puzzle: &Puzzle,
     workers: usize,
     max_configs: u64,
@@ -231,12 +213,17 @@ fn run_workers(
 ) -> Result<ProcessCounts, ClusterError> {
     let puzzle = Arc::new(puzzle.clone());
     let per_worker = (max_configs / workers as u64).max(1);
-    let guards = timely::execute::execute_from(builders, others, timely::WorkerConfig::default(), move |w| {
-        count_kernel(w, &puzzle, per_worker, settings)
+    let builders = std::mem::take(&mut communication.builders);
+    let links = communication.links.clone();
+    let guards = timely::execute::execute_from(builders, Box::new(()), timely::WorkerConfig::default(), move |w| {
+        kernel::count_kernel_watching(w, &puzzle, per_worker, settings, &links)
     })
     .map_err(ClusterError::Timely)?;
-    let results: Vec<KernelOutcome> =
+    let results: Vec<Option<KernelOutcome>> =
         guards.join().into_iter().collect::<Result<_, _>>().map_err(ClusterError::Timely)?;
+    communication.end()?;
+    let results: Vec<KernelOutcome> =
+        results.into_iter().collect::<Option<_>>().ok_or_else(|| ClusterError::Timely("a worker stopped".into()))?;
     let held = results.iter().map(|r| if let KernelOutcome::Counted(c) = r { c.held } else { 0 }).collect();
     let outcome = results.into_iter().next().ok_or_else(|| ClusterError::Timely("no worker ran".into()))?;
     Ok(ProcessCounts { outcome, held })

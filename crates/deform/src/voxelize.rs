@@ -12,7 +12,7 @@ use crate::{Grid, GridSize, InsideLattice, SearchLattice, empty_outer_layers, tr
 #[non_exhaustive]
 pub enum VoxelizeError {
     /// A dimension or the resolution is zero or too large.
-    #[error("grid size {0}: each dimension must be between 1 and {max} (the largest grid the solver takes)", max = interlock_solver::MAX_SOLVER_DIM)]
+    #[error("grid size {0}: each dimension must be between 1 and {max} (the largest grid the solver takes)", max = interlock_model::MAX_SOLVER_DIM)]
     BadSize(String),
     /// No voxel holds enough of the mesh to be filled (is it closed and outward oriented?).
     #[error(
@@ -124,7 +124,7 @@ pub const LAYER_FILL: f64 = 0.15;
 pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelization, VoxelizeError> {
     // Designs need the solver, which takes at most this many cells per axis; larger grids would
     // also make the sampling below unreasonably slow.
-    let max = interlock_solver::MAX_SOLVER_DIM;
+    let max = interlock_model::MAX_SOLVER_DIM;
     match options.size {
         GridSize::Dims(d) if d.iter().any(|&x| x == 0 || x > max) => {
             return Err(VoxelizeError::BadSize(format!("{}x{}x{}", d[0], d[1], d[2])));

@@ -28,6 +28,7 @@ mod carve;
 mod construct;
 mod error;
 mod evaluate;
+mod job;
 mod lines;
 mod modify;
 mod report;
@@ -42,6 +43,7 @@ use std::time::{Duration, Instant};
 use interlock_model::Puzzle;
 
 pub use error::DesignError;
+pub use job::{Command, Designed, Emptied, HiddenHole, Job, JobError, Request, UNIQUENESS_GRACE, VerifiedPuzzle};
 pub use lines::{LineBest, LineContext, SearchLine, UNIT_ROUNDS};
 pub use report::{DesignReport, Improvement, PuzzleRecord, SearchRecord, TargetLevel};
 pub use verify::{Verified, VerifyError, verify_design};

@@ -1,6 +1,6 @@
 //! The report of a design or modify run (the report.json of `interlock design` and `interlock
 //! modify`), typed so that every front end writes and reads the same schema; it serialises with
-//! `interlock_formats::report_json`.
+//! `interlock_output::report_json`.
 
 use interlock_formats::{CompleteSizes, KernelSizes};
 use interlock_model::{Cell, Puzzle};

@@ -4,19 +4,14 @@
 //!   authors' style (docs/notes/formats.md §2), with the same node and edge counts as
 //!   their files.
 //! * [`motion_xml`]: the authors' `animation.motion.xml` (docs/notes/formats.md §3) from a plan.
-//! * [`FileReport`]: the JSON object `interlock analyze --json` prints per file;
-//!   [`report_json`]: every report.json (sorted keys).
-//! * [`write_atomic`]: a single output file (exclusive temporary file, then rename).
-//! * [`OutputSet`]: a run's output folder, replaced as a whole.
+//! * [`FileReport`]: the JSON object `interlock analyze --json` prints per file.
+//!
+//! Writing them (atomically, as one set) is `interlock_output`'s.
 
-mod atomic;
 mod dot;
 mod motion;
-mod output_set;
 mod report;
 
-pub use atomic::{OutputError, shown, write_atomic};
 pub use dot::{complete_graph_dot, kernel_graph_dot};
 pub use motion::{format_g9, motion_xml};
-pub use output_set::{MARKER, OutputSet};
-pub use report::{CompleteSizes, FileReport, KernelGraphStatus, KernelSizes, State, StepReport, report_json};
+pub use report::{CompleteSizes, FileReport, KernelGraphStatus, KernelSizes, State, StepReport};

@@ -242,10 +242,3 @@ impl FileReport {
         serde_json::to_string(self).expect("invariant: reports serialise")
     }
 }
-
-/// `report` as pretty JSON with the keys of every object sorted: how every report.json of
-/// Interlock is written, so that the files do not depend on the order of a struct's fields.
-pub fn report_json<T: Serialize>(report: &T) -> String {
-    let value = serde_json::to_value(report).expect("invariant: reports serialise");
-    serde_json::to_string_pretty(&value).expect("invariant: JSON values serialise")
-}

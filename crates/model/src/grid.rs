@@ -3,6 +3,11 @@
 
 use crate::Direction;
 
+/// Largest grid size per axis the analysis takes: the solver keeps the cells of a piece on one
+/// grid line as one 64-bit mask (`interlock_solver`'s shapes). Here so that what makes grids
+/// (the voxeliser, the studio) can refuse larger ones without depending on the solver.
+pub const MAX_SOLVER_DIM: usize = 64;
+
 /// Width, height and depth of the grid (X, Y and Z sizes).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Dims {

@@ -20,6 +20,7 @@
 pub mod bounded;
 mod direction;
 mod error;
+mod folder;
 mod grid;
 mod puzzle;
 mod rotation;
@@ -28,7 +29,8 @@ mod vol;
 
 pub use direction::{Axis, Direction, DirectionSet};
 pub use error::{FileError, FileErrorKind, ParseError};
-pub use grid::{Cell, Dims};
+pub use folder::{FolderError, puzzle_in};
+pub use grid::{Cell, Dims, MAX_SOLVER_DIM};
 pub use puzzle::{MAX_PIECES, Puzzle, VOXEL_SIZE_RANGE};
 pub use rotation::{ROTATIONS, rotate};
 pub use symmetry::Symmetry;

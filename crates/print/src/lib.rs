@@ -108,7 +108,7 @@ pub enum PrintError {
     Mesh(#[from] interlock_mesh::MeshError),
     /// A file could not be written.
     #[error(transparent)]
-    Write(#[from] interlock_formats::OutputError),
+    Write(#[from] interlock_output::OutputError),
     /// [`PrintOptions::deadline`] came first.
     #[error("stopped at the time limit while {0}")]
     Stopped(&'static str),
@@ -303,7 +303,7 @@ pub fn print_pieces(
 }
 
 fn write_json(dir: &Path, name: &str, record: &PrintCheck) -> Result<String, PrintError> {
-    interlock_formats::write_atomic(&dir.join(name), interlock_formats::report_json(record).as_bytes())?;
+    interlock_output::write_atomic(&dir.join(name), interlock_output::report_json(record).as_bytes())?;
     Ok(name.to_string())
 }
 
@@ -320,7 +320,7 @@ fn write_set(
         meshes.iter().enumerate().map(|(i, m)| (format!("{stem}{}", i + 1), m)).collect();
     let mut files = Vec::new();
     let mut write = |name: String, bytes: &[u8]| -> Result<(), PrintError> {
-        interlock_formats::write_atomic(&dir.join(&name), bytes)?;
+        interlock_output::write_atomic(&dir.join(&name), bytes)?;
         files.push(name);
         Ok(())
     };
@@ -351,7 +351,7 @@ fn write_plate(dir: &Path, format: MeshFormat, plate: &[TriMesh]) -> Result<Vec<
         MeshFormat::Stl => ("plate.stl", write_stl(&merged(plate))?),
         MeshFormat::Obj => ("plate.obj", write_obj(&named).into_bytes()),
     };
-    interlock_formats::write_atomic(&dir.join(name), &bytes)?;
+    interlock_output::write_atomic(&dir.join(name), &bytes)?;
     Ok(vec![name.to_string()])
 }
 

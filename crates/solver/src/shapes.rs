@@ -7,8 +7,9 @@
 
 use interlock_model::{Axis, Puzzle};
 
-/// Largest grid size per axis the solver accepts.
-pub const MAX_SOLVER_DIM: usize = 64;
+/// Largest grid size per axis the solver accepts (defined with the grid, so that what makes
+/// grids can refuse larger ones without the solver).
+pub use interlock_model::MAX_SOLVER_DIM;
 
 /// "Never collides": the slide is unbounded.
 pub(crate) const FREE: u16 = u16::MAX;

@@ -110,7 +110,7 @@ pub(crate) fn open_upload(studio: &Studio, name: &str, bytes: &[u8], resolution:
 
 /// Opens `path` (the command line's file or folder).
 pub(crate) fn open_path(studio: &Studio, path: &Path) -> Result<Value, Refusal> {
-    let file = if path.is_dir() { path.join("puzzle.puz") } else { path.to_path_buf() };
+    let file = interlock_model::puzzle_in(path).map_err(|e| Refusal::bad(e.to_string()))?;
     let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let Some(ext) = known_extension(&name) else {
         return Err(unknown_kind(&file.display().to_string()));
@@ -279,7 +279,7 @@ pub(crate) fn export(studio: &Studio, kind: &str, query: ExportQuery) -> Result<
         "report" => {
             let plan: Value = serde_json::from_str(current.view.plan_json()).unwrap_or(Value::Null);
             let report = json!({ "verdict": current.verdict, "plan": plan });
-            download("json", "application/json", interlock_formats::report_json(&report).into_bytes())
+            download("json", "application/json", interlock_output::report_json(&report).into_bytes())
         }
         "png" => {
             let frame = Frame::fitted(puzzle, Scene::assembled(puzzle));

@@ -36,7 +36,7 @@ use axum::http::{HeaderMap, StatusCode, header};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
-use interlock_design::{DesignOptions, HUNT};
+use interlock_design::{HUNT, Job, Request};
 use interlock_viewer::{
     ApiQuery, Gate, PuzzleView, ViewSource, WorkSlot, asset, discard_body, embedded, error, json_text, not_found,
     read_body, view_api,
@@ -257,54 +257,48 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
             "target level 0: give a level of 1 or more, or none for as high as possible",
         ));
     }
-    let (start, mesh, name) = if request.modify {
+    let target = request.level.unwrap_or(HUNT);
+    let (asked, mesh, name) = if request.modify {
         let guard = lock(&studio.current);
         let Some(c) = guard.as_ref().filter(|c| c.puzzle.num_pieces() >= 2) else {
             return Err(Refusal::unprocessable("modify needs a puzzle of two or more pieces: design one first"));
         };
-        (c.puzzle.clone(), c.mesh.clone(), c.name.clone())
+        (Request::modify(&c.name, c.puzzle.clone(), target), c.mesh.clone(), c.name.clone())
     } else {
         let Some(grid) = request.shape.as_ref() else {
             return Err(Refusal::bad("a design request needs the shape"));
         };
         let filled = GridInput { labels: grid.labels.iter().map(|&l| u8::from(l > 0)).collect(), ..grid.clone() };
         let shape = filled.to_puzzle(&studio.options)?;
+        let name = grid.name.clone().unwrap_or_else(|| "puzzle".into());
+        let asked = Request::design(&name, shape, request.pieces, target);
         // The library's own rule (K from 2 to 20, at most half the voxels), asked before the job.
-        let asked = DesignOptions::new(request.pieces, request.level.unwrap_or(HUNT));
-        interlock_design::check_request(shape.filled_voxels(), &asked)
+        interlock_design::check_request(asked.start.filled_voxels(), &asked.options)
             .map_err(|e| Refusal::unprocessable(e.to_string()))?;
-        let mesh = studio.mesh_for(shape.dims());
-        (shape, mesh, grid.name.clone().unwrap_or_else(|| "puzzle".into()))
+        let mesh = studio.mesh_for(asked.start.dims());
+        (asked, mesh, name)
     };
-    let pieces = if request.modify { start.num_pieces() } else { request.pieces };
-    let target = request.level.unwrap_or(HUNT);
+    let pieces = asked.options.pieces;
     let studio = studio.clone();
     let job = studio.clone().jobs.start(move |job| {
-        let mut options = DesignOptions::new(pieces, target);
-        options.seed = request.seed;
-        options.time_limit = Some(Duration::from_secs_f64(seconds));
-        options.cancel = Some(job.cancel.clone());
-        options.unique = request.unique;
-        let progress = JobProgress::new(job.clone());
-        let run = if request.modify { interlock_design::modify } else { interlock_design::design };
-        let outcome = run(&start, &options, &progress).map_err(|e| e.to_string())?;
+        let mut asked = asked.with(request.seed, request.unique, Some(job.cancel.clone()));
+        asked.time_limit = seconds;
+        asked.started = std::time::Instant::now();
+        // The library's job, as the CLI runs it: the puzzle is verified from scratch (the
+        // shape's cells, K pieces each in one part, interlocking, coming fully apart) before the
+        // page gets it, and the report is the CLI's report.json.
+        let designed =
+            Job::new(asked).and_then(|j| j.run(&JobProgress::new(job.clone()))).map_err(|e| e.to_string())?;
         let cancelled = job.cancel.load(std::sync::atomic::Ordering::SeqCst);
-        let Some(puzzle) = outcome.puzzle else {
+        let Some(puzzle) = designed.puzzle else {
             return Err(if cancelled {
                 "cancelled before a valid puzzle was found".to_string()
             } else {
                 format!("no valid {pieces}-piece puzzle found in {seconds:.0} s: try fewer pieces or more time")
             });
         };
-        // Checked from scratch before the page gets it, as the CLI checks what it writes: the
-        // shape's cells, K pieces each in one part, interlocking, coming fully apart.
-        let against = match outcome.emptied {
-            Some(cell) => interlock_design::without_voxel(&start.shape(), cell),
-            None => start.shape(),
-        };
-        interlock_design::verify_design(&against, &puzzle, pieces, 1)
-            .map_err(|e| format!("the designed puzzle failed verification: {e}"))?;
-        let verdict = set_current(&studio, puzzle, &name, mesh).map_err(|r| r.message)?;
+        let verdict = set_current(&studio, puzzle.puzzle, &name, mesh).map_err(|r| r.message)?;
+        let outcome = &designed.outcome;
         Ok(json!({
             "verdict": verdict,
             "level": outcome.level,
@@ -314,6 +308,7 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
             "evaluations": outcome.evaluations,
             "seconds": outcome.seconds,
             "history": outcome.history,
+            "report": designed.report,
         }))
     });
     Ok(job.id)

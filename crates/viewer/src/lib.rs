@@ -23,28 +23,9 @@ pub use session::{MoveError, MoveRequest, PuzzleView, ViewOptions};
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ViewError {
-    /// The path given does not exist.
-    #[error("{}: no such file or folder", .0.display())]
-    Missing(std::path::PathBuf),
-    /// A folder that cannot be listed.
-    #[error("{}: {source}", path.display())]
-    Folder {
-        /// The folder.
-        path: std::path::PathBuf,
-        /// The operating system's reason.
-        source: std::io::Error,
-    },
-    /// A folder without a puzzle.
-    #[error("{}: no puzzle.puz or other .puz file in this folder", .0.display())]
-    NoPuzzle(std::path::PathBuf),
-    /// A folder with several puzzles and no `puzzle.puz`.
-    #[error("{}: {count} .puz files in this folder; name one", path.display())]
-    SeveralPuzzles {
-        /// The folder.
-        path: std::path::PathBuf,
-        /// How many `.puz` files it holds.
-        count: usize,
-    },
+    /// The path names no puzzle (nothing there, a folder without one or with several).
+    #[error(transparent)]
+    Folder(#[from] interlock_model::FolderError),
     /// The puzzle file is malformed (its message names the file).
     #[error(transparent)]
     Puzzle(#[from] interlock_model::FileError),

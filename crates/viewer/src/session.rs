@@ -89,7 +89,7 @@ impl PuzzleView {
     /// # Errors
     /// [`ViewError`] when nothing can be read or analysed.
     pub fn load(path: &Path, options: ViewOptions) -> Result<PuzzleView, ViewError> {
-        let file = puzzle_file(path)?;
+        let file = interlock_model::puzzle_in(path)?;
         let puzzle = read_puzzle(&file)?;
         PuzzleView::for_file(&file, &puzzle, options)
     }
@@ -185,28 +185,6 @@ impl PuzzleView {
     /// Pieces of the puzzle.
     pub fn num_pieces(&self) -> usize {
         self.num_pieces
-    }
-}
-
-fn puzzle_file(path: &Path) -> Result<PathBuf, ViewError> {
-    if !path.is_dir() {
-        return if path.exists() { Ok(path.to_path_buf()) } else { Err(ViewError::Missing(path.to_path_buf())) };
-    }
-    let own = path.join("puzzle.puz");
-    if own.is_file() {
-        return Ok(own);
-    }
-    let entries = std::fs::read_dir(path).map_err(|source| ViewError::Folder { path: path.to_path_buf(), source })?;
-    let mut puz: Vec<PathBuf> = entries
-        .filter_map(Result::ok)
-        .map(|e| e.path())
-        .filter(|p| p.extension().is_some_and(|x| x.eq_ignore_ascii_case("puz")))
-        .collect();
-    puz.sort();
-    match puz.len() {
-        1 => Ok(puz.remove(0)),
-        0 => Err(ViewError::NoPuzzle(path.to_path_buf())),
-        count => Err(ViewError::SeveralPuzzles { path: path.to_path_buf(), count }),
     }
 }
 

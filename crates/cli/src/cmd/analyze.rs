@@ -9,7 +9,8 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
-use interlock_formats::{FileReport, State, complete_graph_dot, kernel_graph_dot, motion_xml, write_atomic};
+use interlock_formats::{FileReport, State, complete_graph_dot, kernel_graph_dot, motion_xml};
+use interlock_output::write_atomic;
 use interlock_solver::{Solver, SolverOptions};
 use rayon::prelude::*;
 
@@ -76,7 +77,7 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
         return super::cluster::analyze(&args);
     }
     for dir in [&args.dot, &args.motion].into_iter().flatten() {
-        std::fs::create_dir_all(dir).map_err(|e| interlock_formats::OutputError::write(dir, e))?;
+        std::fs::create_dir_all(dir).map_err(|e| interlock_output::OutputError::write(dir, e))?;
     }
     let names = output_names(&args.files);
     let progress = Arc::new(AtomicUsize::new(0));

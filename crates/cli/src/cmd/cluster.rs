@@ -16,8 +16,7 @@ use interlock_solver::{Completion, Solver, SolverOptions};
 use crate::Outcome;
 use crate::args::{AnalyzeArgs, ClusterArgs, ClusterFlags};
 
-/// The checked place of this process in the cluster the flags name; from here on, a lost
-/// connection to another process ends this one with a clear message (see [`on_lost_peer`]).
+/// The checked place of this process in the cluster the flags name.
 pub fn cluster_spec(flags: &ClusterFlags) -> anyhow::Result<ClusterSpec> {
     let (Some(hostfile), Some(process)) = (&flags.hostfile, flags.process) else {
         bail!("--cluster needs --process I");
@@ -29,34 +28,7 @@ pub fn cluster_spec(flags: &ClusterFlags) -> anyhow::Result<ClusterSpec> {
         timeout: Duration::from_secs_f64(flags.connect_timeout),
     };
     spec.check()?;
-    on_lost_peer(spec.process);
     Ok(spec)
-}
-
-/// Timely's network threads panic when a peer's connection closes (a process killed, a machine
-/// gone), and the panic spreads to the workers. Such a panic ends this process with one line
-/// saying so and exit 1 instead of a page of backtraces from every thread; whatever a design
-/// wrote before (its best so far) stays as it was. Other panics keep the default report.
-fn on_lost_peer(process: usize) {
-    let default = std::panic::take_hook();
-    std::panic::set_hook(Box::new(move |info| {
-        if !info.location().is_some_and(|l| l.file().contains("timely_communication")) {
-            return default(info);
-        }
-        static ONCE: std::sync::Once = std::sync::Once::new();
-        ONCE.call_once(|| {
-            let why = info
-                .payload()
-                .downcast_ref::<String>()
-                .map(String::as_str)
-                .or_else(|| info.payload().downcast_ref::<&str>().copied())
-                .unwrap_or("connection lost");
-            say!(
-                "interlock: process {process}: lost the connection to another process of the cluster ({why}); stopping (a design keeps the best puzzle it wrote)"
-            );
-            std::process::exit(1);
-        });
-    }));
 }
 
 pub fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Outcome> {
@@ -141,9 +113,9 @@ pub fn analyze(args: &AnalyzeArgs) -> anyhow::Result<Outcome> {
         .map(|d| d.stats_given(configurations, links))
         .map(|s| CompleteSizes { nodes: s.nodes, edges: s.edges });
     if let (Some(dir), Some(d)) = (&args.motion, &analysis.disassembly) {
-        std::fs::create_dir_all(dir).map_err(|e| interlock_formats::OutputError::write(dir, e))?;
+        std::fs::create_dir_all(dir).map_err(|e| interlock_output::OutputError::write(dir, e))?;
         let path = dir.join("animation.motion.xml");
-        interlock_formats::write_atomic(&path, interlock_formats::motion_xml(&puzzle, &d.plan).as_bytes())?;
+        interlock_output::write_atomic(&path, interlock_formats::motion_xml(&puzzle, &d.plan).as_bytes())?;
     }
     print(args, &shown, &report)?;
     Ok(match report.state {

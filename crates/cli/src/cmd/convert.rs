@@ -1,8 +1,8 @@
 //! `interlock convert`: `.puz`/`.vol` ↔ BurrTools `.xmpuzzle`.
 
 use anyhow::bail;
-use interlock_formats::write_atomic;
 use interlock_model::{puzzle_to_string, read_puzzle, read_volume};
+use interlock_output::write_atomic;
 use interlock_xmpuzzle::{XmPuzzle, write_xmpuzzle};
 
 use crate::Outcome;

@@ -1,5 +1,6 @@
-//! `interlock design` and `interlock modify`: run the designer with a progress bar, verify the
-//! result from the written file, and write the puzzle, its graphs, motion and a report.
+//! `interlock design` and `interlock modify`: the flags become an `interlock_design::Job`, which
+//! runs the search, verifies the result from its text and reports; here a progress bar, and
+//! the puzzle, its graphs, motion and report written into --out as one set.
 
 use std::io::IsTerminal;
 use std::path::Path;
@@ -11,11 +12,11 @@ use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use interlock_boolean::PrintCheck;
 use interlock_design::{
-    DesignOptions, DesignOutcome, DesignReport, HUNT, Progress, ProgressReport, PuzzleRecord, SearchRecord, design,
-    modify, verify_design,
+    DesignReport, Designed, Emptied, HUNT, HiddenHole, Job, JobError, Progress, ProgressReport, Request, VerifiedPuzzle,
 };
-use interlock_formats::{OutputSet, complete_graph_dot, kernel_graph_dot, motion_xml, report_json};
-use interlock_model::{Puzzle, puzzle_to_string, read_puzzle, read_volume};
+use interlock_formats::{complete_graph_dot, kernel_graph_dot, motion_xml};
+use interlock_model::{Puzzle, read_puzzle, read_volume};
+use interlock_output::{OutputSet, report_json};
 
 use crate::Outcome;
 use crate::args::{DesignArgs, ModifyArgs, SearchArgs};
@@ -30,13 +31,16 @@ pub(super) struct Bar<'a> {
 /// A hunt's outputs: the best puzzle so far is written whole whenever it improves.
 struct Hunt<'a> {
     writer: &'a Writer<'a>,
+    job: &'a Job,
     /// The first write error, reported when the hunt ends.
     error: Mutex<Option<anyhow::Error>>,
 }
 
 impl<'a> Bar<'a> {
-    pub(super) fn new(quiet: bool, target: usize, hunt: Option<&'a Writer<'a>>) -> Bar<'a> {
-        let hunt = hunt.map(|writer| Hunt { writer, error: Mutex::new(None) });
+    /// The bar of `job`; in a hunt, `writer` writes every new best.
+    pub(super) fn new(quiet: bool, job: &'a Job, writer: Option<&'a Writer<'a>>) -> Bar<'a> {
+        let target = job.request().options.target_level;
+        let hunt = writer.filter(|_| target == HUNT).map(|writer| Hunt { writer, job, error: Mutex::new(None) });
         if quiet || !std::io::stderr().is_terminal() {
             return Bar { bar: None, hunt };
         }
@@ -50,9 +54,14 @@ impl<'a> Bar<'a> {
         Bar { bar: Some(bar), hunt }
     }
 
-    pub(super) fn finish(&self) {
+    /// Clears the bar, and ends the command with a hunt's write error (a full disk, say).
+    pub(super) fn finish(&self) -> anyhow::Result<()> {
         if let Some(b) = &self.bar {
             b.finish_and_clear();
+        }
+        match self.hunt.as_ref().and_then(|h| h.error.lock().unwrap_or_else(|e| e.into_inner()).take()) {
+            Some(e) => Err(e.context("writing the best puzzle of the hunt")),
+            None => Ok(()),
         }
     }
 }
@@ -71,20 +80,50 @@ impl Progress for Bar<'_> {
         let Some(hunt) = &self.hunt else { return };
         let mut error = hunt.error.lock().unwrap_or_else(|e| e.into_inner());
         if error.is_none()
-            && let Err(e) = hunt.writer.write_best(best, level)
+            && let Err(e) = hunt.writer.write_best(hunt.job, best, level)
         {
             *error = Some(e);
         }
     }
 }
 
-pub(super) fn options(search: &SearchArgs, pieces: usize) -> anyhow::Result<DesignOptions> {
-    let mut o = DesignOptions::new(pieces, search.level);
-    o.seed = search.seed;
-    o.unique = search.unique;
-    o.time_limit = Some(Duration::from_secs_f64(search.time_limit));
-    o.cancel = Some(ctrl_c_flag());
-    Ok(o)
+/// The library's request for `input` (shown as given) and the search flags: the flags are
+/// translated, nothing is decided here.
+pub(super) fn request_from(mut request: Request, search: &SearchArgs, started: Instant) -> Request {
+    request.options.target_level = search.level;
+    request = request.with(search.seed, search.unique, Some(ctrl_c_flag()));
+    request.time_limit = search.time_limit;
+    request.started = started;
+    request.threads = search.jobs;
+    request
+}
+
+/// The job of `request`; a shape with no voxel to empty is named with its path.
+pub(super) fn job(request: Request, input: &Path) -> anyhow::Result<Job> {
+    Job::new(request).map_err(|e| match e {
+        JobError::NoEnclosedVoxel => anyhow::anyhow!("{}: {e}; try a finer grid", input.display()),
+        e => job_error(e),
+    })
+}
+
+/// A job's error, the designer's own unwrapped so that [`crate::hint`] finds the flag to change.
+pub(super) fn job_error(e: JobError) -> anyhow::Error {
+    match e {
+        JobError::Design(d) => d.into(),
+        e => e.into(),
+    }
+}
+
+/// The shape in the volume at `path`, warning of numbers after its last label.
+pub(super) fn read_shape(path: &Path) -> anyhow::Result<Puzzle> {
+    let (shape, trailing) = read_volume(path)?;
+    if trailing > 0 {
+        say!(
+            "interlock: {}: warning: ignoring {trailing} number(s) after the last label, as the authors' reader does",
+            path.display()
+        );
+    }
+    Ok(shape)
 }
 
 /// A flag that the first Ctrl-C sets, so the search ends like at its time limit and the best
@@ -118,11 +157,11 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
         return super::cluster_search::design(&args);
     }
     let from_mesh = interlock_mesh::mesh_format(&args.volume).is_some();
-    let opts = options(&args.search, args.pieces)?;
     // --time-limit bounds the voxelisation of a mesh and the search together.
-    let deadline = Instant::now() + Duration::from_secs_f64(args.search.time_limit);
+    let started = Instant::now();
+    let deadline = started + Duration::from_secs_f64(args.search.time_limit);
     // The output folder is checked before any work, so a bad --out costs nothing.
-    let writer = Writer::new(&args.search, &opts, &args.volume, "design")?;
+    let writer = Writer::new(&args.search)?;
     let stage = |n: usize, what: &str| {
         if from_mesh && !args.search.quiet {
             say!("interlock: [{n}/3] {what}");
@@ -143,60 +182,39 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<Outcome> {
             super::voxelize::voxelize_into(&args.volume, size, false, args.search.seed, Some(deadline), &dir, &shown)
         })??
     } else {
-        let (shape, trailing) = read_volume(&args.volume)?;
-        if trailing > 0 {
-            say!(
-                "interlock: {}: warning: ignoring {trailing} number(s) after the last label, as the authors' reader does",
-                args.volume.display()
-            );
-        }
-        shape
+        read_shape(&args.volume)?
     };
+    let mut request = Request::design(&args.volume.display().to_string(), shape, args.pieces, HUNT);
     // Shapes from meshes get a hidden hole whenever one fits, as all of the paper's smooth models
-    // have: a bulky voxelised body often has no concavity a key can start from. (`design` itself
-    // empties one only when there is no room for a key at all.)
-    let mut emptied = None;
-    let shape = if args.e1 || from_mesh {
-        match interlock_design::with_hidden_hole(&shape) {
-            Some((holed, cell)) => {
-                say!("interlock: emptied the enclosed voxel {cell:?} so a key piece can slide (an \"E1\" shape)");
-                emptied = Some(cell);
-                holed
-            }
-            None if !args.e1 && interlock_design::has_room_for_key(&shape) => shape,
-            None => bail!(
-                "{}: no voxel is enclosed on all six sides, so none can be emptied for a key; try a finer grid",
-                args.volume.display()
-            ),
-        }
-    } else {
-        shape
+    // have: a bulky voxelised body often has no concavity a key can start from.
+    request.hidden_hole = match (args.e1, from_mesh) {
+        (true, _) => HiddenHole::Always,
+        (false, true) => HiddenHole::WhenItFits,
+        (false, false) => HiddenHole::IfNoRoom,
     };
+    let job = job(request_from(request, &args.search, started), &args.volume)?;
+    if let Some(cell) = job.emptied_first() {
+        say!("interlock: emptied the enclosed voxel {cell:?} so a key piece can slide (an \"E1\" shape)");
+    }
     stage(2, "designing the pieces");
-    let bar = Bar::new(args.search.quiet, opts.target_level, writer.hunting().then_some(&writer));
-    let search = DesignOptions { time_limit: Some(deadline.saturating_duration_since(Instant::now())), ..opts.clone() };
-    let outcome = in_pool(args.search.jobs, || design(&shape, &search, &bar))??;
-    bar.finish();
-    hunt_error(&bar)?;
-    let shape = match outcome.emptied {
-        Some(cell) => {
-            say!(
-                "interlock: the shape has no hole or concavity for a key piece, so the enclosed voxel {cell:?} was emptied (an \"E1\" shape, as in the paper)"
-            );
-            emptied = Some(cell);
-            interlock_design::without_voxel(&shape, cell)
-        }
-        None => shape,
-    };
-    let result = writer.finish(&shape, &outcome, emptied)?;
-    if let Some(puzzle) = outcome.puzzle.as_ref().filter(|_| from_mesh) {
+    let bar = Bar::new(args.search.quiet, &job, Some(&writer));
+    let designed = job.run(&bar);
+    bar.finish()?;
+    let designed = designed.map_err(job_error)?;
+    if let Some(Emptied::NoRoomForKey(cell)) = designed.emptied {
+        say!(
+            "interlock: the shape has no hole or concavity for a key piece, so the enclosed voxel {cell:?} was emptied (an \"E1\" shape, as in the paper)"
+        );
+    }
+    let result = writer.finish(&job, &designed)?;
+    if let Some(puzzle) = designed.puzzle.as_ref().filter(|_| from_mesh) {
         stage(3, "exporting voxel and smooth pieces for printing");
         let smooth = writer.dir().join("voxelize/optimized.obj");
         let smooth_shown = args.search.out.join("voxelize/optimized.obj").display().to_string();
         let print = writer.dir().join("print");
         let (exported, check) = in_pool(args.search.jobs, || {
             super::export::export_into(
-                puzzle,
+                &puzzle.puzzle,
                 Some((&smooth, &smooth_shown)),
                 &interlock_print::PrintOptions::default(),
                 &print,
@@ -222,20 +240,18 @@ pub fn run_modify(args: ModifyArgs) -> anyhow::Result<Outcome> {
     if args.search.cluster.hostfile.is_some() {
         return super::cluster_search::modify(&args);
     }
+    let started = Instant::now();
     let start = read_puzzle(&args.puzzle)?;
-    let opts = options(&args.search, start.num_pieces())?;
-    let writer = Writer::new(&args.search, &opts, &args.puzzle, "modify")?;
-    let bar = Bar::new(args.search.quiet, opts.target_level, writer.hunting().then_some(&writer));
-    let outcome = in_pool(args.search.jobs, || modify(&start, &opts, &bar))??;
-    bar.finish();
-    hunt_error(&bar)?;
-    let result = writer.finish(&start, &outcome, None)?;
+    let writer = Writer::new(&args.search)?;
+    let request = Request::modify(&args.puzzle.display().to_string(), start, HUNT);
+    let job = job(request_from(request, &args.search, started), &args.puzzle)?;
+    let bar = Bar::new(args.search.quiet, &job, Some(&writer));
+    let designed = job.run(&bar);
+    bar.finish()?;
+    let result = writer.finish(&job, &designed.map_err(job_error)?)?;
     writer.commit()?;
     Ok(result)
 }
-
-/// Time the report's uniqueness check may take past the run's time limit.
-const UNIQUENESS_GRACE: Duration = Duration::from_secs(2);
 
 /// Writes the outputs of one design or modify run into `--out`, as one set: nothing there
 /// changes until [`Writer::commit`] (or a hunt's every new best) replaces the folder whole.
@@ -244,34 +260,16 @@ pub(super) struct Writer<'a> {
     /// The report last written, so later records amend it without reading it back.
     report: Mutex<Option<ReportFile>>,
     search: &'a SearchArgs,
-    opts: &'a DesignOptions,
-    input: &'a Path,
-    command: &'static str,
-    start: std::time::Instant,
     /// A --cluster run's record (process 0), added to report.json.
     cluster: Mutex<Option<interlock_cluster::HuntRecord>>,
 }
 
 impl<'a> Writer<'a> {
     /// Checks that the output folder can be replaced before any search time is spent.
-    pub(super) fn new(
-        search: &'a SearchArgs,
-        opts: &'a DesignOptions,
-        input: &'a Path,
-        command: &'static str,
-    ) -> anyhow::Result<Self> {
+    pub(super) fn new(search: &'a SearchArgs) -> anyhow::Result<Self> {
         // `design` and `modify` write the same set, so either may replace the other's folder.
         let set = OutputSet::begin(&search.out, "design")?;
-        Ok(Writer {
-            set: Mutex::new(set),
-            report: Mutex::new(None),
-            search,
-            opts,
-            input,
-            command,
-            start: std::time::Instant::now(),
-            cluster: Mutex::new(None),
-        })
+        Ok(Writer { set: Mutex::new(set), report: Mutex::new(None), search, cluster: Mutex::new(None) })
     }
 
     /// The folder the files go to until the set is published.
@@ -296,58 +294,29 @@ impl<'a> Writer<'a> {
         ReportFile { report, mechanical_check: None, cluster }
     }
 
-    fn hunting(&self) -> bool {
-        self.opts.target_level == HUNT
-    }
-
     fn write(&self, name: &str, text: &str) -> anyhow::Result<()> {
         Ok(self.set.lock().unwrap_or_else(|e| e.into_inner()).write(name, text.as_bytes())?)
     }
 
-    fn report(&self) -> DesignReport {
-        DesignReport::new(self.command, &self.input.display().to_string(), self.opts, self.search.time_limit)
-    }
-
-    /// Writes `puzzle.puz`, re-reads it and verifies it against `shape`, then writes its graphs
-    /// and motion and records the puzzle in `report` (found at `found_at` seconds); returns its
-    /// level.
-    fn write_puzzle(
-        &self,
-        shape: &Puzzle,
-        puzzle: &Puzzle,
-        found_at: Option<f64>,
-        report: &mut DesignReport,
-    ) -> anyhow::Result<usize> {
-        self.write("puzzle.puz", &puzzle_to_string(puzzle))?;
-        let written = read_puzzle(&self.dir().join("puzzle.puz")).context("re-reading the designed puzzle")?;
-        let verified = verify_design(shape, &written, self.opts.pieces, 1)
-            .map_err(|e| anyhow::anyhow!("the designed puzzle failed verification: {e}"))?;
-        let analysis = &verified.analysis;
-        // Whether the pieces go together only one way (BurrTools' assembler question).
-        // Decided within the run's time limit (at least a few seconds more): null when unknown.
-        let limit = Duration::from_secs_f64(self.search.time_limit);
-        let deadline = (self.start + limit).max(std::time::Instant::now() + UNIQUENESS_GRACE);
-        let unique = interlock_design::assembly_is_unique(&written, Some(deadline));
-        report.level = Some(verified.level);
-        report.puzzle = Some(PuzzleRecord::of(&written, analysis, unique, found_at));
+    /// Writes the verified puzzle's text, its graphs and its motion.
+    fn write_puzzle(&self, checked: &VerifiedPuzzle) -> anyhow::Result<()> {
+        self.write("puzzle.puz", &checked.text)?;
+        let analysis = &checked.verified.analysis;
         self.write("kernel_graph.dot", &kernel_graph_dot(analysis))?;
         self.write("complete_graph.dot", &complete_graph_dot(analysis))?;
         if let Some(d) = &analysis.disassembly {
-            self.write("animation.motion.xml", &motion_xml(&written, &d.plan))?;
+            self.write("animation.motion.xml", &motion_xml(&checked.puzzle, &d.plan))?;
         }
-        Ok(verified.level)
+        Ok(())
     }
 
     /// A hunt's new best: written whole (puzzle first, then graphs and a report marked as in
-    /// progress), so a kill at any moment leaves a valid puzzle. It is checked against its own
-    /// filled cells here; the final write checks it against the shape.
-    fn write_best(&self, puzzle: &Puzzle, level: usize) -> anyhow::Result<()> {
-        let shape = puzzle.shape();
-        let mut report = self.report();
-        report.in_progress = Some(true);
-        let found_at = Some(self.start.elapsed().as_secs_f64());
-        let written = self.write_puzzle(&shape, puzzle, found_at, &mut report)?;
+    /// progress), so a kill at any moment leaves a valid puzzle.
+    fn write_best(&self, job: &Job, puzzle: &Puzzle, level: usize) -> anyhow::Result<()> {
+        let (checked, report) = job.check_best(puzzle, job.request().started.elapsed().as_secs_f64())?;
+        let written = checked.verified.level;
         anyhow::ensure!(written == level, "the hunt's best has level {written} on file, not {level}");
+        self.write_puzzle(&checked)?;
         self.write_report(&self.report_file(report))?;
         Ok(self.set.lock().unwrap_or_else(|e| e.into_inner()).publish()?)
     }
@@ -367,18 +336,11 @@ impl<'a> Writer<'a> {
         self.write_report(&report)
     }
 
-    /// Verifies the best puzzle from its written text, writes every output, and says how it went.
-    pub(super) fn finish(
-        &self,
-        shape: &Puzzle,
-        outcome: &DesignOutcome,
-        emptied: Option<interlock_model::Cell>,
-    ) -> anyhow::Result<Outcome> {
-        let mut report = self.report();
-        let target = report.target_level;
-        let Some(puzzle) = &outcome.puzzle else {
-            report.search = Some(SearchRecord::of(outcome, None, target, emptied));
-            self.write_report(&self.report_file(report))?;
+    /// Writes every output of the run `designed` of `job`, and says how it went.
+    pub(super) fn finish(&self, job: &Job, designed: &Designed) -> anyhow::Result<Outcome> {
+        let report = &designed.report;
+        self.write_report(&self.report_file(report.clone()))?;
+        let (Some(checked), Some(written)) = (&designed.puzzle, &report.puzzle) else {
             say!(
                 "interlock: no valid puzzle was found within {} s; see {}",
                 self.search.time_limit,
@@ -386,26 +348,22 @@ impl<'a> Writer<'a> {
             );
             return Ok(Outcome::TaskFailed);
         };
-        let found_at = outcome.history.last().map(|h| h.0);
-        let level = self.write_puzzle(shape, puzzle, found_at, &mut report)?;
-        let search = SearchRecord::of(outcome, Some(level), target, emptied);
-        let reached = search.reached;
-        report.search = Some(search);
-        let written = report.puzzle.clone().context("invariant: write_puzzle records the puzzle")?;
-        self.write_report(&self.report_file(report))?;
+        self.write_puzzle(checked)?;
+        let (level, target, reached) = (checked.verified.level, report.target_level, designed.reached());
+        let outcome = &designed.outcome;
         let sizes: Vec<String> = written.piece_sizes.iter().map(|s| s.to_string()).collect();
         let kernel =
             written.kernel_graph.map_or("not built".to_string(), |k| format!("{}/{}/{}", k.nodes, k.edges, k.targets));
         println!(
             "{}: level {level} (target {target}), {} pieces [{}], kernel {kernel}, {:.2} s, {} trials, {} evaluations -> {}",
-            if self.hunting() {
+            if job.request().options.target_level == HUNT {
                 "hunt ended"
             } else if reached {
                 "reached"
             } else {
                 "time limit"
             },
-            self.opts.pieces,
+            report.pieces,
             sizes.join(","),
             outcome.seconds,
             outcome.trials,
@@ -432,12 +390,4 @@ struct ReportFile {
     /// A --cluster run: processes, workers, lines, rounds and each process's share.
     #[serde(skip_serializing_if = "Option::is_none")]
     cluster: Option<interlock_cluster::HuntRecord>,
-}
-
-/// A hunt's write error (a full disk, say) ends the command with it.
-pub(super) fn hunt_error(bar: &Bar) -> anyhow::Result<()> {
-    match bar.hunt.as_ref().and_then(|h| h.error.lock().unwrap_or_else(|e| e.into_inner()).take()) {
-        Some(e) => Err(e.context("writing the best puzzle of the hunt")),
-        None => Ok(()),
-    }
 }

@@ -3,7 +3,7 @@
 
 use anyhow::Context;
 use clap::CommandFactory;
-use interlock_formats::write_atomic;
+use interlock_output::write_atomic;
 
 use crate::Outcome;
 use crate::args::{Args, CompletionsArgs, ManArgs};
@@ -32,7 +32,7 @@ pub fn man(args: &ManArgs) -> anyhow::Result<Outcome> {
         std::io::stdout().write_all(&page(command)?)?;
         return Ok(Outcome::Success);
     };
-    std::fs::create_dir_all(dir).map_err(|e| interlock_formats::OutputError::write(dir, e))?;
+    std::fs::create_dir_all(dir).map_err(|e| interlock_output::OutputError::write(dir, e))?;
     let mut pages = vec![("interlock.1".to_string(), page(command.clone())?)];
     for sub in command.get_subcommands().filter(|s| s.get_name() != "help") {
         let name = format!("interlock-{}", sub.get_name());

@@ -2,9 +2,9 @@
 //! (the work is `interlock_print`'s; this module reads the inputs and says what was written).
 
 use interlock_boolean::PrintCheck;
-use interlock_formats::OutputSet;
 use interlock_mesh::read_mesh;
 use interlock_model::read_puzzle;
+use interlock_output::OutputSet;
 use interlock_print::{PrintOptions, print_pieces};
 
 use crate::Outcome;
@@ -48,7 +48,7 @@ pub fn export_into(
     dir: &std::path::Path,
 ) -> anyhow::Result<(Outcome, Option<PrintCheck>)> {
     let smooth = mesh.map(|(path, shown)| read_mesh(path).map(|m| (m, shown))).transpose()?;
-    std::fs::create_dir_all(dir).map_err(|e| interlock_formats::OutputError::write(dir, e))?;
+    std::fs::create_dir_all(dir).map_err(|e| interlock_output::OutputError::write(dir, e))?;
     // A write failure stays an OutputError at the top of the chain, so it exits with 3.
     let printed = print_pieces(puzzle, options, smooth.as_ref().map(|(m, s)| (m, *s)), dir).map_err(|e| match e {
         interlock_print::PrintError::Write(w) => anyhow::Error::from(w),

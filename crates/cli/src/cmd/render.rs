@@ -1,8 +1,8 @@
 //! `interlock render`: PNG pictures of a puzzle and its disassembly.
 
 use anyhow::Context;
-use interlock_formats::OutputSet;
 use interlock_model::read_puzzle;
+use interlock_output::OutputSet;
 use interlock_render::{Frame, GraphLayout, Scene, disassembly_gif, plan_frames, render_png};
 use interlock_solver::{Solver, SolverOptions};
 use rayon::prelude::*;
@@ -16,7 +16,7 @@ const MAX_GIF_PIXELS: u64 = 100_000_000;
 
 pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
     let set = OutputSet::begin(&args.out, "render")?;
-    let path = if args.path.is_dir() { args.path.join("puzzle.puz") } else { args.path.clone() };
+    let path = interlock_model::puzzle_in(&args.path)?;
     let puzzle = read_puzzle(&path)?;
     let analysis = Solver::new(&puzzle, SolverOptions::default())?.analyze()?;
     let [w, h] = args.size;

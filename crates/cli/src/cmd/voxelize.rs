@@ -3,9 +3,9 @@
 use std::time::Instant;
 
 use interlock_deform::{GridSize, Stage, voxelize_mesh};
-use interlock_formats::{OutputSet, report_json, write_atomic};
 use interlock_mesh::{read_mesh, write_obj};
 use interlock_model::{Puzzle, puzzle_to_string};
+use interlock_output::{OutputSet, report_json, write_atomic};
 
 use crate::Outcome;
 use crate::args::VoxelizeArgs;
@@ -55,7 +55,7 @@ pub fn voxelize_into(
             "interlock: filled the voxel {cell:?}, which holds {material:.2} of material, so that its outer layer is used (no grid size fills it more)"
         );
     }
-    std::fs::create_dir_all(dir).map_err(|e| interlock_formats::OutputError::write(dir, e))?;
+    std::fs::create_dir_all(dir).map_err(|e| interlock_output::OutputError::write(dir, e))?;
     let write = |name: &str, bytes: &[u8]| {
         let path = dir.join(name);
         write_atomic(&path, bytes).map_err(anyhow::Error::from)
