@@ -292,11 +292,15 @@ def assemble(
     rotations: str = "merged",
 ) -> Dict[str, Any]:
     """How many ways the pieces go together into the puzzle's shape (pieces rotated and moved, up
-    to the shape's symmetries) and the level of each assembly that comes apart (None where it
-    does not), as ``interlock assemble``: keys assemblies, unique, complete, solutions, levels,
-    rotation_rule. ``rotations`` is BurrTools' rule for rotated copies: "merged" (its default),
-    "kept" ("keep rotated solutions") or "complete" ("expensive rotation check")."""
-    return json.loads(_native.assemble(puzzle._p, max, time_limit, max_configs, keep_mirrors, rotations))
+    to the shape's symmetries) and the level of each assembly that comes apart: the record
+    ``interlock assemble --json`` prints (docs/schema/assemble.schema.json: assemblies, unique,
+    complete, solutions, per_assembly, rotation_rule, ...), plus ``levels``, each assembly's level
+    (None where it does not come apart). ``rotations`` is BurrTools' rule for rotated copies:
+    "merged" (its default), "kept" ("keep rotated solutions") or "complete" ("expensive rotation
+    check")."""
+    record = json.loads(_native.assemble(puzzle._p, max, time_limit, max_configs, keep_mirrors, rotations))
+    record["levels"] = [a["level"] for a in record["per_assembly"]]
+    return record
 
 
 def voxelize(

@@ -182,8 +182,8 @@ pub(crate) fn modify(
 }
 
 /// The assemblies of `puzzle`'s pieces into its shape (24 rotations, up to the shape's
-/// symmetries; identical pieces interchangeable) and the level of each that comes apart, as
-/// `interlock assemble` counts them (JSON).
+/// symmetries; identical pieces interchangeable) and the level of each that comes apart: the
+/// record `interlock assemble --json` prints (JSON).
 #[pyfunction]
 #[pyo3(signature = (puzzle, max = None, time_limit = interlock_assembler::DEFAULT_TIME_LIMIT, max_configs = interlock_solver::DEFAULT_MAX_CONFIGS, keep_mirrors = false, rotations = "merged"))]
 pub(crate) fn assemble(
@@ -195,31 +195,15 @@ pub(crate) fn assemble(
     keep_mirrors: bool,
     rotations: &str,
 ) -> PyResult<String> {
-    use interlock_assembler::{AssembleOptions, AssemblyProblem, Disassembly, RotationRule, check_disassembly};
+    use interlock_assembler::{AssembleOptions, AssemblyProblem, RotationRule, count_assemblies};
     let rotations: RotationRule = rotations.parse().map_err(input_error)?;
     let deadline = Instant::now() + crate::seconds(time_limit)?;
     let problem = AssemblyProblem::from_puzzle(&puzzle.inner);
     let options =
         AssembleOptions { max, deadline: Some(deadline), keep_mirrors, rotations, ..AssembleOptions::default() };
-    let cancel = Arc::new(AtomicBool::new(false));
-    let found =
-        supervised(py, None, &cancel, |_| interlock_assembler::assemble(&problem, &options))?.map_err(input_error)?;
     let solver = SolverOptions { deadline: Some(deadline), ..SolverOptions::with_budget(max_configs) };
-    let checks: Vec<Disassembly> = py.detach(|| {
-        use rayon::prelude::*;
-        found.assemblies.par_iter().map(|a| check_disassembly(&problem, a, &solver)).collect()
-    });
-    let levels: Vec<Option<usize>> =
-        checks.iter().map(|c| if let Disassembly::Yes { level } = c { *level } else { None }).collect();
-    let record = serde_json::json!({
-        "assemblies": found.assemblies.len(),
-        "unique": found.is_unique(),
-        "complete": found.is_complete(),
-        "solutions": checks.iter().filter(|c| matches!(c, Disassembly::Yes { .. })).count(),
-        "levels": levels,
-        "symmetries": found.symmetries,
-        "rotation_rule": rotations.name(),
-        "placements": found.placements,
-    });
-    Ok(report_json(&record))
+    let cancel = Arc::new(AtomicBool::new(false));
+    let report = supervised(py, None, &cancel, |_| count_assemblies("puzzle", &problem, &options, &solver))?
+        .map_err(input_error)?;
+    Ok(report_json(&report))
 }

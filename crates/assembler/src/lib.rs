@@ -20,6 +20,7 @@ mod canonical;
 mod counted;
 mod placements;
 mod reduce;
+mod report;
 mod rotations;
 
 use std::time::Instant;
@@ -29,6 +30,7 @@ use interlock_solver::{Completion, Solver, SolverOptions};
 use rustc_hash::FxHashSet;
 use xcov::{DlxBuilder, ExactCoverProblem};
 
+pub use report::{AssembleFailure, AssembleReport, AssemblyCheck, MirrorRule, count_assemblies};
 pub use rotations::RotationRule;
 
 /// A voxel cell.

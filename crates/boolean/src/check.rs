@@ -141,7 +141,7 @@ impl PieceCheck {
 }
 
 /// One piece of a [`PrintCheck`], pieces numbered from 1 as in the files.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct PieceRecord {
     /// The piece, from 1.
     pub piece: usize,
@@ -164,7 +164,7 @@ pub struct PieceRecord {
 }
 
 /// The check.json of `interlock export`: the mechanical check of every smooth piece.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct PrintCheck {
     /// The smooth mesh the pieces were cut from.
     pub mesh: String,

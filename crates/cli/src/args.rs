@@ -116,6 +116,20 @@ pub enum Command {
     ///
     /// For example `interlock man | man -l -`.
     Man(ManArgs),
+    /// The JSON Schemas of every JSON document Interlock writes (reports, `--json` lines, the
+    /// viewer's and the studio's answers), generated from the types that write them; the
+    /// repository keeps them in docs/schema.
+    ///
+    /// For example `interlock schema --out schemas`. Without --out, the list of documents.
+    Schema(SchemaArgs),
+}
+
+/// Flags of `interlock schema`.
+#[derive(clap::Args, Debug)]
+pub struct SchemaArgs {
+    /// Write every schema into this folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
 }
 
 /// Flags of `interlock cluster`.

@@ -55,6 +55,7 @@ fn main() -> ExitCode {
         args::Command::Cluster(a) => cmd::cluster::launch(&a),
         args::Command::Completions(a) => cmd::docs::completions(&a),
         args::Command::Man(a) => cmd::docs::man(&a),
+        args::Command::Schema(a) => cmd::schema::run(&a),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

@@ -22,7 +22,7 @@ use crate::network::{Communication, connect};
 use crate::{ClusterError, ClusterSpec};
 
 /// A line's best, sent to every worker when it beats the agreed one.
-#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
 struct Offer {
     line: u64,
     level: u64,
@@ -56,7 +56,7 @@ enum Event {
 }
 
 /// What one process did in a distributed run.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct ProcessWork {
     /// The process.
     pub process: usize,
@@ -74,7 +74,7 @@ pub struct ProcessWork {
 }
 
 /// How a distributed run went, for the report.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct HuntRecord {
     /// Processes.
     pub processes: usize,

@@ -94,9 +94,19 @@ impl Serialize for Warning {
     }
 }
 
+impl schemars::JsonSchema for Warning {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Warning".into()
+    }
+
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({ "description": "A warning, in words.", "type": "string" })
+    }
+}
+
 /// The grid's placement: `translation` is added to the mesh's coordinates, so that the grid's
 /// centre is the origin.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Transform {
     /// Added to the mesh's coordinates.
     pub translation: [f64; 3],
@@ -105,7 +115,7 @@ pub struct Transform {
 }
 
 /// Whether a mesh intersects itself; `None` when the test could not run.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct SelfIntersection {
     /// The input mesh.
     pub input: Option<bool>,
@@ -114,7 +124,7 @@ pub struct SelfIntersection {
 }
 
 /// E_voxel (lattice estimate) of the grids, and of the chosen one by direct sampling.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Energies {
     /// The naive grid.
     pub naive_grid: f64,
@@ -125,7 +135,7 @@ pub struct Energies {
 }
 
 /// E_voxel · w²: ambiguity per unit of surface, what the search compares across voxel sizes.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct ScaleFreeEnergies {
     /// The naive grid.
     pub naive_grid: f64,
@@ -134,7 +144,7 @@ pub struct ScaleFreeEnergies {
 }
 
 /// How well the voxels meet the occupancy targets.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Occupancy {
     /// Least material of a filled voxel.
     pub min_filled: f64,
@@ -151,7 +161,7 @@ impl From<OccupancyStats> for Occupancy {
 }
 
 /// The energies after one deformation iteration.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Iteration {
     /// E_voxel.
     pub e_voxel: f64,
@@ -160,7 +170,7 @@ pub struct Iteration {
 }
 
 /// What `interlock voxelize` reports (its report.json).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct VoxelizeReport {
     /// The mesh's path as given.
     pub input: String,

@@ -12,6 +12,10 @@
 //! Both steps only accept puzzles the exact solver ([`interlock_solver`]) has checked, and the
 //! final puzzle is verified again from scratch by [`verify_design`].
 //!
+//! [`Job`] is a whole run as every front end (the CLI, the cluster, Python, the studio) does it:
+//! the request checked, the E1 policy ([`HiddenHole`]), the search, the verification of the text
+//! that is written, the uniqueness, and one [`DesignReport`].
+//!
 //! Determinism: all randomness comes from streams derived from `seed` and the coordinates of
 //! each unit of work (trial, stage, candidate; round, chain), and ties go to the lowest index,
 //! so the same input and seed give the same puzzle on any number of threads, unless a time limit

@@ -43,8 +43,21 @@ impl Serialize for TargetLevel {
     }
 }
 
+impl schemars::JsonSchema for TargetLevel {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "TargetLevel".into()
+    }
+
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "description": "The level a run aims at: a number, or \"max\" for a hunt.",
+            "oneOf": [{ "type": "integer", "minimum": 1 }, { "const": "max" }]
+        })
+    }
+}
+
 /// A rise of the best level during the search.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Improvement {
     /// Seconds since the start.
     pub seconds: f64,
@@ -53,7 +66,7 @@ pub struct Improvement {
 }
 
 /// How the search went (absent while a hunt is still running).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct SearchRecord {
     /// Construction trials.
     pub trials: u64,
@@ -95,7 +108,7 @@ impl SearchRecord {
 }
 
 /// The written puzzle, as verified from its file.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct PuzzleRecord {
     /// Voxels per piece.
     pub piece_sizes: Vec<usize>,
@@ -123,7 +136,7 @@ impl PuzzleRecord {
 }
 
 /// The report.json of a design or modify run.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct DesignReport {
     /// `design` or `modify`.
     pub command: String,

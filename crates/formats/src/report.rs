@@ -1,11 +1,11 @@
 //! The JSON object `interlock analyze --json` prints for every file.
 
 use interlock_model::Puzzle;
-use interlock_solver::{Analysis, Completion, LockState, SolveError};
+use interlock_solver::{Analysis, Completion, SolveError};
 use serde::Serialize;
 
 /// What one analysed file came to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum State {
     /// A group can be removed and the assembled puzzle interlocks (docs/notes/solver.md §5).
@@ -23,7 +23,7 @@ pub enum State {
 }
 
 /// Kernel graph sizes (paper convention).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 pub struct KernelSizes {
     /// Nodes incl. one pseudo node per target.
     pub nodes: usize,
@@ -34,7 +34,7 @@ pub struct KernelSizes {
 }
 
 /// Why a report has no kernel graph sizes although the level is known.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum KernelGraphStatus {
     /// The kernel graph has more configurations than its budget
@@ -44,7 +44,7 @@ pub enum KernelGraphStatus {
 }
 
 /// Complete graph sizes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 pub struct CompleteSizes {
     /// Nodes.
     pub nodes: usize,
@@ -53,7 +53,7 @@ pub struct CompleteSizes {
 }
 
 /// One plan step, pieces numbered from 1 as in the files.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 pub struct StepReport {
     /// Pieces shown moving.
     pub pieces: Vec<usize>,
@@ -66,7 +66,7 @@ pub struct StepReport {
 }
 
 /// The report of one file.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct FileReport {
     /// The path as given.
     pub file: String,
@@ -146,15 +146,6 @@ impl CompleteSizes {
     }
 }
 
-fn lock_name(l: LockState) -> &'static str {
-    match l {
-        LockState::DeadLock => "dead_lock",
-        LockState::Interlocking => "interlocking",
-        LockState::PieceMove => "piece_move",
-        LockState::GroupMove => "group_move",
-    }
-}
-
 impl FileReport {
     /// A report for a file that failed before or during analysis.
     pub fn failed(file: &str, puzzle: Option<&Puzzle>, error: String, state: State) -> FileReport {
@@ -188,7 +179,7 @@ impl FileReport {
     /// The full report of an analysed puzzle.
     pub fn analysed(file: &str, puzzle: &Puzzle, analysis: &Analysis) -> FileReport {
         let mut r = FileReport::describe(file, puzzle);
-        r.lock_state = Some(lock_name(analysis.lock_state));
+        r.lock_state = Some(analysis.lock_state.name());
         r.level = analysis.level;
         r.kernel_graph = KernelSizes::of(analysis);
         if !analysis.kernel.is_complete() {

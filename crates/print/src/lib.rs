@@ -129,7 +129,7 @@ pub enum PrintOption {
 }
 
 /// One written piece.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct PieceSummary {
     /// From 1.
     pub piece: usize,

@@ -39,6 +39,17 @@ impl std::fmt::Display for LockState {
 }
 
 impl LockState {
+    /// Its name in reports (`lock_state` of `analyze --json`): `dead_lock`, `interlocking`,
+    /// `piece_move`, `group_move`.
+    pub fn name(self) -> &'static str {
+        match self {
+            LockState::DeadLock => "dead_lock",
+            LockState::Interlocking => "interlocking",
+            LockState::PieceMove => "piece_move",
+            LockState::GroupMove => "group_move",
+        }
+    }
+
     /// Whether this is [`LockState::Interlocking`].
     pub fn is_interlocking(self) -> bool {
         self == LockState::Interlocking

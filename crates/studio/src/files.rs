@@ -13,8 +13,8 @@ use interlock_deform::{GridSize, voxelize_mesh};
 use interlock_mesh::{TriMesh, piece_mesh, read_mesh, write_3mf, write_stl};
 use interlock_model::{Puzzle, puzzle_to_string, read_puzzle};
 use interlock_render::{Frame, Scene, render_png};
-use serde_json::{Value, json};
 
+use crate::api::{ReportDownload, Verdict};
 use crate::grid::check_cells;
 use crate::verdict::set_current;
 use crate::{Refusal, Studio, lock};
@@ -90,7 +90,7 @@ fn stem(name: &str) -> String {
 }
 
 /// Opens the uploaded `bytes`, named `name` by the client; `resolution` is the mesh grid size.
-pub(crate) fn open_upload(studio: &Studio, name: &str, bytes: &[u8], resolution: usize) -> Result<Value, Refusal> {
+pub(crate) fn open_upload(studio: &Studio, name: &str, bytes: &[u8], resolution: usize) -> Result<Verdict, Refusal> {
     let Some(ext) = known_extension(name) else {
         return Err(unknown_kind(&shown_name(name)));
     };
@@ -109,7 +109,7 @@ pub(crate) fn open_upload(studio: &Studio, name: &str, bytes: &[u8], resolution:
 }
 
 /// Opens `path` (the command line's file or folder).
-pub(crate) fn open_path(studio: &Studio, path: &Path) -> Result<Value, Refusal> {
+pub(crate) fn open_path(studio: &Studio, path: &Path) -> Result<Verdict, Refusal> {
     let file = interlock_model::puzzle_in(path).map_err(|e| Refusal::bad(e.to_string()))?;
     let name = file.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let Some(ext) = known_extension(&name) else {
@@ -118,7 +118,7 @@ pub(crate) fn open_path(studio: &Studio, path: &Path) -> Result<Value, Refusal> 
     open_file(studio, &file, ext, &stem(&name), DEFAULT_RESOLUTION)
 }
 
-fn open_file(studio: &Studio, path: &Path, ext: &str, name: &str, resolution: usize) -> Result<Value, Refusal> {
+fn open_file(studio: &Studio, path: &Path, ext: &str, name: &str, resolution: usize) -> Result<Verdict, Refusal> {
     let unprocessable = |e: &dyn std::fmt::Display| Refusal::unprocessable(e.to_string());
     let puzzle = if PUZZLE_EXTENSIONS.contains(&ext) {
         read_puzzle(path).map_err(|e| unprocessable(&e))?
@@ -147,7 +147,7 @@ pub(crate) fn check_resolution(resolution: usize) -> Result<GridSize, Refusal> {
 
 /// Voxelises the last opened mesh at `resolution` without optimisation (the quick preview)
 /// and makes it the current shape, the mesh shown over it.
-pub(crate) fn voxelize_current_mesh(studio: &Studio, resolution: usize) -> Result<Value, Refusal> {
+pub(crate) fn voxelize_current_mesh(studio: &Studio, resolution: usize) -> Result<Verdict, Refusal> {
     voxelize_mesh_into(studio, resolution, false, 1, &|_| {})
 }
 
@@ -159,7 +159,7 @@ pub(crate) fn voxelize_mesh_into(
     optimize: bool,
     seed: u64,
     stage: &dyn Fn(interlock_deform::Stage),
-) -> Result<Value, Refusal> {
+) -> Result<Verdict, Refusal> {
     let size = check_resolution(resolution)?;
     let Some((mesh, name)) = lock(&studio.mesh).clone() else {
         return Err(Refusal::unprocessable("open a mesh first"));
@@ -170,7 +170,11 @@ pub(crate) fn voxelize_mesh_into(
         .map_err(|e| Refusal::unprocessable(e.to_string()))?;
     check_cells(v.shape.dims().as_array(), &studio.options)?;
     let mut verdict = set_current(studio, v.shape, &name, Some(v.placed_mesh))?;
-    verdict["voxelize"] = serde_json::to_value(&v.report).unwrap_or(Value::Null);
+    verdict.voxelize = Some(v.report);
+    // The current puzzle's verdict says how it was voxelised too.
+    if let Some(c) = lock(&studio.current).as_mut() {
+        c.verdict.voxelize = verdict.voxelize.clone();
+    }
     Ok(verdict)
 }
 
@@ -277,8 +281,7 @@ pub(crate) fn export(studio: &Studio, kind: &str, query: ExportQuery) -> Result<
             download("xmpuzzle", "application/gzip", interlock_xmpuzzle::write_xmpuzzle(&xm))
         }
         "report" => {
-            let plan: Value = serde_json::from_str(current.view.plan_json()).unwrap_or(Value::Null);
-            let report = json!({ "verdict": current.verdict, "plan": plan });
+            let report = ReportDownload { verdict: current.verdict.clone(), plan: current.view.plan().clone() };
             download("json", "application/json", interlock_output::report_json(&report).into_bytes())
         }
         "png" => {

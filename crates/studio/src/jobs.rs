@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 use interlock_design::{Progress, ProgressReport};
 use interlock_model::Puzzle;
-use serde_json::{Value, json};
+use serde_json::Value;
 use tokio::sync::watch;
 
 use crate::lock;
@@ -98,7 +98,7 @@ impl JobSlot {
                 .unwrap_or_else(|_| Err("the job stopped on an internal error".to_string()));
             match outcome {
                 Ok(data) => running.finish("done", data),
-                Err(message) => running.finish("failed", json!({ "error": message })),
+                Err(error) => running.finish("failed", crate::api::value(&crate::api::FailedEvent { error })),
             }
         });
         job
@@ -173,24 +173,26 @@ impl Progress for JobProgress {
         let per_second = if r.seconds > 0.0 { r.evaluations as f64 / r.seconds } else { 0.0 };
         self.job.push(
             "progress",
-            json!({
-                "seconds": r.seconds,
-                "trials": r.trials,
-                "evaluations": r.evaluations,
-                "per_second": per_second,
-                "best_level": r.best_level,
+            crate::api::value(&crate::api::ProgressEvent {
+                seconds: r.seconds,
+                trials: r.trials,
+                evaluations: r.evaluations,
+                per_second,
+                best_level: r.best_level,
             }),
         );
     }
 
     fn improved(&self, best: &Puzzle, level: usize) {
-        self.job.push("improved", json!({ "level": level, "pieces": best.num_pieces() }));
+        let improved = crate::api::ImprovedEvent { level, pieces: best.num_pieces() };
+        self.job.push("improved", crate::api::value(&improved));
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use serde_json::json;
 
     fn kinds(job: &Job) -> Vec<&'static str> {
         (0..).map_while(|i| job.event(i)).map(|e| e.0).collect()

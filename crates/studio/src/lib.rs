@@ -17,6 +17,7 @@
 //! thread, progress as Server-Sent Events, cancel), `files` (uploads and downloads), `server`
 //! (routes and the loopback gate).
 
+pub mod api;
 mod files;
 mod grid;
 mod jobs;
@@ -29,7 +30,6 @@ use std::sync::{Arc, Mutex};
 use interlock_mesh::TriMesh;
 use interlock_model::Puzzle;
 use interlock_viewer::PuzzleView;
-use serde_json::Value;
 
 pub use grid::GridInput;
 pub use server::{router, serve, serve_on};
@@ -84,7 +84,7 @@ pub(crate) struct Current {
     pub(crate) name: String,
     pub(crate) view: Arc<PuzzleView>,
     /// What `/api/state` and every edit answer.
-    pub(crate) verdict: Value,
+    pub(crate) verdict: api::Verdict,
     /// The mesh the shape came from, placed over the grid (for the preview and smooth pieces).
     pub(crate) mesh: Option<TriMesh>,
 }
@@ -140,7 +140,7 @@ impl Studio {
     }
 
     /// The current puzzle's verdict, as `/api/state` answers (`None` before anything is open).
-    pub fn verdict(&self) -> Option<Value> {
+    pub fn verdict(&self) -> Option<api::Verdict> {
         lock(&self.current).as_ref().map(|c| c.verdict.clone())
     }
 }

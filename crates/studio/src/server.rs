@@ -42,8 +42,8 @@ use interlock_viewer::{
     read_body, view_api,
 };
 use serde::Deserialize;
-use serde_json::{Value, json};
 
+use crate::api::{self, Cancelled, DesignDone, JobStarted, Limits, StageEvent, Verdict, VoxelizeDone};
 use crate::files::{
     DEFAULT_RESOLUTION, ExportQuery, content_disposition, export, open_upload, voxelize_current_mesh,
     voxelize_mesh_into,
@@ -75,9 +75,9 @@ fn refused(r: Refusal) -> Response {
     error(StatusCode::from_u16(r.status).unwrap_or(StatusCode::UNPROCESSABLE_ENTITY), &r.message)
 }
 
-fn answer(result: Result<Value, Refusal>) -> Response {
+fn answer(result: Result<Verdict, Refusal>) -> Response {
     match result {
-        Ok(v) => json_text(StatusCode::OK, v.to_string()),
+        Ok(v) => json_text(StatusCode::OK, interlock_viewer::api::json_text(&v)),
         Err(r) => refused(r),
     }
 }
@@ -92,13 +92,18 @@ fn studio_asset(name: &str) -> Response {
 
 async fn state(State(s): State<StudioState>) -> Response {
     let o = s.0.options;
-    let limits = json!({ "max_upload": o.max_upload, "max_cells": o.max_cells, "max_seconds": o.max_seconds,
-        "max_dim": interlock_solver::MAX_SOLVER_DIM, "max_pieces": interlock_solver::MAX_SOLVER_PIECES });
-    let body = match s.0.verdict() {
-        Some(v) => json!({ "verdict": v, "limits": limits }),
-        None => json!({ "empty": true, "limits": limits }),
+    let limits = Limits {
+        max_upload: o.max_upload,
+        max_cells: o.max_cells,
+        max_seconds: o.max_seconds,
+        max_dim: interlock_solver::MAX_SOLVER_DIM,
+        max_pieces: interlock_solver::MAX_SOLVER_PIECES,
     };
-    json_text(StatusCode::OK, body.to_string())
+    let body = match s.0.verdict() {
+        Some(verdict) => api::State::Open { verdict: Box::new(verdict), limits },
+        None => api::State::Empty { empty: true, limits },
+    };
+    json_text(StatusCode::OK, interlock_viewer::api::json_text(&body))
 }
 
 #[derive(Deserialize)]
@@ -171,12 +176,13 @@ async fn voxelize(State(s): State<StudioState>, body: Body) -> Response {
     }
     let studio = s.0.clone();
     let job = s.0.jobs.start(move |job| {
-        let stage = |st: interlock_deform::Stage| job.push("stage", json!({ "stage": format!("{st:?}") }));
+        let stage =
+            |st: interlock_deform::Stage| job.push("stage", api::value(&StageEvent { stage: format!("{st:?}") }));
         voxelize_mesh_into(&studio, request.resolution, true, request.seed.unwrap_or(1), &stage)
-            .map(|verdict| json!({ "verdict": verdict }))
+            .map(|verdict| api::value(&VoxelizeDone { verdict }))
             .map_err(|r| r.message)
     });
-    json_text(StatusCode::ACCEPTED, json!({ "job": job.id }).to_string())
+    started(job.id)
 }
 
 async fn verdict(State(s): State<StudioState>, body: Body) -> Response {
@@ -238,7 +244,7 @@ async fn design(State(s): State<StudioState>, body: Body) -> Response {
         Err(r) => return refused(r),
     };
     match start_design(&s.0, request) {
-        Ok(id) => json_text(StatusCode::ACCEPTED, json!({ "job": id }).to_string()),
+        Ok(id) => started(id),
         Err(r) => refused(r),
     }
 }
@@ -299,16 +305,16 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
         };
         let verdict = set_current(&studio, puzzle.puzzle, &name, mesh).map_err(|r| r.message)?;
         let outcome = &designed.outcome;
-        Ok(json!({
-            "verdict": verdict,
-            "level": outcome.level,
-            "reached": outcome.reached,
-            "cancelled": cancelled,
-            "trials": outcome.trials,
-            "evaluations": outcome.evaluations,
-            "seconds": outcome.seconds,
-            "history": outcome.history,
-            "report": designed.report,
+        Ok(api::value(&DesignDone {
+            verdict,
+            level: outcome.level,
+            reached: outcome.reached,
+            cancelled,
+            trials: outcome.trials,
+            evaluations: outcome.evaluations,
+            seconds: outcome.seconds,
+            history: outcome.history.clone(),
+            report: designed.report,
         }))
     });
     Ok(job.id)
@@ -349,8 +355,13 @@ async fn job_events(State(s): State<StudioState>, ApiQuery(q): ApiQuery<JobQuery
     Sse::new(stream).keep_alive(KeepAlive::new().interval(Duration::from_secs(5))).into_response()
 }
 
+/// 202 with the id of the job just started.
+fn started(job: u64) -> Response {
+    json_text(StatusCode::ACCEPTED, interlock_viewer::api::json_text(&JobStarted { job }))
+}
+
 async fn cancel(State(s): State<StudioState>) -> Response {
-    json_text(StatusCode::OK, json!({ "cancelled": s.0.jobs.cancel() }).to_string())
+    json_text(StatusCode::OK, interlock_viewer::api::json_text(&Cancelled { cancelled: s.0.jobs.cancel() }))
 }
 
 /// The header with the mechanical check of a smooth-pieces download.

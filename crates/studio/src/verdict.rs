@@ -8,24 +8,20 @@
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use crate::api::Verdict;
+use crate::{Current, Refusal, Studio, lock};
 use interlock_mesh::TriMesh;
 use interlock_model::Puzzle;
 use interlock_solver::LockState;
 use interlock_viewer::{PuzzleView, ViewOptions};
-use serde_json::{Value, json};
-
-use crate::{Current, Refusal, Studio, lock};
 
 /// How long the uniqueness check of a verdict may take.
 pub(crate) const UNIQUE_SECONDS: f64 = 0.5;
 
-fn lock_name(state: LockState) -> &'static str {
-    match state {
-        LockState::DeadLock => "dead lock: nothing can move",
-        LockState::Interlocking => "interlocking: only the key can move",
-        LockState::PieceMove => "not interlocking: pieces move freely",
-        _ => "not interlocking: only groups move",
-    }
+/// The interlocking test in the page's words: whether it interlocks, then the solver's reason.
+fn lock_name(state: LockState) -> String {
+    let verdict = if state.is_interlocking() { "interlocking" } else { "not interlocking" };
+    format!("{verdict}: {state}")
 }
 
 /// Analyses `puzzle`, makes it the studio's current one, and returns its verdict. `mesh` is
@@ -35,19 +31,16 @@ pub(crate) fn set_current(
     puzzle: Puzzle,
     name: &str,
     mesh: Option<TriMesh>,
-) -> Result<Value, Refusal> {
+) -> Result<Verdict, Refusal> {
     let start = Instant::now();
     let name = &crate::files::clean_name(name);
     let options = ViewOptions { max_configs: studio.options.max_configs, ..ViewOptions::default() };
     let smooth = mesh.as_ref().map(std::slice::from_ref);
     let view = PuzzleView::new(name, &puzzle, smooth, options).map_err(|e| Refusal::unprocessable(e.to_string()))?;
-    let analysis: Value = serde_json::from_str(view.puzzle_json()).unwrap_or(Value::Null);
+    let analysis = view.puzzle();
     let lock_state = view.lock_state();
     // The page colours its grid as the viewer colours the pieces.
-    let colours: Vec<Value> = analysis["pieces"]
-        .as_array()
-        .map(|pieces| pieces.iter().map(|p| p["colour"].clone()).collect())
-        .unwrap_or_default();
+    let colours = analysis.pieces.iter().map(|p| p.colour.clone()).collect();
     let pieces = puzzle.num_pieces();
     let unique = if pieces >= 2 {
         let deadline = Instant::now() + Duration::from_secs_f64(UNIQUE_SECONDS);
@@ -55,23 +48,24 @@ pub(crate) fn set_current(
     } else {
         None
     };
-    let verdict = json!({
-        "name": name,
-        "dims": puzzle.dims().as_array(),
-        "labels": puzzle.labels(),
-        "pieces": pieces,
-        "sizes": puzzle.piece_sizes(),
-        "level": analysis["level"],
-        "colours": colours,
-        "interlocking": lock_state == LockState::Interlocking,
-        "lock": lock_name(lock_state),
-        "disassemblable": !analysis["complete"].is_null(),
-        "unique": unique,
-        "kernel": analysis["kernel"],
-        "complete": analysis["complete"],
-        "from_mesh": mesh.is_some(),
-        "seconds": start.elapsed().as_secs_f64(),
-    });
+    let verdict = Verdict {
+        name: name.to_string(),
+        dims: puzzle.dims().as_array(),
+        labels: puzzle.labels().to_vec(),
+        pieces,
+        sizes: puzzle.piece_sizes(),
+        level: analysis.level,
+        colours,
+        interlocking: lock_state == LockState::Interlocking,
+        lock: lock_name(lock_state),
+        disassemblable: analysis.complete.is_some(),
+        unique,
+        kernel: analysis.kernel,
+        complete: analysis.complete,
+        from_mesh: mesh.is_some(),
+        seconds: start.elapsed().as_secs_f64(),
+        voxelize: None,
+    };
     *lock(&studio.current) =
         Some(Current { puzzle, name: name.to_string(), view: Arc::new(view), verdict: verdict.clone(), mesh });
     Ok(verdict)
@@ -88,9 +82,9 @@ mod tests {
         let row = &interlock_testkit::expected_rows()[0];
         let puzzle = interlock_model::read_puzzle(&row.path()).expect("reads");
         let v = set_current(&studio, puzzle, "ref", None).expect("analyses");
-        assert_eq!(v["level"].as_u64(), Some(row.level as u64));
-        assert_eq!(v["kernel"]["nodes"].as_u64(), Some(row.kernel[0] as u64));
-        assert_eq!(v["disassemblable"], true);
+        assert_eq!(v.level, Some(row.level));
+        assert_eq!(v.kernel.nodes, row.kernel[0]);
+        assert!(v.disassemblable);
         assert!(studio.verdict().is_some());
     }
 }

@@ -6,6 +6,7 @@
 //! three.js bundled from npm as `assets/vendor/README.md` says), so it works without a network.
 //! The server (module `server`) is a small JSON API over one [`PuzzleView`], prepared once at start.
 
+pub mod api;
 mod server;
 mod service;
 mod session;

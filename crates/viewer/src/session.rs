@@ -7,14 +7,12 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use interlock_formats::StepReport;
 use interlock_mesh::{TriMesh, read_mesh, read_mesh_parts};
 use interlock_model::{Direction, Puzzle, read_puzzle};
-use interlock_render::{GRAPH_PALETTE, GraphLayout, hex, piece_rgb, plan_frames};
-use interlock_solver::{Analysis, IllegalMove, KernelGraph, LockState, MoveOutcome, Solver, SolverOptions};
-use serde_json::{Value, json};
+use interlock_solver::{IllegalMove, KernelGraph, LockState, MoveOutcome, Solver, SolverOptions};
 
 use crate::ViewError;
+use crate::api::{GraphInfo, MoveAnswer, PlanInfo, PuzzleInfo, SmoothInfo, json_text};
 
 /// Limits of a viewer session.
 #[derive(Clone, Copy, Debug)]
@@ -33,6 +31,10 @@ impl Default for ViewOptions {
 
 /// One puzzle, analysed and ready to serve.
 pub struct PuzzleView {
+    /// `GET /api/puzzle`, typed.
+    puzzle: PuzzleInfo,
+    /// `GET /api/plan`, typed.
+    plan: PlanInfo,
     /// `GET /api/puzzle`.
     pub(crate) puzzle_json: String,
     /// `GET /api/plan`.
@@ -122,11 +124,15 @@ impl PuzzleView {
         let g = analysis.kernel.graph();
         let nodes: HashMap<Vec<[i16; 3]>, u32> = (0..g.len() as u32).map(|v| (g.offsets(v).to_vec(), v)).collect();
         let to_removal = distances_to_removal(&analysis.kernel);
+        let info = PuzzleInfo::of(name, puzzle, &analysis, smooth.is_some());
+        let plan = PlanInfo::of(puzzle, &analysis);
         Ok(PuzzleView {
-            puzzle_json: puzzle_json(name, puzzle, &analysis, smooth.is_some()).to_string(),
-            plan_json: plan_json(puzzle, &analysis).to_string(),
-            graph_json: graph_json(&analysis.kernel, &to_removal, options.max_graph_nodes).to_string(),
-            smooth_json: smooth.map(|s| smooth_json(puzzle, s).to_string()),
+            puzzle_json: json_text(&info),
+            plan_json: json_text(&plan),
+            puzzle: info,
+            plan,
+            graph_json: json_text(&GraphInfo::of(&analysis.kernel, &to_removal, options.max_graph_nodes)),
+            smooth_json: smooth.map(|s| json_text(&SmoothInfo::of(puzzle, s))),
             nodes,
             to_removal,
             solver: Mutex::new(solver),
@@ -140,7 +146,7 @@ impl PuzzleView {
     ///
     /// # Errors
     /// [`MoveError`] for a bad direction or an illegal move.
-    pub fn check_move(&self, request: &MoveRequest) -> Result<Value, MoveError> {
+    pub fn check_move(&self, request: &MoveRequest) -> Result<MoveAnswer, MoveError> {
         let direction =
             parse_direction(&request.direction).ok_or_else(|| MoveError::Direction(request.direction.clone()))?;
         // A poisoned lock only means an earlier request panicked; the solver state is rebuilt
@@ -150,31 +156,26 @@ impl PuzzleView {
         Ok(match outcome {
             MoveOutcome::Moved(offsets) => {
                 let node = self.nodes.get(&offsets).copied();
-                json!({
-                    "outcome": "moved",
-                    "offsets": offsets,
-                    "node": node,
-                    "to_removal": node.and_then(|v| self.to_removal[v as usize]),
-                })
+                let to_removal = node.and_then(|v| self.to_removal[v as usize]);
+                MoveAnswer::Moved { offsets, node, to_removal }
             }
-            MoveOutcome::Removed { pieces, directions } => json!({
-                "outcome": "removed",
-                "offsets": request.offsets,
-                "removed": pieces,
-                "directions": directions.iter().map(|d| d.to_string()).collect::<Vec<_>>(),
-                "to_removal": 0,
-            }),
+            MoveOutcome::Removed { pieces, directions } => MoveAnswer::Removed {
+                offsets: request.offsets.clone(),
+                removed: pieces,
+                directions: directions.iter().map(|d| d.to_string()).collect(),
+                to_removal: 0,
+            },
         })
     }
 
     /// What `GET /api/puzzle` answers: name, dims, pieces, level, graph sizes.
-    pub fn puzzle_json(&self) -> &str {
-        &self.puzzle_json
+    pub fn puzzle(&self) -> &PuzzleInfo {
+        &self.puzzle
     }
 
     /// What `GET /api/plan` answers: the disassembly plan with every piece's offsets.
-    pub fn plan_json(&self) -> &str {
-        &self.plan_json
+    pub fn plan(&self) -> &PlanInfo {
+        &self.plan
     }
 
     /// The interlocking test of the assembled puzzle.
@@ -206,116 +207,4 @@ fn smooth_pieces(folder: &Path, pieces: usize) -> Option<Vec<TriMesh>> {
 fn distances_to_removal(kernel: &KernelGraph) -> Vec<Option<u32>> {
     let g = kernel.graph();
     g.distances_from(g.targets()).into_iter().map(|d| d.map(|d| d + 1)).collect()
-}
-
-fn colour(p: usize) -> String {
-    hex(piece_rgb(p))
-}
-
-fn puzzle_json(name: &str, puzzle: &Puzzle, analysis: &Analysis, smooth: bool) -> Value {
-    let k = analysis.kernel.stats();
-    let pieces: Vec<Value> = (0..puzzle.num_pieces())
-        .map(|p| {
-            let cells = puzzle.piece_cells(p);
-            json!({ "index": p, "size": cells.len(), "colour": colour(p), "cells": cells })
-        })
-        .collect();
-    json!({
-        "name": name,
-        "dims": puzzle.dims().as_array(),
-        "voxel_size": puzzle.voxel_size(),
-        "pieces": pieces,
-        "level": analysis.level,
-        "interlocking": analysis.lock_state.is_interlocking(),
-        "kernel": { "nodes": k.nodes, "edges": k.edges, "targets": k.targets },
-        "complete": analysis.complete_stats().map(|c| json!({ "nodes": c.nodes, "edges": c.edges })),
-        "smooth": smooth,
-    })
-}
-
-/// The plan as `interlock analyze --json` reports it (pieces numbered from 1), each step with
-/// the offsets of every piece after it (`null` once removed).
-fn plan_json(puzzle: &Puzzle, analysis: &Analysis) -> Value {
-    let Some(d) = &analysis.disassembly else { return json!({ "steps": [] }) };
-    let frames = plan_frames(puzzle, &d.plan);
-    let steps: Vec<Value> = d
-        .plan
-        .steps
-        .iter()
-        .zip(&frames)
-        .map(|(s, f)| {
-            let mut step = serde_json::to_value(StepReport::of(s)).unwrap_or(Value::Null);
-            step["offsets"] = json!(f.scene.offsets);
-            step
-        })
-        .collect();
-    json!({ "steps": steps })
-}
-
-/// The graph colours of every picture, as the page wants them.
-fn palette_json() -> Value {
-    let p = GRAPH_PALETTE;
-    json!({
-        "root": hex(p.root), "target": hex(p.target), "removed": hex(p.target), "node": hex(p.node),
-        "path": hex(p.path), "edge": hex(p.edge), "outline": hex(p.outline), "chosen": hex(p.chosen),
-    })
-}
-
-fn graph_json(kernel: &KernelGraph, to_removal: &[Option<u32>], max_nodes: usize) -> Value {
-    let g = kernel.graph();
-    let stats = kernel.stats();
-    if stats.nodes > max_nodes {
-        return json!({ "too_large": true, "nodes": stats.nodes, "max_nodes": max_nodes, "palette": palette_json() });
-    }
-    let layout = GraphLayout::new(kernel);
-    let n = g.len();
-    let targets: Vec<u32> = g.targets().collect();
-    let path: Vec<u32> = kernel.nearest_target().map(|t| g.path_to(t)).unwrap_or_default();
-    let nodes: Vec<Value> = layout
-        .positions()
-        .enumerate()
-        .map(|(v, (x, y))| {
-            if v < n {
-                let id = v as u32;
-                let kind = if v == 0 {
-                    "root"
-                } else if g.removal(id).is_some() {
-                    "target"
-                } else {
-                    "node"
-                };
-                json!({
-                    "id": v, "x": x, "y": y, "kind": kind, "depth": g.depth(id), "parent": g.parent(id),
-                    "to_removal": to_removal[v], "offsets": g.offsets(id),
-                })
-            } else {
-                json!({ "id": v, "x": x, "y": y, "kind": "removed", "parent": targets[v - n] })
-            }
-        })
-        .collect();
-    let edges: Vec<Value> = layout.edges().iter().map(|&(a, b, on)| json!([a, b, on])).collect();
-    json!({
-        "too_large": false, "nodes": nodes, "edges": edges, "shortest_path": path, "level": kernel.level(),
-        "palette": palette_json(),
-    })
-}
-
-/// Smooth pieces in cell units of the puzzle's grid (the files centre the grid at the origin, as
-/// the authors' do), flattened for a WebGL buffer.
-fn smooth_json(puzzle: &Puzzle, pieces: &[TriMesh]) -> Value {
-    let dims = puzzle.dims().as_array();
-    let w = puzzle.voxel_size();
-    let parts: Vec<Value> = pieces
-        .iter()
-        .map(|m| {
-            let positions: Vec<f64> = m
-                .positions()
-                .iter()
-                .flat_map(|p| [0, 1, 2].map(|a| ((p[a] / w[a] + dims[a] as f64 / 2.0) * 1e4).round() / 1e4))
-                .collect();
-            let triangles: Vec<u32> = m.triangles().iter().flatten().copied().collect();
-            json!({ "positions": positions, "triangles": triangles })
-        })
-        .collect();
-    json!({ "pieces": parts })
 }

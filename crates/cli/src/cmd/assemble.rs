@@ -5,11 +5,10 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use interlock_assembler::{
-    AssembleError, AssembleOptions, AssemblyProblem, Disassembly, RotationRule, Stopped, assemble, check_disassembly,
+    AssembleError, AssembleFailure, AssembleOptions, AssembleReport, AssemblyProblem, RotationRule, count_assemblies,
 };
 use interlock_solver::SolverOptions;
 use rayon::prelude::*;
-use serde_json::{Value, json};
 
 use crate::Outcome;
 use crate::args::AssembleArgs;
@@ -36,83 +35,53 @@ fn rotation_rule(args: &AssembleArgs) -> RotationRule {
     }
 }
 
-/// One file's JSON object and outcome.
-fn count(path: &Path, args: &AssembleArgs) -> (Value, Outcome) {
+/// One file's record, and its outcome.
+fn count(path: &Path, args: &AssembleArgs) -> (AssembleLine, Outcome) {
     let file = path.display().to_string();
+    let failure = |error: String| AssembleLine::Failed(AssembleFailure { file: file.clone(), error });
     let start = Instant::now();
     let problem = match problem_of(path, args.problem) {
         Ok(p) => p,
-        Err(e) => return (json!({ "file": file, "error": e }), Outcome::BadInput),
+        Err(e) => return (failure(e), Outcome::BadInput),
     };
     let deadline = start + Duration::from_secs_f64(args.time_limit);
-    let rule = rotation_rule(args);
     let options = AssembleOptions {
         max: args.max,
         deadline: Some(deadline),
         keep_mirrors: args.keep_mirrors,
-        rotations: rule,
+        rotations: rotation_rule(args),
         ..AssembleOptions::default()
     };
-    let found = match assemble(&problem, &options) {
-        Ok(f) => f,
-        Err(e @ (AssembleError::TooManyPlacements(_) | AssembleError::TooManyPlacementCells(..))) => {
-            return (json!({ "file": file, "error": e.to_string() }), Outcome::TaskFailed);
-        }
-        Err(e) => return (json!({ "file": file, "error": e.to_string() }), Outcome::BadInput),
-    };
     let solver = SolverOptions { deadline: Some(deadline), ..SolverOptions::with_budget(args.max_configs) };
-    let checks: Vec<Disassembly> =
-        found.assemblies.par_iter().map(|a| check_disassembly(&problem, a, &solver)).collect();
-    let solutions = checks.iter().filter(|c| matches!(c, Disassembly::Yes { .. })).count();
-    let per_assembly: Vec<Value> = checks
-        .iter()
-        .map(|c| match c {
-            Disassembly::Yes { level } => json!({ "disassemblable": true, "level": level }),
-            Disassembly::No => json!({ "disassemblable": false, "level": null }),
-            Disassembly::TooLarge => json!({ "disassemblable": null, "level": null }),
-        })
-        .collect();
-    let timed_out = found.stopped == Some(Stopped::TimeLimit) || Instant::now() >= deadline;
-    let over_memory = found.stopped == Some(Stopped::MemoryBudget);
-    let outcome = if checks.contains(&Disassembly::TooLarge) || timed_out || over_memory {
-        Outcome::TaskFailed
-    } else {
-        Outcome::Success
-    };
-    let report = json!({
-        "file": file,
-        "assemblies": found.assemblies.len(),
-        // Proven unique only by a search that ran to the end ("complete" says whether it did).
-        "unique": found.is_unique(),
-        "complete": found.is_complete(),
-        "stopped_at_time_limit": timed_out,
-        // The assemblies found fill the memory budget (AssembleOptions::max_kept_bytes).
-        "stopped_at_memory_budget": over_memory,
-        "solutions": solutions,
-        "per_assembly": per_assembly,
-        "symmetries": found.symmetries,
-        // "merged": an assembly and its mirror image counted once (BurrTools' default);
-        // "kept": --keep-mirrors (or --keep-rotations, which skips the mirror check too, as in
-        // BurrTools); "none": no assembly's mirror image is one of the problem.
-        "mirror_rule": if found.mirrors_merged {
-            "merged"
-        } else if args.keep_mirrors || args.keep_rotations {
-            "kept"
-        } else {
-            "none"
-        },
-        // "merged": one assembly per orbit under the target's rotations (BurrTools' default);
-        // "kept": --keep-rotations; "complete": --complete-rotations.
-        "rotation_rule": rule.name(),
-        "placements": found.placements,
-        "placements_pruned": found.pruned,
-        "seconds": start.elapsed().as_secs_f64(),
-    });
-    (report, outcome)
+    match count_assemblies(&file, &problem, &options, &solver) {
+        Ok(report) => {
+            let outcome = if report.is_whole() { Outcome::Success } else { Outcome::TaskFailed };
+            (AssembleLine::Counted(report), outcome)
+        }
+        Err(e @ (AssembleError::TooManyPlacements(_) | AssembleError::TooManyPlacementCells(..))) => {
+            (failure(e.to_string()), Outcome::TaskFailed)
+        }
+        Err(e) => (failure(e.to_string()), Outcome::BadInput),
+    }
+}
+
+/// One line of `assemble --json`: a file's count, or why it has none.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+#[serde(untagged)]
+pub(crate) enum AssembleLine {
+    /// The count.
+    Counted(AssembleReport),
+    /// Why there is none.
+    Failed(AssembleFailure),
+}
+
+/// A record as one line of JSON with its keys sorted (as every JSON of Interlock is written).
+fn json_line<T: serde::Serialize>(record: &T) -> String {
+    serde_json::to_value(record).map(|v| v.to_string()).unwrap_or_default()
 }
 
 pub fn run(args: AssembleArgs) -> anyhow::Result<Outcome> {
-    let results: Vec<(Value, Outcome)> = args.files.par_iter().map(|f| count(f, &args)).collect();
+    let results: Vec<_> = args.files.par_iter().map(|f| count(f, &args)).collect();
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     if !args.json {
@@ -121,39 +90,42 @@ pub fn run(args: AssembleArgs) -> anyhow::Result<Outcome> {
     let mut outcome = Outcome::Success;
     for (r, o) in &results {
         outcome = outcome.max(*o);
-        if r["stopped_at_time_limit"] == true {
+        let r = match r {
+            AssembleLine::Counted(r) => r,
+            AssembleLine::Failed(e) if args.json => {
+                writeln!(out, "{}", json_line(e))?;
+                continue;
+            }
+            AssembleLine::Failed(e) => {
+                say!("interlock: {}", e.error);
+                continue;
+            }
+        };
+        if r.stopped_at_time_limit {
             say!(
                 "interlock: {}: stopped at the time limit ({} s); the counts are what was found by then",
-                r["file"].as_str().unwrap_or(""),
+                r.file,
                 args.time_limit
             );
         }
-        if r["stopped_at_memory_budget"] == true {
+        if r.stopped_at_memory_budget {
             say!(
                 "interlock: {}: stopped: the assemblies found fill the memory budget ({} MiB of labels); the counts are what was found by then (give --max to stop sooner)",
-                r["file"].as_str().unwrap_or(""),
+                r.file,
                 interlock_assembler::DEFAULT_MAX_KEPT_BYTES >> 20
             );
         }
         if args.json {
-            writeln!(out, "{r}")?;
-        } else if let Some(e) = r["error"].as_str() {
-            say!("interlock: {e}");
+            writeln!(out, "{}", json_line(r))?;
         } else {
-            let more = if r["complete"] == true { "" } else { "+" };
-            let count = format!("{}{more}", r["assemblies"].as_u64().unwrap_or(0));
-            let unique = match (r["unique"].as_bool(), r["complete"].as_bool()) {
-                (Some(true), _) => "yes",
-                (_, Some(false)) if r["assemblies"].as_u64() == Some(1) => "?",
+            let more = if r.complete { "" } else { "+" };
+            let count = format!("{}{more}", r.assemblies);
+            let unique = match (r.unique, r.complete) {
+                (true, _) => "yes",
+                (_, false) if r.assemblies == 1 => "?",
                 _ => "no",
             };
-            writeln!(
-                out,
-                "{:<44} {count:>10} {unique:>7} {:>9} {:>8.3}",
-                r["file"].as_str().unwrap_or(""),
-                r["solutions"].as_u64().unwrap_or(0),
-                r["seconds"].as_f64().unwrap_or(0.0)
-            )?;
+            writeln!(out, "{:<44} {count:>10} {unique:>7} {:>9} {:>8.3}", r.file, r.solutions, r.seconds)?;
         }
     }
     out.flush()?;

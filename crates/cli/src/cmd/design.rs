@@ -381,8 +381,8 @@ impl<'a> Writer<'a> {
 
 /// report.json: the design report, and the mechanical check of the printed pieces once they
 /// are exported (a design from a mesh).
-#[derive(Clone, Debug, serde::Serialize)]
-struct ReportFile {
+#[derive(Clone, Debug, serde::Serialize, schemars::JsonSchema)]
+pub(crate) struct ReportFile {
     #[serde(flatten)]
     report: DesignReport,
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -9,6 +9,7 @@ pub mod design;
 pub mod docs;
 pub mod export;
 pub mod render;
+pub mod schema;
 pub mod studio;
 pub mod view;
 pub mod voxelize;
