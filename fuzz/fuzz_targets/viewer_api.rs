@@ -5,6 +5,7 @@
 use std::sync::OnceLock;
 
 use interlock_model::parse_puzzle;
+use interlock_viewer::api::MoveAnswer;
 use interlock_viewer::{MoveRequest, PuzzleView, ViewOptions};
 use libfuzzer_sys::fuzz_target;
 
@@ -22,6 +23,10 @@ fn view() -> &'static PuzzleView {
 fuzz_target!(|data: &[u8]| {
     let Ok(request) = serde_json::from_slice::<MoveRequest>(data) else { return };
     if let Ok(reply) = view().check_move(&request) {
-        assert!(reply["outcome"] == "moved" || reply["outcome"] == "removed");
+        // A legal move answers with where the pieces went, each piece one offset.
+        let offsets = match &reply {
+            MoveAnswer::Moved { offsets, .. } | MoveAnswer::Removed { offsets, .. } => offsets.len(),
+        };
+        assert_eq!(offsets, request.offsets.len());
     }
 });
