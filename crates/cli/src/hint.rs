@@ -74,6 +74,9 @@ pub fn of(err: &anyhow::Error) -> Option<&'static str> {
                 _ => None,
             };
         }
+        if let Some(interlock_cluster::ClusterError::Mismatch) = e.downcast_ref() {
+            return Some("give every process the same command but for --process");
+        }
         if let Some(interlock_cluster::ClusterError::BadSpec { option, .. }) = e.downcast_ref() {
             use interlock_cluster::ClusterSetting;
             return Some(match option {

@@ -100,9 +100,7 @@ pub enum ClusterError {
         reason: String,
     },
     /// The processes were started on different inputs or settings.
-    #[error(
-        "the processes were started with different inputs or settings (each must get the same command but for --process)"
-    )]
+    #[error("the processes were started with different inputs or settings")]
     Mismatch,
     /// The puzzle is beyond the solver.
     #[error(transparent)]
