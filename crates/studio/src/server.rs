@@ -251,7 +251,8 @@ async fn design(State(s): State<StudioState>, body: Body) -> Response {
 
 /// Checks a design request and starts its job.
 fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Refusal> {
-    let max_seconds = studio.options.max_seconds;
+    // The studio's own bound on a job, never past the library's cap on any time limit.
+    let max_seconds = studio.options.max_seconds.min(interlock_design::MAX_TIME_LIMIT);
     let seconds = request.seconds.unwrap_or(if request.level.is_none() { 30.0 } else { max_seconds });
     if !(seconds > 0.0 && seconds <= max_seconds) {
         return Err(Refusal::unprocessable(format!(

@@ -254,6 +254,28 @@ fn a_design_job_streams_progress_and_its_result() {
     assert!(!String::from_utf8_lossy(&again).contains("event:"), "resumed after the last event");
 }
 
+/// The studio refuses the time limits every front end refuses (none above 0, past the library's
+/// cap of 10^9 s) even when its own bound on a job is set higher, and takes the cap itself.
+#[test]
+fn a_design_jobs_time_limit_is_refused_as_everywhere() {
+    let options = StudioOptions { max_seconds: 2.0 * interlock_design::MAX_TIME_LIMIT, ..StudioOptions::default() };
+    let addr = start(options);
+    let max = interlock_design::MAX_TIME_LIMIT;
+    for bad in [0.0, -1.0, max * 1.1] {
+        let (status, body) = post(addr, "/api/design", &json!({ "shape": cube(4), "pieces": 3, "seconds": bad }));
+        assert_eq!(status, 422, "{bad}: {body}");
+        assert!(body["error"].as_str().is_some_and(|e| e.contains("time limit")), "{body}");
+    }
+    let (status, started) = post(addr, "/api/design", &json!({ "shape": cube(4), "pieces": 3, "seconds": max }));
+    assert_eq!(status, 202, "the cap itself is taken: {started}");
+    assert_eq!(post(addr, "/api/job/cancel", &json!({})).1["cancelled"], true);
+    let port = addr.port();
+    let (_, stream) = raw(addr, "GET", "/api/job/events", &format!("Host: 127.0.0.1:{port}\r\n"), b"");
+    let text = String::from_utf8_lossy(&stream);
+    assert!(text.contains("event: done") || text.contains("event: failed"), "{text}");
+    assert!(!text.contains("time limit 1000000000"), "the library took the studio's limit: {text}");
+}
+
 #[test]
 fn cancel_stops_a_hunt() {
     let addr = start(StudioOptions::default());
