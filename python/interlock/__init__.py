@@ -226,10 +226,20 @@ ProgressCallback = Callable[[Dict[str, Any]], None]
 class _Search:
     """The search settings of design and modify, as the native module reads them."""
 
-    def __init__(self, level: Optional[int], seed: int, time_limit: float, unique: bool, jobs: Optional[int]) -> None:
+    def __init__(
+        self,
+        level: Optional[int],
+        seed: int,
+        time_limit: float,
+        unique: bool,
+        jobs: Optional[int],
+        graph: Optional[str] = None,
+        graph_nodes: Optional[int] = None,
+    ) -> None:
         if level is not None and (not isinstance(level, int) or level < 1):
             raise InputError(f"level {level!r}: give a level of at least 1, or None for as high as possible")
         self.level, self.seed, self.time_limit, self.unique, self.jobs = level, seed, float(time_limit), unique, jobs
+        self.graph, self.graph_nodes = graph, graph_nodes
 
 
 def _result(found: Tuple[Optional[Any], str]) -> DesignResult:
@@ -253,6 +263,8 @@ def design(
     unique: bool = False,
     jobs: Optional[int] = None,
     e1: bool = False,
+    graph: Optional[str] = None,
+    graph_nodes: Optional[int] = None,
     progress: Optional[ProgressCallback] = None,
 ) -> DesignResult:
     """Designs ``pieces`` interlocking pieces of level at least ``level`` from ``shape`` (its
@@ -260,10 +272,13 @@ def design(
     ``time_limit``; ``unique`` accepts only puzzles that assemble one way; ``e1`` empties an
     enclosed voxel for the key; ``jobs`` worker threads (all cores by default). ``progress`` is
     called with a dict (seconds, trials, evaluations, best_level, best_found_at) as the search
-    goes. The same seed gives the same puzzle on any thread count. The GIL is released; Ctrl-C
-    stops the search and raises KeyboardInterrupt.
+    goes. ``graph="big"`` (or ``"small"``) designs for the kernel graph too: once the level is
+    reached, its kernel graph is made as large (a maze) or as small (a clean sequential puzzle)
+    as ``time_limit`` allows, or until it has at least (at most) ``graph_nodes`` nodes. The same
+    seed gives the same puzzle on any thread count. The GIL is released; Ctrl-C stops the search
+    and raises KeyboardInterrupt.
     """
-    search = _Search(level, seed, time_limit, unique, jobs)
+    search = _Search(level, seed, time_limit, unique, jobs, graph, graph_nodes)
     return _result(_native.design(shape._p, pieces, search, e1, progress))
 
 
@@ -275,11 +290,13 @@ def modify(
     time_limit: float = 120.0,
     unique: bool = False,
     jobs: Optional[int] = None,
+    graph: Optional[str] = None,
+    graph_nodes: Optional[int] = None,
     progress: Optional[ProgressCallback] = None,
 ) -> DesignResult:
     """Raises the level of ``puzzle`` to at least ``level`` (None: as high as possible), keeping
     its shape and its pieces connected, as ``interlock modify``; options as in :func:`design`."""
-    search = _Search(level, seed, time_limit, unique, jobs)
+    search = _Search(level, seed, time_limit, unique, jobs, graph, graph_nodes)
     return _result(_native.modify(puzzle._p, search, progress))
 
 

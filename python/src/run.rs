@@ -116,6 +116,8 @@ pub(crate) struct Search {
     time_limit: f64,
     unique: bool,
     jobs: Option<usize>,
+    graph: Option<String>,
+    graph_nodes: Option<usize>,
 }
 
 /// The library's job of `request` with the search settings, checked with Python's names for
@@ -126,6 +128,11 @@ fn job(mut request: Request, search: &Search, cancel: &Arc<AtomicBool>) -> PyRes
         return Err(input_error("jobs 0: give at least one worker thread"));
     }
     request.options.target_level = search.level.unwrap_or(HUNT);
+    request.options.graph = match &search.graph {
+        Some(g) => g.parse().map_err(input_error)?,
+        None => interlock_design::GraphGoal::Any,
+    };
+    request.options.graph_nodes = search.graph_nodes;
     request = request.with(search.seed, search.unique, Some(cancel.clone()));
     request.time_limit = search.time_limit;
     request.threads = search.jobs;

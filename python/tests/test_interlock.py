@@ -297,3 +297,19 @@ def test_design_and_modify_report_as_the_cli_does(tmp_path):
     raised = interlock.modify(interlock.read(start), level=8, seed=2, time_limit=300)
     assert raised.report["command"] == "modify" and raised.level >= 8
     assert without_times(raised.report) == without_times(from_cli)
+
+
+def test_design_for_a_small_or_big_kernel_graph():
+    """graph="small"/"big" as `interlock design --graph`: the level at least the target, the
+    kernel graph within the bound, the goal in the report; a bad goal is an InputError."""
+    cube5 = cube(5)
+    small = interlock.design(cube5, 4, 8, graph="small", graph_nodes=15, time_limit=120)
+    assert small.reached and small.level >= 8
+    assert small.report["kernel_graph"]["nodes"] <= 15 and small.report["graph"] == "small"
+    big = interlock.design(cube5, 4, 8, graph="big", graph_nodes=300, time_limit=120)
+    assert big.level >= 8 and big.report["kernel_graph"]["nodes"] >= 300
+    assert interlock.analyze(big.puzzle).level == big.level
+    with pytest.raises(interlock.InputError, match="big, small or any"):
+        interlock.design(cube5, 4, 8, graph="sideways")
+    with pytest.raises(interlock.InputError, match="target level"):
+        interlock.design(cube5, 4, None, graph="big")

@@ -353,6 +353,16 @@ pub struct SearchArgs {
     /// Accept only puzzles whose pieces go together in exactly one way.
     #[arg(long)]
     pub unique: bool,
+    /// Design for the kernel graph too: once the level is reached, make its kernel graph as
+    /// large (`big`: a maze to get lost in) or as small (`small`: a clean sequential puzzle) as
+    /// the time allows, keeping the level at least L. The paper's user study found that the
+    /// graph's size drives solving time as much as the level.
+    #[arg(long, value_name = "big|small", value_parser = clap::value_parser!(interlock_design::GraphGoal))]
+    pub graph: Option<interlock_design::GraphGoal>,
+    /// With --graph: stop as soon as the kernel graph has at least (big) or at most (small)
+    /// this many nodes, counted as Table 1 counts them.
+    #[arg(long, value_name = "N")]
+    pub graph_nodes: Option<usize>,
     /// Folder for puzzle.puz, report.json, kernel_graph.dot, complete_graph.dot and
     /// animation.motion.xml (created if missing).
     #[arg(long, value_name = "DIR")]

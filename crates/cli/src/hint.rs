@@ -87,7 +87,8 @@ pub fn of(err: &anyhow::Error) -> Option<&'static str> {
         }
         match e.downcast_ref::<DesignError>()? {
             DesignError::TooFewPieces(_) | DesignError::TooManyPieces { .. } => Some("change --pieces"),
-            DesignError::BadLevel(_) => Some("change --level"),
+            DesignError::BadLevel(_) | DesignError::GraphWithoutLevel => Some("change --level"),
+            DesignError::NodesWithoutGraph => Some("add --graph big or --graph small"),
             _ => None,
         }
     })

@@ -319,3 +319,48 @@ fn ctrl_c_ends_a_hunt_like_its_time_limit() {
     assert_eq!(r["reached"], true);
     assert!(r["seconds"].as_f64().is_some_and(|s| s < 30.0), "{r}");
 }
+
+/// `--graph big|small`: a 5³ cube, K4, level 8 with a kernel graph of at least 300 nodes (the
+/// paper's SOFA has 307, its CUBE_L8 11) and one of at most 15, each stopping at its bound well
+/// within a minute; the same seed gives the same puzzle on one thread or all; the report says
+/// the goal; a goal without a target level, or a bound without a goal, is refused.
+#[test]
+fn a_design_for_a_big_or_a_small_kernel_graph() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    let cube5 = cube(5);
+    for (goal, bound, seed) in [("big", "300", "1"), ("big", "300", "2"), ("small", "15", "1"), ("small", "15", "3")] {
+        let mut args = vec!["design", &cube5, "--pieces", "4", "--level", "8", "--graph", goal];
+        args.extend(["--graph-nodes", bound, "--seed", seed, "--time-limit", "120", "--quiet"]);
+        let mut puzzles = Vec::new();
+        for (jobs, out) in [("1", "one"), ("2", "two")] {
+            let mut all = args.clone();
+            all.extend(["--jobs", jobs, "--out", out]);
+            let run = interlock(d, &all);
+            assert_eq!(run.code, 0, "{goal} {seed}: {}", run.stderr);
+            puzzles.push(std::fs::read(d.join(out).join("puzzle.puz")).expect("written"));
+        }
+        assert_eq!(puzzles[0], puzzles[1], "{goal} seed {seed}: the same puzzle on one thread or two");
+        let r = report(&d.join("one"));
+        let nodes = r["kernel_graph"]["nodes"].as_u64().expect("kernel nodes");
+        let bound: u64 = bound.parse().expect("a number");
+        assert!(if goal == "big" { nodes >= bound } else { nodes <= bound }, "{goal} seed {seed}: {nodes} nodes");
+        assert!(r["level"].as_u64().is_some_and(|l| l >= 8), "{r}");
+        assert_eq!((r["graph"].as_str(), r["graph_nodes"].as_u64()), (Some(goal), Some(bound)));
+        let analysed = interlock(d, &["analyze", "--json", "one/puzzle.puz"]);
+        let line: Value = serde_json::from_str(analysed.stdout.lines().next().expect("a line")).expect("JSON");
+        assert_eq!(line["kernel_graph"]["nodes"].as_u64(), Some(nodes), "an independent analysis agrees");
+        assert!(line["kernel_maze"]["dead_ends"].is_u64(), "{line}");
+    }
+    for (args, message) in [
+        (vec!["--level", "max", "--graph", "big"], "give a target level"),
+        (vec!["--level", "8", "--graph-nodes", "30"], "needs a graph goal"),
+        (vec!["--level", "8", "--graph", "sideways"], "big, small or any"),
+    ] {
+        let mut all = vec!["design", &cube5, "--pieces", "4", "--out", "x"];
+        all.extend(args);
+        let run = interlock(d, &all);
+        assert_eq!(run.code, 2, "{all:?}: {}", run.stderr);
+        assert!(run.stderr.contains(message), "{all:?}: {}", run.stderr);
+    }
+}

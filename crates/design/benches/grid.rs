@@ -9,7 +9,9 @@
 //! * `figures`: every figure model of the paper at its K and 1.25× its level (60 s each);
 //! * `shapes`: K4 L8 and K6 L12 on 20 shapes of `interlock_testkit::generated_shape` (60 s each);
 //! * `records`: a hunt (`--level max`) on every Table 2 size and K and every figure model; prints
-//!   the README's records table (best level in the cap, the paper's level, the time to reach it).
+//!   the README's records table (best level in the cap, the paper's level, the time to reach it);
+//! * `graph`: the 5×5×5 E1 cube, K4 L8, with a kernel graph of ≥ 300 nodes (`--graph big
+//!   --graph-nodes 300`) and ≤ 15 (`small`), seeds 1 to 3 (60 s each); the row gives the nodes.
 //!
 //! All but `table2max` and `records` run by default. `INTERLOCK_BENCH_SECONDS` caps every case
 //! (records: 600 s for Table 2, 60 s for the figures); `INTERLOCK_BENCH_FILTER` keeps the cases
@@ -17,7 +19,9 @@
 
 use std::time::Duration;
 
-use interlock_design::{DesignOptions, DesignOutcome, HUNT, NoProgress, design, verify_design, without_voxel};
+use interlock_design::{
+    DesignOptions, DesignOutcome, GraphGoal, HUNT, NoProgress, design, verify_design, without_voxel,
+};
 use interlock_model::{Puzzle, read_volume};
 use interlock_testkit::{generated_shape, reference_dir};
 
@@ -31,6 +35,9 @@ struct Case {
     seconds: f64,
     /// The paper's level for this shape and K, for the records table.
     paper: Option<usize>,
+    /// A graph goal and its node bound.
+    graph: Option<(GraphGoal, usize)>,
+    seed: u64,
 }
 
 /// The figure models of the paper: volume, K, the paper's level.
@@ -63,7 +70,7 @@ fn main() {
     let cube = |n: usize| format!("tbl_2_cubes_compare/Cube_{n}x{n}x{n}_E1.vol");
     let mut cases: Vec<Case> = Vec::new();
     let mut add = |label: String, shape: Puzzle, pieces, target, seconds: f64, paper| {
-        cases.push(Case { label, shape, pieces, target, seconds: cap.unwrap_or(seconds), paper })
+        cases.push(Case { label, shape, pieces, target, seconds: cap.unwrap_or(seconds), paper, graph: None, seed: 1 })
     };
     if want("table3") {
         let path = "tbl_3_cubes_performance/Cube_5x5x5_E1.vol";
@@ -97,6 +104,17 @@ fn main() {
             }
         }
     }
+    let mut graph_cases = Vec::new();
+    if want("graph") {
+        let path = "tbl_3_cubes_performance/Cube_5x5x5_E1.vol";
+        for (goal, bound) in [(GraphGoal::Big, 300), (GraphGoal::Small, 15)] {
+            for seed in 1..=3 {
+                let label = format!("{path} graph {} {bound} seed {seed}", goal.name());
+                let (shape, seconds, graph) = (load(path), cap.unwrap_or(60.0), Some((goal, bound)));
+                graph_cases.push(Case { label, shape, pieces: 4, target: Some(8), seconds, paper: None, graph, seed });
+            }
+        }
+    }
     if want("records") {
         for (n, levels) in TABLE2 {
             for (i, l) in levels.into_iter().enumerate() {
@@ -107,6 +125,7 @@ fn main() {
             add(path.into(), load(path), k, None, 60.0, Some(l));
         }
     }
+    cases.extend(graph_cases);
     if let Ok(filter) = std::env::var("INTERLOCK_BENCH_FILTER") {
         cases.retain(|c| c.label.contains(&filter));
     }
@@ -175,7 +194,10 @@ fn main() {
 /// One design run of the bench.
 fn run(case: &Case) -> DesignOutcome {
     let mut o = DesignOptions::new(case.pieces, case.target.unwrap_or(HUNT));
-    o.seed = 1;
+    o.seed = case.seed;
+    if let Some((goal, bound)) = case.graph {
+        (o.graph, o.graph_nodes) = (goal, Some(bound));
+    }
     o.time_limit = Some(Duration::from_secs_f64(case.seconds));
     design(&case.shape, &o, &NoProgress).expect("valid request")
 }
@@ -189,7 +211,10 @@ fn report(case: &Case, out: &DesignOutcome, records: &mut Vec<Record>) {
     let shape = out.emptied.map_or(case.shape.clone(), |c| without_voxel(&case.shape, c));
     let verified = match &out.puzzle {
         Some(p) => match verify_design(&shape, p, case.pieces, case.target.unwrap_or(1)) {
-            Ok(v) => format!("ok (level {})", v.level),
+            Ok(v) => match (case.graph, v.analysis.kernel_stats()) {
+                (Some(_), Some(k)) => format!("ok (level {}, kernel graph {} nodes)", v.level, k.nodes),
+                _ => format!("ok (level {})", v.level),
+            },
             Err(e) => e.to_string(),
         },
         None => "no puzzle".into(),

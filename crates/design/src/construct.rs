@@ -26,6 +26,7 @@ pub(crate) struct ConstructSettings {
     pub beam_width: usize,
     pub candidates_per_state: usize,
     pub budget: usize,
+    pub goal: evaluate::Goal,
 }
 
 struct Partial {
@@ -85,7 +86,7 @@ pub(crate) fn construct(
             evaluations.fetch_add(unique.len() as u64, Ordering::Relaxed);
             if final_stage {
                 done.extend(score_all(unique, stop, |slot, p| {
-                    evaluate::complete(slot, p, settings.budget, Score::floor(1), stop)
+                    evaluate::complete(slot, p, settings.budget, Score::floor(1), stop, settings.goal)
                 }));
             } else {
                 scored

@@ -22,6 +22,12 @@ pub enum DesignError {
     /// The target level is below 1.
     #[error("target level {0}: the level of difficulty is at least 1")]
     BadLevel(usize),
+    /// A graph goal without a target level (a hunt).
+    #[error("a graph goal keeps the level at least the target: give a target level, not max")]
+    GraphWithoutLevel,
+    /// A bound on the kernel graph's nodes without a graph goal.
+    #[error("a bound on the kernel graph's nodes needs a graph goal (big or small)")]
+    NodesWithoutGraph,
     /// The filled voxels are not one 6-connected shape.
     #[error("the shape is not 6-connected ({components} parts); pieces cut from it could not hold together")]
     ShapeNotConnected {

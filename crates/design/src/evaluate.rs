@@ -4,6 +4,7 @@
 use interlock_model::Puzzle;
 use interlock_solver::{Completion, KernelGraph, LockState, Solver, SolverOptions};
 
+use crate::GraphGoal;
 use crate::stop::Stop;
 
 /// A solver kept by one worker across candidates, so an evaluation reuses its buffers.
@@ -58,8 +59,13 @@ pub(crate) fn intermediate(slot: &mut SolverSlot, puzzle: &Puzzle, budget: usize
 /// How good a complete puzzle is: its level first, then fewer nearest targets (configurations
 /// at distance level − 1 from which a group comes out), which guides the local search across
 /// plateaus of equal level: when the last of them is gone, the level goes up.
+///
+/// With a [`GraphGoal`], a puzzle at the target level or above comes first, ordered by its kernel
+/// graph (larger or smaller), whatever its level: the level is then a bound, the graph the aim.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub(crate) struct Score {
+    /// `(at the target, the graph's key)` under a graph goal; `(false, 0)` without one.
+    pub graph: (bool, i64),
     pub level: usize,
     pub fewer_nearest_targets: std::cmp::Reverse<usize>,
 }
@@ -67,7 +73,39 @@ pub(crate) struct Score {
 impl Score {
     /// The lowest score of a puzzle of `level`.
     pub(crate) fn floor(level: usize) -> Score {
-        Score { level, fewer_nearest_targets: std::cmp::Reverse(usize::MAX) }
+        Score { graph: (false, i64::MIN), level, fewer_nearest_targets: std::cmp::Reverse(usize::MAX) }
+    }
+
+    /// The score of a puzzle of `level` with `nearest` nearest targets and a kernel graph of
+    /// `nodes` nodes (Table 1's count), under `goal`.
+    pub(crate) fn new(level: usize, nearest: usize, nodes: usize, goal: Goal) -> Score {
+        let nodes = i64::try_from(nodes).unwrap_or(i64::MAX);
+        let graph = match goal.graph {
+            GraphGoal::Any => (false, 0),
+            _ if level < goal.target_level => (false, 0),
+            GraphGoal::Big => (true, nodes),
+            GraphGoal::Small => (true, -nodes),
+        };
+        Score { graph, level, fewer_nearest_targets: std::cmp::Reverse(nearest) }
+    }
+
+    /// The kernel graph's nodes, when the score ranks by them.
+    pub(crate) fn graph_nodes(&self) -> Option<usize> {
+        self.graph.0.then(|| usize::try_from(self.graph.1.unsigned_abs()).unwrap_or(usize::MAX))
+    }
+}
+
+/// What a run ranks puzzles by: the graph goal and the level it applies from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Goal {
+    pub graph: GraphGoal,
+    pub target_level: usize,
+}
+
+impl Goal {
+    /// The goal of `options`.
+    pub(crate) fn of(options: &crate::DesignOptions) -> Goal {
+        Goal { graph: options.graph, target_level: options.target_level }
     }
 }
 
@@ -79,6 +117,7 @@ pub(crate) fn complete(
     budget: usize,
     at_least: Score,
     stop: &Stop,
+    goal: Goal,
 ) -> Option<Score> {
     let solver = slot.load(puzzle, budget, stop)?;
     if !solver.lock_state().is_interlocking() {
@@ -88,7 +127,7 @@ pub(crate) fn complete(
     let level = kernel.level()?;
     let g = kernel.graph();
     let nearest = g.targets().filter(|&t| g.depth(t) as usize + 1 == level).count();
-    let score = Score { level, fewer_nearest_targets: std::cmp::Reverse(nearest) };
+    let score = Score::new(level, nearest, kernel.stats().nodes, goal);
     if score < at_least {
         return None;
     }

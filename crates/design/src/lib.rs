@@ -87,6 +87,59 @@ pub struct DesignOptions {
     /// Accept only puzzles whose pieces go together in exactly one way (checked with the
     /// assembler whenever a puzzle would become the best so far).
     pub unique: bool,
+    /// What to make of the kernel graph once the level is reached (the paper's user study: a
+    /// larger kernel graph took longer to solve at the same level).
+    pub graph: GraphGoal,
+    /// With a graph goal: stop as soon as the kernel graph has at least (`Big`) or at most
+    /// (`Small`) this many nodes; without, the search runs to its time limit.
+    pub graph_nodes: Option<usize>,
+}
+
+/// What a design makes of the kernel graph beside the level. With `Big` or `Small`, the level
+/// is a bound (at least the target) and the kernel graph's size (Table 1's node count) the aim:
+/// a maze to get lost in, or a clean sequential puzzle.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum GraphGoal {
+    /// The level alone.
+    #[default]
+    Any,
+    /// As large a kernel graph as the time allows.
+    Big,
+    /// As small a kernel graph as the time allows.
+    Small,
+}
+
+impl GraphGoal {
+    /// Its name: `any`, `big`, `small`.
+    pub fn name(self) -> &'static str {
+        match self {
+            GraphGoal::Any => "any",
+            GraphGoal::Big => "big",
+            GraphGoal::Small => "small",
+        }
+    }
+
+    /// Whether a kernel graph of `nodes` nodes meets the stop bound `bound`.
+    fn meets(self, nodes: usize, bound: usize) -> bool {
+        match self {
+            GraphGoal::Any => true,
+            GraphGoal::Big => nodes >= bound,
+            GraphGoal::Small => nodes <= bound,
+        }
+    }
+}
+
+impl std::str::FromStr for GraphGoal {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<GraphGoal, String> {
+        match s {
+            "any" => Ok(GraphGoal::Any),
+            "big" => Ok(GraphGoal::Big),
+            "small" => Ok(GraphGoal::Small),
+            other => Err(format!("graph {other:?}: give big, small or any")),
+        }
+    }
 }
 
 impl DesignOptions {
@@ -105,6 +158,8 @@ impl DesignOptions {
             steps_per_round: 150,
             patience: 300,
             unique: false,
+            graph: GraphGoal::Any,
+            graph_nodes: None,
         }
     }
 }
@@ -181,7 +236,7 @@ struct Run<'a> {
     stop: Stop,
     evaluations: AtomicU64,
     trials: u64,
-    best: Option<(Puzzle, usize)>,
+    best: Option<(Puzzle, Score)>,
     history: Vec<(f64, usize)>,
 }
 
@@ -204,17 +259,35 @@ impl Run<'_> {
         self.stop.now()
     }
 
+    /// Whether the best puzzle has the target level.
     fn reached(&self) -> bool {
-        self.best.as_ref().is_some_and(|b| b.1 >= self.options.target_level)
+        self.best.as_ref().is_some_and(|b| b.1.level >= self.options.target_level)
     }
 
-    fn offer(&mut self, puzzle: Puzzle, level: usize) {
+    /// Whether the run can stop: the level is reached and, under a graph goal, its bound met
+    /// (without a bound, a graph goal runs to the time limit).
+    fn done(&self) -> bool {
+        let goal = self.options.graph;
+        self.reached()
+            && (goal == GraphGoal::Any
+                || self.options.graph_nodes.is_some_and(|bound| {
+                    self.best.as_ref().and_then(|b| b.1.graph_nodes()).is_some_and(|n| goal.meets(n, bound))
+                }))
+    }
+
+    /// Keeps `puzzle` when it is better: a higher level or, under a graph goal, a higher score.
+    fn offer(&mut self, puzzle: Puzzle, score: Score) {
         let deadline = self.stop.deadline();
-        let better = self.best.as_ref().is_none_or(|b| level > b.1);
+        let better = self
+            .best
+            .as_ref()
+            .is_none_or(|b| if self.options.graph == GraphGoal::Any { score.level > b.1.level } else { score > b.1 });
         if better && (!self.options.unique || assembly_is_unique(&puzzle, deadline) == Some(true)) {
-            self.history.push((self.start.elapsed().as_secs_f64(), level));
-            self.progress.improved(&puzzle, level);
-            self.best = Some((puzzle, level));
+            if self.best.as_ref().is_none_or(|b| score.level > b.1.level) {
+                self.history.push((self.start.elapsed().as_secs_f64(), score.level));
+            }
+            self.progress.improved(&puzzle, score.level);
+            self.best = Some((puzzle, score));
         }
     }
 
@@ -223,7 +296,7 @@ impl Run<'_> {
             seconds: self.start.elapsed().as_secs_f64(),
             trials: self.trials,
             evaluations: self.evaluations.load(Ordering::Relaxed),
-            best_level: self.best.as_ref().map_or(0, |b| b.1),
+            best_level: self.best.as_ref().map_or(0, |b| b.1.level),
             best_found_at: self.history.last().map(|h| h.0),
         });
     }
@@ -233,6 +306,7 @@ impl Run<'_> {
             seed: self.options.seed,
             steps_per_round: self.options.steps_per_round,
             budget: self.options.budget,
+            goal: evaluate::Goal::of(self.options),
         }
     }
 
@@ -242,13 +316,13 @@ impl Run<'_> {
         let mut chains = vec![start; self.options.chains.max(1)];
         let mut score = chains[0].1;
         let mut stale = 0;
-        while !self.reached() && !self.timed_out() && patience.is_none_or(|p| stale < p) {
+        while !self.done() && !self.timed_out() && patience.is_none_or(|p| stale < p) {
             modify::round(&mut chains, *first_round, self.modify_settings(), &self.stop, &self.evaluations);
             *first_round += 1;
             let (best, s) = modify::best(&chains);
             stale = if *s > score { 0 } else { stale + 1 };
             score = score.max(*s);
-            self.offer(best.clone(), s.level);
+            self.offer(best.clone(), *s);
             self.report();
         }
     }
@@ -256,7 +330,7 @@ impl Run<'_> {
     fn outcome(self) -> DesignOutcome {
         let reached = self.reached();
         let (puzzle, level) = match self.best {
-            Some((p, l)) => (Some(p), l),
+            Some((p, score)) => (Some(p), score.level),
             None => (None, 0),
         };
         DesignOutcome {
@@ -328,6 +402,24 @@ pub fn without_voxel(shape: &Puzzle, cell: interlock_model::Cell) -> Puzzle {
     Puzzle::new(shape.dims(), shape.voxel_size(), labels).unwrap_or_else(|_| shape.clone())
 }
 
+/// The level and graph goal of `options`: a level of 1 or more; a graph goal needs a target
+/// level (it ranks puzzles at that level or above) and a node bound needs a graph goal.
+///
+/// # Errors
+/// [`DesignError::BadLevel`], [`DesignError::GraphWithoutLevel`], [`DesignError::NodesWithoutGraph`].
+pub fn check_goal(options: &DesignOptions) -> Result<(), DesignError> {
+    if options.target_level < 1 {
+        return Err(DesignError::BadLevel(options.target_level));
+    }
+    if options.graph != GraphGoal::Any && options.target_level == HUNT {
+        return Err(DesignError::GraphWithoutLevel);
+    }
+    if options.graph_nodes.is_some() && options.graph == GraphGoal::Any {
+        return Err(DesignError::NodesWithoutGraph);
+    }
+    Ok(())
+}
+
 /// Whether [`design`] takes `options` for a shape of `filled` voxels: K from 2 to the solver's
 /// limit and at most half the voxels (every piece needs room to be carved), a level of 1 or
 /// more. Front ends ask before they start a run, so a bad request is refused at once with the
@@ -342,9 +434,7 @@ pub fn check_request(filled: usize, options: &DesignOptions) -> Result<(), Desig
     if options.pieces * 2 > filled {
         return Err(DesignError::TooManyPieces { pieces: options.pieces, voxels: filled, max: filled / 2 });
     }
-    if options.target_level < 1 {
-        return Err(DesignError::BadLevel(options.target_level));
-    }
+    check_goal(options)?;
     let max = interlock_solver::MAX_SOLVER_PIECES;
     if options.pieces > max {
         return Err(interlock_solver::SolveError::TooManyPieces { count: options.pieces, max }.into());
@@ -394,12 +484,13 @@ fn design_shape(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress
     let shape = shape.clone();
     let mut run = Run::new(options, progress);
     let mut modify_round = 0;
-    while !run.reached() && !run.timed_out() {
+    while !run.done() && !run.timed_out() {
         let settings = ConstructSettings {
             seed: options.seed,
             beam_width: options.beam_width,
             candidates_per_state: options.candidates,
             budget: options.budget,
+            goal: evaluate::Goal::of(options),
         };
         let found = construct(&shape, options.pieces, run.trials, settings, &run.stop, &run.evaluations);
         run.trials += 1;
@@ -407,7 +498,7 @@ fn design_shape(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress
             run.report();
             continue;
         };
-        run.offer(p.clone(), score.level);
+        run.offer(p.clone(), score);
         run.report();
         run.improve((p, score), &mut modify_round, Some(options.patience));
     }
@@ -422,7 +513,7 @@ fn design_shape(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress
 pub fn modify(puzzle: &Puzzle, options: &DesignOptions, progress: &dyn Progress) -> Result<DesignOutcome, DesignError> {
     let score = modify_start(puzzle, options)?;
     let mut run = Run::new(options, progress);
-    run.offer(puzzle.clone(), score.level);
+    run.offer(puzzle.clone(), score);
     run.report();
     let mut modify_round = 0;
     run.improve((puzzle.clone(), score), &mut modify_round, None);
@@ -431,10 +522,16 @@ pub fn modify(puzzle: &Puzzle, options: &DesignOptions, progress: &dyn Progress)
 
 /// The checks of [`modify`] and the score of its starting puzzle.
 fn modify_start(puzzle: &Puzzle, options: &DesignOptions) -> Result<Score, DesignError> {
-    if options.target_level < 1 {
-        return Err(DesignError::BadLevel(options.target_level));
-    }
+    check_goal(options)?;
     verify_design(puzzle, puzzle, puzzle.num_pieces(), 1).map_err(DesignError::InvalidStart)?;
-    evaluate::complete(&mut evaluate::SolverSlot::default(), puzzle, options.budget, Score::floor(1), &Stop::default())
-        .ok_or(DesignError::StartTooLarge { budget: options.budget })
+    let goal = evaluate::Goal::of(options);
+    evaluate::complete(
+        &mut evaluate::SolverSlot::default(),
+        puzzle,
+        options.budget,
+        Score::floor(1),
+        &Stop::default(),
+        goal,
+    )
+    .ok_or(DesignError::StartTooLarge { budget: options.budget })
 }

@@ -44,7 +44,7 @@ pub struct LineBest {
 
 impl LineBest {
     fn score(&self) -> Score {
-        Score { level: self.level, fewer_nearest_targets: Reverse(self.nearest_targets) }
+        Score { graph: (false, 0), level: self.level, fewer_nearest_targets: Reverse(self.nearest_targets) }
     }
 
     /// The order the lines agree on: level, then fewer nearest targets (ties go to the lower
@@ -107,6 +107,11 @@ impl LineContext {
     /// A Modify run's starting puzzle.
     pub fn start(&self) -> Option<&LineBest> {
         self.start.as_ref()
+    }
+
+    /// What the lines rank puzzles by: the level alone (a graph goal is not run on lines).
+    fn goal(&self) -> crate::evaluate::Goal {
+        crate::evaluate::Goal { graph: crate::GraphGoal::Any, target_level: self.options.target_level }
     }
 
     /// The settings.
@@ -190,6 +195,7 @@ impl SearchLine {
             seed: derive_seed(options.seed, &[0x6c69_6e65, self.number]),
             steps_per_round: options.steps_per_round,
             budget: options.budget,
+            goal: cx.goal(),
         };
         for _ in 0..UNIT_ROUNDS {
             if self.chains.is_empty() || cx.reached(self.best.as_ref()) || cx.stopped() || self.stale >= patience {
@@ -218,6 +224,7 @@ impl SearchLine {
                     beam_width: cx.options.beam_width,
                     candidates_per_state: cx.options.candidates,
                     budget: cx.options.budget,
+                    goal: cx.goal(),
                 };
                 let trial = self.number + self.lines * self.trials;
                 self.trials += 1;

@@ -24,6 +24,7 @@ pub(crate) struct ModifySettings {
     pub seed: u64,
     pub steps_per_round: usize,
     pub budget: usize,
+    pub goal: crate::evaluate::Goal,
 }
 
 /// Pieces stay within this factor of the average size, so Modify does not starve one piece to
@@ -76,7 +77,7 @@ pub(crate) fn round(
                 }
                 let Some(cand) = propose(&cur, &mut rng) else { continue };
                 evaluations.fetch_add(1, Ordering::Relaxed);
-                if let Some(s) = evaluate::complete(&mut slot, &cand, settings.budget, cur_score, stop) {
+                if let Some(s) = evaluate::complete(&mut slot, &cand, settings.budget, cur_score, stop, settings.goal) {
                     cur = cand;
                     cur_score = s;
                 }

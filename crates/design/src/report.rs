@@ -150,6 +150,12 @@ pub struct DesignReport {
     pub seed: u64,
     /// The time limit.
     pub time_limit_seconds: f64,
+    /// The graph goal (`big`, `small`), when there is one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub graph: Option<String>,
+    /// Its stop bound on the kernel graph's nodes, when there is one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub graph_nodes: Option<usize>,
     /// The level of the written puzzle, `None` without one.
     pub level: Option<usize>,
     /// Set while a hunt is still running (the report of its best so far).
@@ -173,6 +179,8 @@ impl DesignReport {
             target_level: TargetLevel::of(options),
             seed: options.seed,
             time_limit_seconds,
+            graph: (options.graph != crate::GraphGoal::Any).then(|| options.graph.name().to_string()),
+            graph_nodes: options.graph_nodes,
             level: None,
             in_progress: None,
             search: None,

@@ -14,4 +14,4 @@ mod report;
 
 pub use dot::{complete_graph_dot, kernel_graph_dot};
 pub use motion::{format_g9, motion_xml};
-pub use report::{CompleteSizes, FileReport, KernelGraphStatus, KernelSizes, State, StepReport};
+pub use report::{CompleteSizes, FileReport, KernelGraphStatus, KernelMaze, KernelSizes, State, StepReport};

@@ -33,6 +33,31 @@ pub struct KernelSizes {
     pub targets: usize,
 }
 
+/// How much of a maze the kernel graph is ([`interlock_solver::MazeStats`]).
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
+pub struct KernelMaze {
+    /// Configurations on some shortest path from the assembled state to a nearest target.
+    pub on_shortest_paths: usize,
+    /// Configurations on none: every move into them leads away from a shortest solution.
+    pub dead_ends: usize,
+    /// Links at each configuration of the chosen shortest path, assembled state first.
+    pub branching: Vec<usize>,
+    /// Their mean.
+    pub mean_branching: f64,
+}
+
+impl KernelMaze {
+    /// The maze of `analysis`'s kernel graph, when it was built whole and has a target.
+    pub fn of(analysis: &Analysis) -> Option<KernelMaze> {
+        analysis.kernel.maze().map(|m| KernelMaze {
+            on_shortest_paths: m.on_shortest_paths,
+            dead_ends: m.dead_ends,
+            mean_branching: (m.mean_branching() * 1000.0).round() / 1000.0,
+            branching: m.branching,
+        })
+    }
+}
+
 /// Why a report has no kernel graph sizes although the level is known.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
@@ -106,6 +131,9 @@ pub struct FileReport {
     /// Present when the level is known but the kernel graph was not built whole.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub kernel_graph_status: Option<KernelGraphStatus>,
+    /// Dead ends and branching of the kernel graph, when it was built whole and has a target.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kernel_maze: Option<KernelMaze>,
     /// Complete graph sizes, when the disassembly finished.
     pub complete_graph: Option<CompleteSizes>,
     /// Whether the puzzle comes apart into single pieces.
@@ -182,6 +210,7 @@ impl FileReport {
         r.lock_state = Some(analysis.lock_state.name());
         r.level = analysis.level;
         r.kernel_graph = KernelSizes::of(analysis);
+        r.kernel_maze = KernelMaze::of(analysis);
         if !analysis.kernel.is_complete() {
             r.kernel_graph_status = Some(KernelGraphStatus::OverKernelBudget);
         }

@@ -20,6 +20,28 @@ pub struct KernelStats {
     pub targets: usize,
 }
 
+/// How much of a maze the kernel graph is (the paper's user study found two puzzles of the same
+/// level took five times as long to solve when one kernel graph had 307 nodes and the other 11:
+/// more configurations to get lost in).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MazeStats {
+    /// Configurations on some shortest path from the assembled state to a nearest target
+    /// (a target at distance level − 1).
+    pub on_shortest_paths: usize,
+    /// Configurations on none: every move into them leads away from a shortest solution.
+    pub dead_ends: usize,
+    /// Along the chosen shortest path (assembled state first, nearest target last), the links
+    /// at each configuration: the moves a solver can choose from there.
+    pub branching: Vec<usize>,
+}
+
+impl MazeStats {
+    /// The mean of [`MazeStats::branching`].
+    pub fn mean_branching(&self) -> f64 {
+        self.branching.iter().sum::<usize>() as f64 / self.branching.len().max(1) as f64
+    }
+}
+
 /// The kernel graph of a puzzle: the full-phase search from the assembled state.
 #[derive(Clone, Debug)]
 pub struct KernelGraph {
@@ -59,5 +81,21 @@ impl KernelGraph {
     /// included; `None` when no group can ever be removed.
     pub fn level(&self) -> Option<usize> {
         self.nearest_target().map(|t| self.graph.depth(t) as usize + 1)
+    }
+
+    /// The maze statistics of a whole kernel graph with a target (`None` otherwise). A
+    /// configuration `v` is on a shortest path to a nearest target when its depth plus its
+    /// distance to the nearest targets is their depth (two breadth-first searches).
+    pub fn maze(&self) -> Option<MazeStats> {
+        let g = &self.graph;
+        let target = self.nearest_target().filter(|_| self.is_complete())?;
+        let depth = g.depth(target);
+        let nearest: Vec<NodeId> = g.targets().filter(|&t| g.depth(t) == depth).collect();
+        let to_nearest = g.distances_from(nearest);
+        let on_shortest_paths =
+            (0..g.len() as NodeId).filter(|&v| to_nearest[v as usize].is_some_and(|d| g.depth(v) + d == depth)).count();
+        let adjacency = g.adjacency();
+        let branching = g.path_to(target).iter().map(|&v| adjacency[v as usize].len()).collect();
+        Some(MazeStats { on_shortest_paths, dead_ends: g.len() - on_shortest_paths, branching })
     }
 }

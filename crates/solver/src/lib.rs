@@ -57,7 +57,7 @@ pub use error::SolveError;
 pub use expand::Removal;
 pub use expander::Expander;
 pub use interlocking::LockState;
-pub use kernel_graph::{KernelGraph, KernelStats};
+pub use kernel_graph::{KernelGraph, KernelStats, MazeStats};
 pub use level::LevelSearch;
 pub use plan::{Plan, PlanStep};
 pub use play::{IllegalMove, MAX_DISTANCE, MoveOutcome};

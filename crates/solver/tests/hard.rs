@@ -154,3 +154,51 @@ fn chained_locks_have_the_level_of_their_coupled_mazes() {
     assert!(stuck < locks.len() / 2, "{stuck} of {} never come apart", locks.len());
     assert_eq!(locks.last().map(ChainedLock::level_by_model), Some(Some(107)));
 }
+
+/// The maze statistics against an independent count: every shortest path from the assembled
+/// state to a nearest target enumerated (depth-first, links of the kernel graph), and the
+/// configurations on one of them collected; the rest are the dead ends. On the user study's
+/// puzzles (the supplementary's small and big graphs) and the cubes of Table 2.
+#[test]
+fn dead_ends_are_the_configurations_on_no_shortest_path() {
+    fn on_paths(adj: &[Vec<u32>], v: u32, left: u32, ends: &[bool], path: &mut Vec<u32>, seen: &mut [bool]) {
+        path.push(v);
+        if left == 0 {
+            if ends[v as usize] {
+                for &p in path.iter() {
+                    seen[p as usize] = true;
+                }
+            }
+        } else {
+            for &w in &adj[v as usize] {
+                if !path.contains(&w) {
+                    on_paths(adj, w, left - 1, ends, path, seen);
+                }
+            }
+        }
+        path.pop();
+    }
+    let rows: Vec<_> = interlock_testkit::expected_rows()
+        .into_iter()
+        .filter(|r| r.kernel[0] <= 40 && (r.puzzle.contains("user_study") || r.puzzle.contains("tbl_2")))
+        .collect();
+    assert!(rows.len() >= 5, "{} small reference graphs", rows.len());
+    let mut some_dead = false;
+    for row in rows {
+        let puzzle = interlock_model::read_puzzle(&row.path()).expect("reads");
+        let kernel = interlock_solver::Solver::new(&puzzle, Default::default()).and_then(|mut s| s.kernel_graph());
+        let kernel = kernel.expect("the kernel graph");
+        let maze = kernel.maze().expect("a whole graph with a target");
+        let g = kernel.graph();
+        let depth = g.depth(kernel.nearest_target().expect("a target"));
+        let ends: Vec<bool> = (0..g.len() as u32).map(|v| g.removal(v).is_some() && g.depth(v) == depth).collect();
+        let mut seen = vec![false; g.len()];
+        on_paths(&g.adjacency(), 0, depth, &ends, &mut Vec::new(), &mut seen);
+        let on = seen.iter().filter(|&&s| s).count();
+        assert_eq!((maze.on_shortest_paths, maze.dead_ends), (on, g.len() - on), "{}", row.puzzle);
+        assert_eq!(maze.branching.len(), row.level, "{}: the path has level configurations", row.puzzle);
+        assert!(maze.branching.iter().all(|&b| b >= 1), "{}", row.puzzle);
+        some_dead |= maze.dead_ends > 0;
+    }
+    assert!(some_dead, "some reference graph has dead ends");
+}

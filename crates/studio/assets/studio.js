@@ -110,13 +110,19 @@ $('run-design').onclick = () => {
     shape: { dims: g.dims, labels: Array.from(g.labels), name: page.verdict?.name ?? 'puzzle' },
     pieces: Number($('k').value), level: hunt ? null : Number($('target').value),
     unique: $('unique').checked, seed: Number($('seed').value) || 0, seconds: Number($('seconds').value),
+    graph: hunt ? null : ($('graph').value || null),
   }, 'Design');
 };
 $('run-modify').onclick = () => jobs.start('/api/design', {
   modify: true, level: $('hunt').checked ? null : Number($('target').value),
   unique: $('unique').checked, seed: Number($('seed').value) || 0, seconds: Number($('seconds').value),
+  graph: $('hunt').checked ? null : ($('graph').value || null),
 }, 'Modify');
-$('hunt').addEventListener('change', (e) => { $('target').disabled = e.target.checked; });
+$('hunt').addEventListener('change', (e) => {
+  $('target').disabled = e.target.checked;
+  // A graph goal keeps the level at the target: a hunt has none.
+  $('graph').disabled = e.target.checked;
+});
 
 // Files: the picker or a drop; the server reads them with the CLI's readers.
 async function upload(file) {

@@ -228,6 +228,13 @@ struct DesignRequest {
     /// Time limit.
     #[serde(default)]
     seconds: Option<f64>,
+    /// `big` or `small`: shape the kernel graph once the level is reached.
+    #[serde(default)]
+    graph: Option<String>,
+    /// With `graph`: stop once the kernel graph has at least (big) or at most (small) this many
+    /// nodes.
+    #[serde(default)]
+    graph_nodes: Option<usize>,
 }
 
 fn one() -> u64 {
@@ -285,6 +292,12 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
         let mesh = studio.mesh_for(asked.start.dims());
         (asked, mesh, name)
     };
+    let mut asked = asked;
+    if let Some(g) = &request.graph {
+        asked.options.graph = g.parse().map_err(Refusal::unprocessable)?;
+    }
+    asked.options.graph_nodes = request.graph_nodes;
+    interlock_design::check_goal(&asked.options).map_err(|e| Refusal::unprocessable(e.to_string()))?;
     let pieces = asked.options.pieces;
     let studio = studio.clone();
     let job = studio.clone().jobs.start(move |job| {

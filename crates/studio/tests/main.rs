@@ -276,6 +276,32 @@ fn a_design_jobs_time_limit_is_refused_as_everywhere() {
     assert!(!text.contains("time limit 1000000000"), "the library took the studio's limit: {text}");
 }
 
+/// The page's "big maze / clean path" choice: a design job with a graph goal reports it, and a
+/// bad goal (or one on a hunt) is refused before the job starts.
+#[test]
+fn a_design_job_can_aim_at_a_small_kernel_graph() {
+    let addr = start(StudioOptions::default());
+    for bad in [json!({ "graph": "sideways", "level": 3 }), json!({ "graph": "big" })] {
+        let mut request = json!({ "shape": cube(4), "pieces": 3, "seconds": 30 });
+        request.as_object_mut().expect("object").extend(bad.as_object().expect("object").clone());
+        let (status, body) = post(addr, "/api/design", &request);
+        assert_eq!(status, 422, "{request}: {body}");
+    }
+    let request =
+        json!({ "shape": cube(4), "pieces": 3, "level": 3, "graph": "small", "graph_nodes": 8, "seconds": 60 });
+    let (status, started) = post(addr, "/api/design", &request);
+    assert_eq!(status, 202, "{started}");
+    let port = addr.port();
+    let (_, stream) = raw(addr, "GET", "/api/job/events", &format!("Host: 127.0.0.1:{port}\r\n"), b"");
+    let text = String::from_utf8_lossy(&stream);
+    let done = text.split("event: done").nth(1).unwrap_or_else(|| panic!("no done event: {text}"));
+    let data = done.lines().find_map(|l| l.strip_prefix("data: ")).expect("its data");
+    let result: Value = serde_json::from_str(data).expect("JSON");
+    assert_eq!(result["report"]["graph"], "small", "{result}");
+    assert!(result["verdict"]["kernel"]["nodes"].as_u64().is_some_and(|n| n <= 8), "{result}");
+    assert!(result["verdict"]["level"].as_u64().is_some_and(|l| l >= 3), "{result}");
+}
+
 #[test]
 fn cancel_stops_a_hunt() {
     let addr = start(StudioOptions::default());

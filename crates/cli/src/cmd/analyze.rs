@@ -266,6 +266,13 @@ pub(super) fn write_row(out: &mut impl Write, name: &str, r: &FileReport, plan: 
     };
     let k = r.pieces.map(|k| k.to_string()).unwrap_or_else(|| "-".into());
     writeln!(out, "{name:<44} {k:>2} {dims:>8} {level:>5}  {kernel:>16}  {complete:>11}  {state}")?;
+    if let Some(m) = r.kernel_maze.as_ref().filter(|_| plan) {
+        writeln!(
+            out,
+            "    kernel graph: {} configurations on shortest paths to a nearest target, {} dead ends; {:.2} moves to choose from on average along the plan's path",
+            m.on_shortest_paths, m.dead_ends, m.mean_branching
+        )?;
+    }
     if plan && !r.plan.is_empty() {
         for (i, s) in r.plan.iter().enumerate() {
             let pieces: Vec<String> = s.pieces.iter().map(|p| format!("P{p}")).collect();

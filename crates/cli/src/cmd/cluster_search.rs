@@ -36,6 +36,11 @@ pub fn modify(args: &ModifyArgs) -> anyhow::Result<Outcome> {
 /// Runs the lines of `job` on the cluster of `search`'s flags, as the module says. Every process
 /// must be started on the same shape (or puzzle) and settings.
 fn search(search: &SearchArgs, job: Job) -> anyhow::Result<Outcome> {
+    if search.graph.is_some() {
+        bail!(
+            "--graph is not supported with --cluster yet (the lines agree on the level alone); leave it out or design on one machine"
+        );
+    }
     let spec = cluster_spec(&search.cluster)?;
     // The timely workers run their lines' candidates on rayon's global pool: --jobs sizes it,
     // as it sizes the pool of a run on one machine.

@@ -91,6 +91,8 @@ impl Progress for Bar<'_> {
 /// translated, nothing is decided here.
 pub(super) fn request_from(mut request: Request, search: &SearchArgs, started: Instant) -> Request {
     request.options.target_level = search.level;
+    request.options.graph = search.graph.unwrap_or_default();
+    request.options.graph_nodes = search.graph_nodes;
     request = request.with(search.seed, search.unique, Some(ctrl_c_flag()));
     request.time_limit = search.time_limit;
     request.started = started;
