@@ -10,6 +10,10 @@
 //! * `shapes`: K4 L8 and K6 L12 on 20 shapes of `interlock_testkit::generated_shape` (60 s each);
 //! * `records`: a hunt (`--level max`) on every Table 2 size and K and every figure model; prints
 //!   the README's records table (best level in the cap, the paper's level, the time to reach it);
+//! * `wide4`, `wide6`, `wide8`: K4 L8, K6 L12, K8 L16 on the 60 shapes of
+//!   `interlock_testkit::wide_shape` (thin walls, arms, holes and tunnels, open rings, stairs
+//!   with overhangs, caves; up to 12 per axis, 300–900 voxels) and the five reference meshes
+//!   voxelised at 8 and 10 cells along their longest side (60 s each);
 //! * `graph`: the 5×5×5 E1 cube, K4 L8, with a kernel graph of ≥ 300 nodes (`--graph big
 //!   --graph-nodes 300`) and ≤ 15 (`small`), seeds 1 to 3 (60 s each); the row gives the nodes.
 //!
@@ -24,6 +28,34 @@ use interlock_design::{
 };
 use interlock_model::{Puzzle, read_volume};
 use interlock_testkit::{generated_shape, reference_dir};
+
+/// The wide set: 60 drawn shapes and the reference meshes voxelised at two resolutions.
+fn wide_shapes() -> Vec<(String, Puzzle)> {
+    let mut shapes: Vec<(String, Puzzle)> = (0..60)
+        .map(|i| {
+            let (family, shape) = interlock_testkit::wide_shape(1, i);
+            let d = shape.dims();
+            (format!("wide {i:2} {family} {}x{}x{} ({} voxels)", d.w, d.h, d.d, shape.filled_voxels()), shape)
+        })
+        .collect();
+    for name in [
+        "AngryBird_after_optimization",
+        "Cow_after_optimization",
+        "Moai",
+        "Pumpkin_after_optimization",
+        "Squirrel_after_optimization",
+    ] {
+        let mesh = interlock_mesh::read_mesh(&interlock_testkit::reference_mesh(name)).expect("a shipped mesh");
+        for n in [8, 10] {
+            let size = interlock_deform::GridSize::Resolution(n);
+            let Ok(v) = interlock_deform::voxelize_mesh(&mesh, name, size, false, 1, &|_| {}, None) else { continue };
+            let d = v.shape.dims();
+            let label = format!("mesh {name} {}x{}x{} ({} voxels)", d.w, d.h, d.d, v.shape.filled_voxels());
+            shapes.push((label, v.shape));
+        }
+    }
+    shapes
+}
 
 /// One design run of the bench.
 struct Case {
@@ -101,6 +133,13 @@ fn main() {
                 let (family, shape) = generated_shape(1, i);
                 let d = shape.dims();
                 add(format!("shape {i:2} {family} {}x{}x{}", d.w, d.h, d.d), shape, k, Some(l), 60.0, None);
+            }
+        }
+    }
+    for (group, k, l) in [("wide4", 4, 8), ("wide6", 6, 12), ("wide8", 8, 16)] {
+        if want(group) {
+            for (label, shape) in wide_shapes() {
+                add(label, shape, k, Some(l), 60.0, None);
             }
         }
     }

@@ -84,6 +84,18 @@ fn designs_on_varied_generated_shapes() {
 }
 
 #[test]
+fn designs_on_the_wide_shapes_one_of_each_kind() {
+    // Thin walls, arms, holes and tunnels, open rings, overhanging stairs, caves: K4 L8.
+    for i in 0..interlock_testkit::WIDE_FAMILIES.len() {
+        let (family, shape) = interlock_testkit::wide_shape(1, i);
+        let out = design(&shape, &options(4, 8, 1), &NoProgress).expect("valid request");
+        assert!(out.reached, "wide shape {i} ({family}) K4 L8");
+        let shape = out.emptied.map_or(shape.clone(), |c| interlock_design::without_voxel(&shape, c));
+        check(&shape, out.puzzle.as_ref().expect("puzzle"), 4, 8);
+    }
+}
+
+#[test]
 fn the_same_seed_gives_the_same_puzzle_on_one_and_two_threads() {
     let shape = volume("tbl_3_cubes_performance/Cube_5x5x5_E1.vol");
     let run = |threads: usize| {

@@ -10,6 +10,7 @@ mod maze;
 mod random;
 mod replay;
 mod shapes;
+mod wide_shapes;
 
 pub use agreement::best_agreement;
 pub use bombs::{gzip_repeated, zip_claiming, zip_deflated};
@@ -20,6 +21,7 @@ pub use maze::{PlateMaze, slider_lock};
 pub use random::{perturb_puzzle, random_puzzle};
 pub use replay::{ReplayError, ReplayStep, replay_plan, replay_solver_plan};
 pub use shapes::{SHAPE_FAMILIES, generated_shape, loose_cubes_in_box};
+pub use wide_shapes::{WIDE_FAMILIES, WIDE_VOXELS, wide_shape};
 
 use std::path::PathBuf;
 
