@@ -12,6 +12,14 @@ fn without_file(json: &str) -> serde_json::Value {
     v
 }
 
+/// [`without_file`], and without the kernel graph's maze statistics, which need the whole graph
+/// on one machine (a cluster counts it, it does not hold it).
+fn without_file_or_maze(json: &str) -> serde_json::Value {
+    let mut v = without_file(json);
+    v.as_object_mut().expect("object").remove("kernel_maze");
+    v
+}
+
 #[test]
 fn a_cluster_of_local_processes_reports_what_one_process_does() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -27,7 +35,7 @@ fn a_cluster_of_local_processes_reports_what_one_process_does() {
             assert_eq!(many.code, 0, "{}: {}", row.name(), many.stderr);
             assert_eq!(
                 without_file(&many.stdout),
-                without_file(&one.stdout),
+                without_file_or_maze(&one.stdout),
                 "{} on {processes}x{workers}",
                 row.name()
             );
