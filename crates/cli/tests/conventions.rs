@@ -59,8 +59,59 @@ fn errors_name_the_flag_that_fixes_them() {
     assert!(run.stderr.contains("--time-limit") && run.stderr.contains("--seed"), "{}", run.stderr);
 }
 
+/// The file names of every Markdown page in the repository (build folders aside).
+fn markdown_in(root: &std::path::Path) -> std::collections::BTreeSet<String> {
+    let mut names = std::collections::BTreeSet::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
+            let path = entry.path();
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if path.is_dir() && !name.starts_with('.') && !["target", "node_modules"].contains(&name.as_str()) {
+                stack.push(path);
+            } else if name.ends_with(".md") {
+                names.insert(name);
+            }
+        }
+    }
+    names
+}
+
+/// The `name.md` words of `text`.
+fn markdown_names(text: &str) -> Vec<String> {
+    text.match_indices(".md")
+        .filter(|(at, _)| !text[at + 3..].starts_with(|c: char| c.is_ascii_alphanumeric()))
+        .filter_map(|(at, _)| {
+            let start =
+                text[..at].rfind(|c: char| !(c.is_ascii_alphanumeric() || "_-".contains(c))).map_or(0, |i| i + 1);
+            (start < at).then(|| format!("{}.md", &text[start..at]))
+        })
+        .collect()
+}
+
+/// Whether the relative path `token`, taken from `crate_dir` (as `CARGO_MANIFEST_DIR`-relative
+/// paths are), leads out of `root`.
+fn escapes(root: &std::path::Path, crate_dir: &std::path::Path, token: &str) -> bool {
+    let depth = |p: &std::path::Path| p.components().count() as i64;
+    let Ok(crate_dir) = crate_dir.canonicalize() else { return false };
+    let Ok(root) = root.canonicalize() else { return false };
+    let mut level = depth(&crate_dir) - depth(&root);
+    for part in token.split('/') {
+        match part {
+            ".." => level -= 1,
+            "" | "." => {}
+            _ => break,
+        }
+        if level < 0 {
+            return true;
+        }
+    }
+    false
+}
+
 /// Every `docs/notes/<page>.md §N` that a source file cites names a page of the repository and a
-/// section `## N.` of it, and no file cites a design document from outside the repository.
+/// section `## N.` of it; every Markdown page a source names is in the repository, and no
+/// relative path leads out of it.
 #[test]
 fn every_design_note_the_code_cites_is_in_the_repository() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -78,6 +129,7 @@ fn every_design_note_the_code_cites_is_in_the_repository() {
     }
     let mut cited = 0;
     let mut failures = Vec::new();
+    let markdown = markdown_in(&root);
     // This file names the patterns it looks for.
     let this = root.join("crates/cli/tests/conventions.rs");
     for path in sources.iter().filter(|p| p.canonicalize().ok() != this.canonicalize().ok()) {
@@ -88,9 +140,19 @@ fn every_design_note_the_code_cites_is_in_the_repository() {
             .map(|l| l.trim_start().trim_start_matches("//!").trim_start_matches("///").trim_start_matches("//"))
             .collect::<Vec<_>>()
             .join(" ");
-        for outside in ["official-implementation.md", "peers.md", "rust-crates.md", "../shared"] {
-            if joined.contains(outside) {
-                failures.push(format!("{} cites {outside}, which a clone does not have", path.display()));
+        // Every Markdown page a source names is one the repository holds.
+        for page in markdown_names(&joined) {
+            if !markdown.contains(&page) {
+                failures.push(format!("{} cites {page}, which the repository does not hold", path.display()));
+            }
+        }
+        // No relative path leads out of the repository (to a folder beside the clone).
+        let crate_dir = path.ancestors().find(|a| a.join("Cargo.toml").is_file()).unwrap_or(&root);
+        for (at, _) in text.match_indices("../") {
+            let token: String =
+                text[at..].chars().take_while(|c| c.is_ascii_alphanumeric() || "./_-".contains(*c)).collect();
+            if escapes(&root, crate_dir, &token) {
+                failures.push(format!("{} names {token}, outside the repository", path.display()));
             }
         }
         for (at, _) in joined.match_indices("docs/notes/") {
