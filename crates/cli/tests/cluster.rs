@@ -141,20 +141,14 @@ fn a_killed_process_stops_the_other_with_a_clear_error() {
         let args = ["design", &cube5(), "--pieces", "4", "--level", "max", "--time-limit", "600", "--quiet"];
         args.iter().map(|s| s.to_string()).chain(["--out".to_string(), out.to_string()]).collect()
     };
-    let mut children = start_two(dir.path(), [hunt("out"), hunt("unused")]);
+    let children = start_two(dir.path(), [hunt("out"), hunt("unused")]);
     let start = std::time::Instant::now();
     while !dir.path().join("out/puzzle.puz").exists() {
         assert!(start.elapsed().as_secs() < 120, "a first best is written");
         std::thread::sleep(std::time::Duration::from_millis(100));
     }
     std::thread::sleep(std::time::Duration::from_secs(1));
-    children[1].kill().expect("kill -9");
-    let _ = children[1].wait();
-    let out = ends_within(children.remove(0), 30);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("process 0: lost the connection to process 1"), "{stderr}");
-    assert!(!stderr.contains("panicked") && !stderr.contains("timely"), "{stderr}");
+    kill_one(children, 1);
     let level = report(&dir.path().join("out"))["level"].as_u64().expect("level");
     let analysed = interlock(dir.path(), &["analyze", "--json", "out/puzzle.puz"]);
     assert_eq!(without_file(&analysed.stdout)["level"].as_u64(), Some(level), "the written best is whole");
@@ -167,14 +161,22 @@ fn a_killed_process_stops_the_other_with_a_clear_error() {
     let mut children = start_two(dir.path(), [count.clone(), count]);
     std::thread::sleep(std::time::Duration::from_secs(3));
     assert!(children[1].try_wait().expect("waits").is_none(), "the count is still running");
-    children[0].kill().expect("kill -9");
-    let _ = children[0].wait();
-    let out = ends_within(children.remove(1), 30);
+    let out = kill_one(children, 0);
+    assert!(out.stdout.is_empty(), "nothing on standard output: {}", String::from_utf8_lossy(&out.stdout));
+}
+
+/// Kills process `killed` of two with kill -9; the other stops within 30 s with exit 1 and one
+/// line naming the lost process, no panic and nothing of timely's. Its output.
+fn kill_one(mut children: Vec<std::process::Child>, killed: usize) -> std::process::Output {
+    children[killed].kill().expect("kill -9");
+    let _ = children[killed].wait();
+    let other = 1 - killed;
+    let out = ends_within(children.remove(other), 30);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("process 1: lost the connection to process 0"), "{stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    assert!(out.stdout.is_empty(), "nothing on standard output: {}", String::from_utf8_lossy(&out.stdout));
+    assert!(stderr.contains(&format!("process {other}: lost the connection to process {killed}")), "{stderr}");
+    assert!(!stderr.contains("panicked") && !stderr.contains("timely"), "{stderr}");
+    out
 }
 
 fn cube5() -> String {

@@ -218,13 +218,16 @@ impl Job {
         }
         let (start, emptied_first) = match (request.command, request.hidden_hole) {
             (Command::Modify, _) | (Command::Design, HiddenHole::IfNoRoom) => (request.start.clone(), None),
-            (Command::Design, policy) => match with_hidden_hole(&request.start.shape()) {
-                Some((holed, cell)) => (holed, Some(cell)),
-                None if policy == HiddenHole::WhenItFits && has_room_for_key(&request.start.shape()) => {
-                    (request.start.clone(), None)
+            (Command::Design, policy) => {
+                let shape = request.start.shape();
+                match with_hidden_hole(&shape) {
+                    Some((holed, cell)) => (holed, Some(cell)),
+                    None if policy == HiddenHole::WhenItFits && has_room_for_key(&shape) => {
+                        (request.start.clone(), None)
+                    }
+                    None => return Err(JobError::NoEnclosedVoxel),
                 }
-                None => return Err(JobError::NoEnclosedVoxel),
-            },
+            }
         };
         Ok(Job { request, start, emptied_first })
     }

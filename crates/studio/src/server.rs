@@ -77,7 +77,7 @@ fn refused(r: Refusal) -> Response {
 
 fn answer(result: Result<Verdict, Refusal>) -> Response {
     match result {
-        Ok(v) => json_text(StatusCode::OK, interlock_viewer::api::json_text(&v)),
+        Ok(v) => json_text(StatusCode::OK, interlock_output::json_line(&v)),
         Err(r) => refused(r),
     }
 }
@@ -103,7 +103,7 @@ async fn state(State(s): State<StudioState>) -> Response {
         Some(verdict) => api::State::Open { verdict: Box::new(verdict), limits },
         None => api::State::Empty { empty: true, limits },
     };
-    json_text(StatusCode::OK, interlock_viewer::api::json_text(&body))
+    json_text(StatusCode::OK, interlock_output::json_line(&body))
 }
 
 #[derive(Deserialize)]
@@ -272,7 +272,7 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
         ));
     }
     let target = request.level.unwrap_or(HUNT);
-    let (asked, mesh, name) = if request.modify {
+    let (mut asked, mesh, name) = if request.modify {
         let guard = lock(&studio.current);
         let Some(c) = guard.as_ref().filter(|c| c.puzzle.num_pieces() >= 2) else {
             return Err(Refusal::unprocessable("modify needs a puzzle of two or more pieces: design one first"));
@@ -292,7 +292,6 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
         let mesh = studio.mesh_for(asked.start.dims());
         (asked, mesh, name)
     };
-    let mut asked = asked;
     if let Some(g) = &request.graph {
         asked.options.graph = g.parse().map_err(Refusal::unprocessable)?;
     }
@@ -371,11 +370,11 @@ async fn job_events(State(s): State<StudioState>, ApiQuery(q): ApiQuery<JobQuery
 
 /// 202 with the id of the job just started.
 fn started(job: u64) -> Response {
-    json_text(StatusCode::ACCEPTED, interlock_viewer::api::json_text(&JobStarted { job }))
+    json_text(StatusCode::ACCEPTED, interlock_output::json_line(&JobStarted { job }))
 }
 
 async fn cancel(State(s): State<StudioState>) -> Response {
-    json_text(StatusCode::OK, interlock_viewer::api::json_text(&Cancelled { cancelled: s.0.jobs.cancel() }))
+    json_text(StatusCode::OK, interlock_output::json_line(&Cancelled { cancelled: s.0.jobs.cancel() }))
 }
 
 /// The header with the mechanical check of a smooth-pieces download.

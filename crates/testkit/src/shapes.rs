@@ -33,19 +33,19 @@ impl Draw {
 }
 
 /// Cells of a grid being drawn.
-struct Canvas {
-    dims: Dims,
-    filled: Vec<bool>,
+pub(crate) struct Canvas {
+    pub(crate) dims: Dims,
+    pub(crate) filled: Vec<bool>,
 }
 
 impl Canvas {
-    fn new(w: usize, h: usize, d: usize) -> Canvas {
+    pub(crate) fn new(w: usize, h: usize, d: usize) -> Canvas {
         let dims = Dims::new(w, h, d);
         Canvas { dims, filled: vec![false; dims.cells()] }
     }
 
     /// Sets every cell of the box `lo..hi` (clipped to the grid) to `value`.
-    fn fill(&mut self, lo: [usize; 3], hi: [usize; 3], value: bool) {
+    pub(crate) fn fill(&mut self, lo: [usize; 3], hi: [usize; 3], value: bool) {
         for z in lo[2]..hi[2].min(self.dims.d) {
             for y in lo[1]..hi[1].min(self.dims.h) {
                 for x in lo[0]..hi[0].min(self.dims.w) {
@@ -55,7 +55,7 @@ impl Canvas {
         }
     }
 
-    fn into_puzzle(self) -> Puzzle {
+    pub(crate) fn into_puzzle(self) -> Puzzle {
         let labels = self.filled.iter().map(|&f| u8::from(f)).collect();
         Puzzle::new(self.dims, [1.0; 3], labels).expect("invariant: a 0/1 grid within the limits")
     }

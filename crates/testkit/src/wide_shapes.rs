@@ -9,7 +9,7 @@
 
 use interlock_model::{Dims, Puzzle};
 
-use crate::shapes::Draw;
+use crate::shapes::{Canvas, Draw};
 
 /// The families [`wide_shape`] draws from, in the order the index cycles through them.
 pub const WIDE_FAMILIES: [&str; 6] =
@@ -18,34 +18,7 @@ pub const WIDE_FAMILIES: [&str; 6] =
 /// Fewest and most filled voxels of a wide shape.
 pub const WIDE_VOXELS: (usize, usize) = (300, 900);
 
-/// Cells being drawn.
-struct Grid {
-    dims: Dims,
-    filled: Vec<bool>,
-}
-
-impl Grid {
-    fn new(w: usize, h: usize, d: usize) -> Grid {
-        let dims = Dims::new(w, h, d);
-        Grid { dims, filled: vec![false; dims.cells()] }
-    }
-
-    fn index(&self, [x, y, z]: [usize; 3]) -> usize {
-        (z * self.dims.h + y) * self.dims.w + x
-    }
-
-    /// Sets the box `lo..hi` (clipped to the grid) to `value`.
-    fn fill(&mut self, lo: [usize; 3], hi: [usize; 3], value: bool) {
-        for z in lo[2]..hi[2].min(self.dims.d) {
-            for y in lo[1]..hi[1].min(self.dims.h) {
-                for x in lo[0]..hi[0].min(self.dims.w) {
-                    let i = self.index([x, y, z]);
-                    self.filled[i] = value;
-                }
-            }
-        }
-    }
-
+impl Canvas {
     fn count(&self) -> usize {
         self.filled.iter().filter(|&&f| f).count()
     }
@@ -83,20 +56,15 @@ impl Grid {
             *f = *f && *p == best;
         }
     }
-
-    fn into_puzzle(self) -> Puzzle {
-        let labels = self.filled.iter().map(|&f| u8::from(f)).collect();
-        Puzzle::new(self.dims, [1.0; 3], labels).expect("invariant: a 0/1 grid within the limits")
-    }
 }
 
 /// One draw of `family`.
-fn draw(family: &str, r: &mut Draw) -> Grid {
+fn draw(family: &str, r: &mut Draw) -> Canvas {
     match family {
         "thin_walls" => {
             // A box of 1-voxel walls on a 2-voxel floor, with inner walls and a doorway in each.
             let [w, h, d] = [r.range(8, 12), r.range(8, 12), r.range(5, 9)];
-            let mut g = Grid::new(w, h, d);
+            let mut g = Canvas::new(w, h, d);
             g.fill([0, 0, 0], [w, h, 2], true);
             g.fill([0, 0, 0], [1, h, d], true);
             g.fill([w - 1, 0, 0], [w, h, d], true);
@@ -113,7 +81,7 @@ fn draw(family: &str, r: &mut Draw) -> Grid {
         "arms" => {
             // A core with arms 2 voxels thick, some bent.
             let n = r.range(9, 12);
-            let mut g = Grid::new(n, n, n);
+            let mut g = Canvas::new(n, n, n);
             let c = n / 2 - 1;
             g.fill([c - 1, c - 1, c - 1], [c + 3, c + 3, c + 3], true);
             for _ in 0..r.range(4, 7) {
@@ -148,7 +116,7 @@ fn draw(family: &str, r: &mut Draw) -> Grid {
         }
         "holes_and_tunnels" => {
             let [w, h, d] = [r.range(7, 11), r.range(7, 11), r.range(6, 9)];
-            let mut g = Grid::new(w, h, d);
+            let mut g = Canvas::new(w, h, d);
             g.fill([0; 3], [w, h, d], true);
             for _ in 0..r.range(2, 4) {
                 // A tunnel through the whole shape along one axis, 1×1 or 1×2.
@@ -173,7 +141,7 @@ fn draw(family: &str, r: &mut Draw) -> Grid {
             // A ring or frame, 2–3 voxels thick, cut open on one side.
             let [w, h, d] = [r.range(9, 12), r.range(9, 12), r.range(3, 6)];
             let t = r.range(2, 3);
-            let mut g = Grid::new(w, h, d);
+            let mut g = Canvas::new(w, h, d);
             g.fill([0; 3], [w, h, d], true);
             g.fill([t, t, 0], [w - t, h - t, d], false);
             let gap = r.range(1, 3);
@@ -185,7 +153,7 @@ fn draw(family: &str, r: &mut Draw) -> Grid {
             // Stairs whose steps reach out over the one below.
             let [w, h, d] = [r.range(8, 12), r.range(5, 9), r.range(6, 10)];
             let steps = r.range(3, 5);
-            let mut g = Grid::new(w, h, d);
+            let mut g = Canvas::new(w, h, d);
             let run = w / steps;
             for s in 0..steps {
                 let top = d - s * (d - 2) / steps;
@@ -200,13 +168,12 @@ fn draw(family: &str, r: &mut Draw) -> Grid {
         _ => {
             // A box with caves: random walks of 1-voxel-wide tunnels carved from its faces.
             let [w, h, d] = [r.range(7, 11), r.range(7, 11), r.range(6, 9)];
-            let mut g = Grid::new(w, h, d);
+            let mut g = Canvas::new(w, h, d);
             g.fill([0; 3], [w, h, d], true);
             for _ in 0..r.range(2, 4) {
                 let mut at = [r.range(0, w - 1), r.range(0, h - 1), 0];
                 for _ in 0..r.range(8, 20) {
-                    let i = g.index(at);
-                    g.filled[i] = false;
+                    g.fill(at, at.map(|v| v + 1), false);
                     let axis = r.range(0, 2);
                     let size = [w, h, d][axis];
                     at[axis] =

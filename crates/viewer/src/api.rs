@@ -361,9 +361,3 @@ pub struct ErrorAnswer {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub legal: Option<bool>,
 }
-
-/// `value` as JSON text with the keys of every object sorted (as every JSON of Interlock is
-/// written).
-pub fn json_text<T: Serialize>(value: &T) -> String {
-    serde_json::to_value(value).map(|v| v.to_string()).unwrap_or_else(|_| "null".into())
-}

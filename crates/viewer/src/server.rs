@@ -63,7 +63,7 @@ pub fn error(status: StatusCode, message: &str) -> Response {
         end -= 1;
     }
     let shown = if end < message.len() { format!("{}…", &message[..end]) } else { message.to_string() };
-    json_text(status, crate::api::json_text(&crate::api::ErrorAnswer { error: shown, legal: None }))
+    json_text(status, interlock_output::json_line(&crate::api::ErrorAnswer { error: shown, legal: None }))
 }
 
 /// Who may talk to a local server: the `Host` values naming it and the page origins it serves
@@ -209,11 +209,11 @@ async fn move_piece<S: ViewSource>(State(source): State<S>, body: Body) -> Respo
         Err(e) => return error(StatusCode::BAD_REQUEST, &format!("bad move request: {e}")),
     };
     with_view(&source, |view| match view.check_move(&request) {
-        Ok(reply) => json_text(StatusCode::OK, crate::api::json_text(&reply)),
+        Ok(reply) => json_text(StatusCode::OK, interlock_output::json_line(&reply)),
         Err(e @ MoveError::Direction(_)) => error(StatusCode::BAD_REQUEST, &e.to_string()),
         Err(e) => {
             let refused = crate::api::ErrorAnswer { error: e.to_string(), legal: Some(false) };
-            json_text(StatusCode::UNPROCESSABLE_ENTITY, crate::api::json_text(&refused))
+            json_text(StatusCode::UNPROCESSABLE_ENTITY, interlock_output::json_line(&refused))
         }
     })
 }

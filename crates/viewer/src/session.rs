@@ -12,7 +12,8 @@ use interlock_model::{Direction, Puzzle, read_puzzle};
 use interlock_solver::{IllegalMove, KernelGraph, LockState, MoveOutcome, Solver, SolverOptions};
 
 use crate::ViewError;
-use crate::api::{GraphInfo, MoveAnswer, PlanInfo, PuzzleInfo, SmoothInfo, json_text};
+use crate::api::{GraphInfo, MoveAnswer, PlanInfo, PuzzleInfo, SmoothInfo};
+use interlock_output::json_line;
 
 /// Limits of a viewer session.
 #[derive(Clone, Copy, Debug)]
@@ -127,12 +128,12 @@ impl PuzzleView {
         let info = PuzzleInfo::of(name, puzzle, &analysis, smooth.is_some());
         let plan = PlanInfo::of(puzzle, &analysis);
         Ok(PuzzleView {
-            puzzle_json: json_text(&info),
-            plan_json: json_text(&plan),
+            puzzle_json: json_line(&info),
+            plan_json: json_line(&plan),
             puzzle: info,
             plan,
-            graph_json: json_text(&GraphInfo::of(&analysis.kernel, &to_removal, options.max_graph_nodes)),
-            smooth_json: smooth.map(|s| json_text(&SmoothInfo::of(puzzle, s))),
+            graph_json: json_line(&GraphInfo::of(&analysis.kernel, &to_removal, options.max_graph_nodes)),
+            smooth_json: smooth.map(|s| json_line(&SmoothInfo::of(puzzle, s))),
             nodes,
             to_removal,
             solver: Mutex::new(solver),

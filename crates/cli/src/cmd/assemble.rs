@@ -75,11 +75,6 @@ pub(crate) enum AssembleLine {
     Failed(AssembleFailure),
 }
 
-/// A record as one line of JSON with its keys sorted (as every JSON of Interlock is written).
-fn json_line<T: serde::Serialize>(record: &T) -> String {
-    serde_json::to_value(record).map(|v| v.to_string()).unwrap_or_default()
-}
-
 pub fn run(args: AssembleArgs) -> anyhow::Result<Outcome> {
     let results: Vec<_> = args.files.par_iter().map(|f| count(f, &args)).collect();
     let stdout = std::io::stdout();
@@ -93,7 +88,7 @@ pub fn run(args: AssembleArgs) -> anyhow::Result<Outcome> {
         let r = match r {
             AssembleLine::Counted(r) => r,
             AssembleLine::Failed(e) if args.json => {
-                writeln!(out, "{}", json_line(e))?;
+                writeln!(out, "{}", interlock_output::json_line(e))?;
                 continue;
             }
             AssembleLine::Failed(e) => {
@@ -116,7 +111,7 @@ pub fn run(args: AssembleArgs) -> anyhow::Result<Outcome> {
             );
         }
         if args.json {
-            writeln!(out, "{}", json_line(r))?;
+            writeln!(out, "{}", interlock_output::json_line(r))?;
         } else {
             let more = if r.complete { "" } else { "+" };
             let count = format!("{}{more}", r.assemblies);
