@@ -89,6 +89,17 @@ impl Score {
         Score { graph, level, fewer_nearest_targets: std::cmp::Reverse(nearest) }
     }
 
+    /// The lowest level a puzzle scoring at least this one can have under `goal`: its own
+    /// level, or under a graph goal the target level when that is lower (a puzzle at the target
+    /// ranks by its graph, whatever its level).
+    pub(crate) fn lowest_level(&self, goal: Goal) -> usize {
+        match goal.graph {
+            GraphGoal::Any => self.level,
+            _ if self.graph.0 => goal.target_level,
+            _ => self.level.min(goal.target_level),
+        }
+    }
+
     /// The kernel graph's nodes, when the score ranks by them.
     pub(crate) fn graph_nodes(&self) -> Option<usize> {
         self.graph.0.then(|| usize::try_from(self.graph.1.unsigned_abs()).unwrap_or(usize::MAX))
@@ -123,7 +134,7 @@ pub(crate) fn complete(
     if !solver.lock_state().is_interlocking() {
         return None;
     }
-    let kernel = solver.kernel_graph().ok()?;
+    let kernel = solver.kernel_graph_at_level(at_least.lowest_level(goal)).ok()??;
     let level = kernel.level()?;
     let g = kernel.graph();
     let nearest = g.targets().filter(|&t| g.depth(t) as usize + 1 == level).count();

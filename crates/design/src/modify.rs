@@ -49,10 +49,12 @@ fn propose(puzzle: &Puzzle, rng: &mut impl Rng) -> Option<Puzzle> {
     if from_size - 1.0 < (average * (1.0 - SIZE_SLACK)).max(2.0) || to_size + 1.0 > average * (1.0 + SIZE_SLACK) {
         return None;
     }
+    if !puzzle.stays_connected_without(i) {
+        return None;
+    }
     let mut next = labels.to_vec();
     next[i] = to;
-    let p = Puzzle::new(dims, puzzle.voxel_size(), next).ok()?;
-    (p.num_pieces() == puzzle.num_pieces() && !p.disconnected_pieces().contains(&(from as usize - 1))).then_some(p)
+    Puzzle::new(dims, puzzle.voxel_size(), next).ok()
 }
 
 /// One round: chain `i` walks `steps_per_round` proposals from `chains[i]`, keeping each one

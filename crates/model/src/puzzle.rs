@@ -167,6 +167,38 @@ impl Puzzle {
         (0..self.num_pieces).filter(|&p| components[p] > 1).collect()
     }
 
+    /// Whether the piece at cell index `i` stays one 6-connected set without that voxel: its
+    /// neighbours of the same piece still reach each other. The designer asks this of every
+    /// voxel it would hand to another piece; the search stops as soon as they meet, usually a
+    /// few cells around `i`, where [`Puzzle::disconnected_pieces`] floods the whole grid.
+    pub fn stays_connected_without(&self, i: usize) -> bool {
+        let label = self.labels[i];
+        let c = self.dims.cell(i);
+        let same = |j: usize| self.labels[j] == label && j != i;
+        let ends: Vec<usize> =
+            Direction::ALL.iter().filter_map(|&d| self.dims.index(Dims::step(c, d))).filter(|&j| same(j)).collect();
+        let Some(&start) = ends.first() else { return true };
+        let mut seen = std::collections::HashSet::from([start]);
+        let mut queue = std::collections::VecDeque::from([start]);
+        let mut left = ends.len() - 1;
+        while let Some(j) = queue.pop_front() {
+            if left == 0 {
+                return true;
+            }
+            let cj = self.dims.cell(j);
+            for d in Direction::ALL {
+                if let Some(k) = self.dims.index(Dims::step(cj, d))
+                    && same(k)
+                    && seen.insert(k)
+                {
+                    left -= usize::from(ends.contains(&k));
+                    queue.push_back(k);
+                }
+            }
+        }
+        left == 0
+    }
+
     /// Number of 6-connected parts of the filled cells, whatever their labels (1 for a shape
     /// that holds together).
     pub fn shape_components(&self) -> usize {
@@ -246,5 +278,51 @@ mod tests {
         let apart = Puzzle::new(Dims::new(3, 1, 1), [1.0; 3], vec![1, 0, 1]).expect("valid");
         assert_eq!(apart.shape_components(), 2);
         assert_eq!(split.piece_sizes(), vec![2, 1]);
+    }
+
+    /// The local test agrees with flooding the whole grid, for every voxel of many random
+    /// puzzles whose piece is whole (three labels in 4³ with a few empty cells).
+    #[test]
+    fn staying_connected_without_a_voxel_is_what_the_whole_flood_says() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (state >> 33) as u32
+        };
+        let (mut split, mut whole) = (0, 0);
+        for _ in 0..200 {
+            // Three pieces grown from seeds one random neighbour at a time: whole pieces with
+            // thin parts and a few cells left empty.
+            let dims = Dims::new(4, 4, 4);
+            let mut labels = vec![0u8; 64];
+            for label in 1..=3 {
+                labels[next() as usize % 64] = label;
+            }
+            for _ in 0..400 {
+                let i = next() as usize % 64;
+                let d = Direction::from_index(next() as usize % 6);
+                if labels[i] != 0
+                    && let Some(j) = dims.index(Dims::step(dims.cell(i), d))
+                    && labels[j] == 0
+                {
+                    labels[j] = labels[i];
+                }
+            }
+            let Ok(p) = Puzzle::new(Dims::new(4, 4, 4), [1.0; 3], labels.clone()) else { continue };
+            let split_already = p.disconnected_pieces();
+            for i in (0..64).filter(|&i| labels[i] != 0) {
+                let piece = labels[i] as usize - 1;
+                if split_already.contains(&piece) {
+                    continue;
+                }
+                let mut without = labels.clone();
+                without[i] = 0;
+                let flood = Puzzle::new(Dims::new(4, 4, 4), [1.0; 3], without)
+                    .map_or(true, |q| !q.disconnected_pieces().contains(&piece));
+                assert_eq!(p.stays_connected_without(i), flood, "voxel {i} of {labels:?}");
+                if flood { whole += 1 } else { split += 1 }
+            }
+        }
+        assert!(split > 100 && whole > 100, "both answers are tested: {split} split, {whole} whole");
     }
 }

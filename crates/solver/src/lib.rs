@@ -309,6 +309,19 @@ impl Solver {
         self.kernel_with(&mut budget, mode)
     }
 
+    /// The kernel graph if the level is at least `level` (or nothing can be removed), spending
+    /// at most the budget; `Ok(None)` as soon as the breadth-first search meets a target nearer
+    /// than that, before the rest of the graph is built (the designer's test of a candidate
+    /// that must not lower the level: most fail early).
+    ///
+    /// # Errors
+    /// [`SolveError::GraphTooLarge`].
+    pub fn kernel_graph_at_level(&mut self, level: usize) -> Result<Option<KernelGraph>, SolveError> {
+        let mut budget = Budget::new(&self.options);
+        let kernel = self.kernel_with(&mut budget, SearchMode::ExhaustiveAtLevel(level))?;
+        Ok((!kernel.graph().is_truncated()).then_some(kernel))
+    }
+
     fn kernel_with(&mut self, budget: &mut Budget, mode: SearchMode) -> Result<KernelGraph, SolveError> {
         let (pieces, offsets) = self.assembled();
         let g = search(&mut self.cache, &mut self.ws, pieces, offsets, mode, budget)?;

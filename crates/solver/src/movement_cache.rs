@@ -21,10 +21,21 @@ impl MovementCache {
         MovementCache { shapes, limits: FxHashMap::default() }
     }
 
-    /// Forgets everything and takes the shapes of `puzzle`, keeping the allocated memory.
+    /// Takes the shapes of `puzzle`, keeping the allocated memory and the limits between pieces
+    /// whose cells did not change: a designer's candidate hands one voxel across a boundary, so
+    /// the pairs of the other pieces stay valid at every offset.
     pub(crate) fn reset(&mut self, puzzle: &interlock_model::Puzzle) {
-        self.shapes.rebuild(puzzle);
-        self.limits.clear();
+        let changed = self.shapes.rebuild(puzzle);
+        if changed == 0 {
+            return;
+        }
+        let all = (1u64 << puzzle.num_pieces()) - 1;
+        let kept = all & !u64::from(changed);
+        if kept == 0 {
+            self.limits.clear();
+        } else {
+            self.limits.retain(|&key, _| (kept >> (key >> 56)) & 1 == 1 && (kept >> (key >> 48 & 0xff)) & 1 == 1);
+        }
     }
 
     /// The piece shapes.

@@ -51,6 +51,11 @@ pub(crate) enum SearchMode {
     /// plan from the search of [`crate::Solver::analyze_path`], holding 8 bytes a
     /// configuration instead of the graph.
     ExhaustiveUpTo(usize),
+    /// [`SearchMode::Exhaustive`] unless the first removal comes at a level (depth + 1) below
+    /// this one: then stop at once, marked [`SearchGraph::is_truncated`]. Breadth-first order
+    /// pops the nearest target first, so the stop decides "level below the bound" exactly and a
+    /// designer rejects most of its candidates after a fraction of their kernel graph.
+    ExhaustiveAtLevel(usize),
 }
 
 /// Index of a node in its [`SearchGraph`], in creation order.
@@ -468,6 +473,12 @@ fn search_with(
                 s.marks[c as usize].removal = true;
                 if g.first_removal.is_none() {
                     g.first_removal = Some(c);
+                    if let SearchMode::ExhaustiveAtLevel(level) = mode
+                        && (g.depth[c as usize] as usize) + 1 < level
+                    {
+                        g.truncated = true;
+                        break 'search;
+                    }
                 }
                 if mode == SearchMode::StopAtFirstRemoval {
                     break 'search;

@@ -28,20 +28,33 @@ struct AxisLines {
 /// Line masks of every piece of a puzzle along every axis.
 pub(crate) struct PieceShapes {
     pieces: Vec<[AxisLines; 3]>,
+    /// The x lines of each piece before the last [`PieceShapes::rebuild`], to tell which pieces
+    /// it changed (the x lines alone give a piece's cells).
+    previous: Vec<Vec<(i32, i32, u64)>>,
+    /// The grid size of the last rebuild.
+    size: [i32; 3],
 }
 
 impl PieceShapes {
     /// The shapes of `puzzle`'s pieces; the caller has checked every dim is at most 64.
     pub(crate) fn new(puzzle: &Puzzle) -> PieceShapes {
-        let mut shapes = PieceShapes { pieces: Vec::new() };
+        let mut shapes = PieceShapes { pieces: Vec::new(), previous: Vec::new(), size: [0; 3] };
         shapes.rebuild(puzzle);
         shapes
     }
 
-    /// Replaces the shapes by those of `puzzle`, reusing the buffers.
-    pub(crate) fn rebuild(&mut self, puzzle: &Puzzle) {
+    /// Replaces the shapes by those of `puzzle`, reusing the buffers, and returns the pieces
+    /// whose cells changed as a bit set (bit `p` for piece `p`; every piece on another grid).
+    pub(crate) fn rebuild(&mut self, puzzle: &Puzzle) -> u32 {
         let size = puzzle.dims().as_array().map(|s| s as i32);
         let k = puzzle.num_pieces();
+        let same_grid = size == self.size;
+        self.size = size;
+        self.previous.resize_with(self.pieces.len().max(k), Vec::new);
+        for (piece, previous) in self.pieces.iter_mut().zip(&mut self.previous) {
+            std::mem::swap(&mut piece[0].lines, previous);
+        }
+        let had = self.pieces.len();
         self.pieces.truncate(k);
         while self.pieces.len() < k {
             self.pieces.push(std::array::from_fn(|_| AxisLines { nu: 0, nv: 0, dense: Vec::new(), lines: Vec::new() }));
@@ -77,6 +90,13 @@ impl PieceShapes {
                 }
             }
         }
+        let mut changed = 0;
+        for (p, piece) in self.pieces.iter().enumerate() {
+            if !same_grid || p >= had || piece[0].lines != self.previous[p] {
+                changed |= 1 << p;
+            }
+        }
+        changed
     }
 
     /// How far piece `p` can slide in each direction (indexed as [`interlock_model::Direction`])

@@ -2,7 +2,7 @@
 
 use interlock_model::read_puzzle;
 use interlock_solver::{Completion, Solver, SolverOptions};
-use interlock_testkit::{expected_rows, replay_solver_plan};
+use interlock_testkit::{expected_rows, replay_solver_plan, serpentine_lock};
 
 #[test]
 fn all_published_puzzles_match_expected_tsv() {
@@ -88,6 +88,47 @@ fn a_reused_solver_gives_the_same_results_as_a_fresh_one() {
             row.name()
         );
         assert_eq!(a.disassembly.map(|d| d.plan), b.disassembly.map(|d| d.plan), "{}", row.name());
+    }
+}
+
+/// The designer's pattern: one solver reset through a walk of one-voxel hand-overs between
+/// neighbouring pieces (the slide limits of the pieces left alone are kept) answers as a fresh
+/// solver does at every step, split and unsolvable candidates included.
+#[test]
+fn a_solver_reset_through_one_voxel_changes_keeps_only_valid_limits() {
+    use interlock_model::{Dims, Direction, Puzzle};
+    for row in expected_rows().iter().filter(|r| r.pieces <= 5).take(12) {
+        let mut puzzle = read_puzzle(&row.path()).expect("reads");
+        let mut reused = Solver::new(&puzzle, SolverOptions::default()).expect("ok");
+        let mut state = row.level as u64 + 7;
+        let mut steps = 0;
+        while steps < 40 {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            let dims = puzzle.dims();
+            let labels = puzzle.labels();
+            let i = (state >> 33) as usize % labels.len();
+            let d = Direction::from_index((state >> 20) as usize % 6);
+            let Some(j) = dims.index(Dims::step(dims.cell(i), d)) else { continue };
+            if labels[i] == 0 || labels[j] == 0 || labels[i] == labels[j] {
+                continue;
+            }
+            let mut next = labels.to_vec();
+            next[i] = labels[j];
+            let Ok(candidate) = Puzzle::new(dims, puzzle.voxel_size(), next) else { continue };
+            if candidate.num_pieces() != puzzle.num_pieces() {
+                continue;
+            }
+            steps += 1;
+            reused.reset(&candidate).expect("fits the limits");
+            let fresh =
+                Solver::new(&candidate, SolverOptions::default()).expect("ok").kernel_graph().map(|k| k.stats());
+            assert_eq!(reused.kernel_graph().map(|k| k.stats()), fresh, "{} step {steps}", row.name());
+            // Walk on from every other candidate, so the solver also meets puzzles two changes
+            // away from the one before.
+            if steps % 2 == 0 {
+                puzzle = candidate;
+            }
+        }
     }
 }
 
@@ -185,5 +226,34 @@ fn the_path_search_gives_the_kernel_graphs_plan_on_every_published_and_hard_puzz
         if let Some(p) = interlock_testkit::six_piece_burr(seed, 2) {
             same_as_the_kernel_graph(&p, &format!("burr {seed}"));
         }
+    }
+}
+
+/// The designer's test of a candidate: the kernel graph at a level bound is the whole kernel
+/// graph when the level is at least the bound, and nothing (found early) when it is below, on
+/// every published puzzle and two serpentine locks.
+#[test]
+fn the_kernel_graph_at_a_level_bound_is_all_or_nothing() {
+    let puzzles = expected_rows()
+        .iter()
+        .map(|row| (row.name().to_string(), read_puzzle(&row.path()).expect("reads")))
+        .chain(
+            [(8, 4), (15, 5)].map(|(rows, width)| (format!("serpentine {rows}x{width}"), serpentine_lock(rows, width))),
+        )
+        .collect::<Vec<_>>();
+    for (name, puzzle) in puzzles {
+        let mut solver = Solver::new(&puzzle, SolverOptions::default()).expect("solvable");
+        let whole = solver.kernel_graph().expect("fits");
+        let level = whole.level().expect("has a level");
+        for bound in [1, level.saturating_sub(1).max(1), level] {
+            let at = solver.kernel_graph_at_level(bound).expect("fits").expect("level at least the bound");
+            assert_eq!(at.stats(), whole.stats(), "{name} at bound {bound}");
+            assert_eq!(at.level(), Some(level), "{name} at bound {bound}");
+        }
+        assert!(
+            solver.kernel_graph_at_level(level + 1).expect("fits").is_none(),
+            "{name}: level {level} is below {}",
+            level + 1
+        );
     }
 }
