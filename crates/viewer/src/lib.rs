@@ -7,13 +7,17 @@
 //! The server (module `server`) is a small JSON API over one [`PuzzleView`], prepared once at start.
 
 pub mod api;
+#[cfg(feature = "server")]
 mod server;
+#[cfg(feature = "server")]
 mod service;
 mod session;
 
+#[cfg(feature = "server")]
 pub use server::{
     Gate, IDLE_TIMEOUT, ViewSource, asset, embedded, error, json_text, not_found, router, serve, view_api,
 };
+#[cfg(feature = "server")]
 pub use service::{
     ApiQuery, CONTENT_SECURITY_POLICY, HEADER_DEADLINE, MAX_CONNECTIONS, WorkLimit, WorkSlot, discard_body, read_body,
     serve_on,

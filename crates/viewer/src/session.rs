@@ -31,6 +31,7 @@ impl Default for ViewOptions {
 }
 
 /// One puzzle, analysed and ready to serve.
+#[cfg_attr(not(feature = "server"), expect(dead_code, reason = "the prepared answers are the server's to send"))]
 pub struct PuzzleView {
     /// `GET /api/puzzle`, typed.
     puzzle: PuzzleInfo,
