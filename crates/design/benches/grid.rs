@@ -15,7 +15,11 @@
 //!   with overhangs, caves; up to 12 per axis, 300–900 voxels) and the five reference meshes
 //!   voxelised at 8 and 10 cells along their longest side (60 s each);
 //! * `graph`: the 5×5×5 E1 cube, K4 L8, with a kernel graph of ≥ 300 nodes (`--graph big
-//!   --graph-nodes 300`) and ≤ 15 (`small`), seeds 1 to 3 (60 s each); the row gives the nodes.
+//!   --graph-nodes 300`) and ≤ 15 (`small`), seeds 1 to 3 (60 s each); the row gives the nodes;
+//! * `cube20`: the 5×5×5 E1 cube, K4 L20 (the paper's 16 + 25 %), seeds 1 to 3 (120 s each).
+//!
+//! Cases run over several seeds end with a table of how many reached the target, the median
+//! and the worst seconds.
 //!
 //! All but `table2max` and `records` run by default. `INTERLOCK_BENCH_SECONDS` caps every case
 //! (records: 600 s for Table 2, 60 s for the figures); `INTERLOCK_BENCH_FILTER` keeps the cases
@@ -144,6 +148,24 @@ fn main() {
         }
     }
     let mut graph_cases = Vec::new();
+    if want("cube20") {
+        // The record the issue asks of 5×5×5 K4: level 20 (the paper's 16 + 25 %) within 120 s.
+        let path = cube(5);
+        for seed in 1..=3 {
+            let (shape, seconds) = (load(&path), cap.unwrap_or(120.0));
+            let label = format!("{path} seed {seed}");
+            graph_cases.push(Case {
+                label,
+                shape,
+                pieces: 4,
+                target: Some(20),
+                seconds,
+                paper: None,
+                graph: None,
+                seed,
+            });
+        }
+    }
     if want("graph") {
         let path = "tbl_3_cubes_performance/Cube_5x5x5_E1.vol";
         for (goal, bound) in [(GraphGoal::Big, 300), (GraphGoal::Small, 15)] {
@@ -182,6 +204,7 @@ fn main() {
     let (tx, rx) = std::sync::mpsc::channel();
     let next = std::sync::atomic::AtomicUsize::new(0);
     let mut records = Vec::new();
+    let mut outcomes = Vec::new();
     std::thread::scope(|scope| {
         for _ in 0..parallel.max(1) {
             let (tx, cases, next) = (tx.clone(), &cases, &next);
@@ -209,10 +232,12 @@ fn main() {
             while let Some(out) = done.remove(&printed) {
                 let case = &cases[printed];
                 report(case, &out, &mut records);
+                outcomes.push((out.reached, out.seconds));
                 printed += 1;
             }
         }
     });
+    print_seed_summary(&cases, &outcomes);
     if !records.is_empty() {
         println!("\n| model | K | best level (s to find it) | paper | s to paper | s to +25 % | s to +50 % | cap s |");
         println!("|---|---|---|---|---|---|---|---|");
@@ -227,6 +252,35 @@ fn main() {
             let [a, b, c] = to.map(cell);
             println!("| {name} | {k} | {level} ({found:.1}) | {paper} | {a} | {b} | {c} | {cap:.0} |");
         }
+    }
+}
+
+/// For cases run over several seeds (the same label but for its seed): how many reached the
+/// target, the median and the worst seconds (a run that did not reach it counts as its cap).
+fn print_seed_summary(cases: &[Case], outcomes: &[(bool, f64)]) {
+    let mut groups: std::collections::BTreeMap<String, Vec<(bool, f64)>> = Default::default();
+    for (case, &out) in cases.iter().zip(outcomes).filter(|(c, _)| c.label.contains(" seed ")) {
+        let name = case.label.split(" seed ").next().unwrap_or(&case.label);
+        let target = case.target.map_or("max".into(), |t| t.to_string());
+        groups.entry(format!("{name} K{} L{target}", case.pieces)).or_default().push(out);
+    }
+    if groups.is_empty() {
+        return;
+    }
+    println!("\n| case | reached | median s | worst s |\n|---|---|---|---|");
+    for (name, runs) in groups {
+        let mut seconds: Vec<f64> = runs.iter().map(|r| r.1).collect();
+        seconds.sort_by(f64::total_cmp);
+        let reached = runs.iter().filter(|r| r.0).count();
+        let cell = |s: f64| {
+            if runs.iter().any(|r| r.1 == s && !r.0) { format!("not reached ({s:.0})") } else { format!("{s:.1}") }
+        };
+        println!(
+            "| {name} | {reached} of {} | {} | {} |",
+            runs.len(),
+            cell(seconds[seconds.len() / 2]),
+            cell(seconds[seconds.len() - 1])
+        );
     }
 }
 

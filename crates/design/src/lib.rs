@@ -164,6 +164,9 @@ impl DesignOptions {
     }
 }
 
+/// Voxels a kick hands over before Modify climbs again.
+const KICK_MOVES: usize = 8;
+
 /// The target level of a hunt: keep raising the level until the time limit or cancellation.
 pub const HUNT: usize = usize::MAX;
 
@@ -485,6 +488,18 @@ fn design_shape(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress
     let mut run = Run::new(options, progress);
     let mut modify_round = 0;
     while !run.done() && !run.timed_out() {
+        // Every other trial kicks the best puzzle so far instead of constructing anew.
+        if run.trials % 2 == 1
+            && let Some(best) = run.best.as_ref().map(|b| b.0.clone())
+        {
+            let unit = run.trials;
+            run.trials += 1;
+            let kicked = modify::kick(&best, KICK_MOVES, unit, run.modify_settings(), &run.stop, &run.evaluations);
+            if let Some(start) = kicked {
+                run.improve(start, &mut modify_round, Some(options.patience));
+            }
+            continue;
+        }
         let settings = ConstructSettings {
             seed: options.seed,
             beam_width: options.beam_width,

@@ -97,6 +97,40 @@ pub(crate) fn round(
     *chains = next;
 }
 
+/// A kick (iterated local search): `moves` random hand-overs from `start`, each kept when the
+/// puzzle stays valid whatever its level, so that Modify climbs again from a nearby puzzle off
+/// the plateau it was stuck on instead of from a fresh construction. `None` when no move was
+/// kept (or the run stopped).
+pub(crate) fn kick(
+    start: &Puzzle,
+    moves: usize,
+    unit: u64,
+    settings: ModifySettings,
+    stop: &Stop,
+    evaluations: &AtomicU64,
+) -> Option<(Puzzle, Score)> {
+    let mut rng = stream(settings.seed, &[0x6b69_636b, unit]);
+    let mut slot = SolverSlot::default();
+    let mut cur: Option<(Puzzle, Score)> = None;
+    let mut kept = 0;
+    for _ in 0..moves * KICK_TRIES {
+        if kept == moves || stop.now() {
+            break;
+        }
+        let from = cur.as_ref().map_or(start, |c| &c.0);
+        let Some(cand) = propose(from, &mut rng) else { continue };
+        evaluations.fetch_add(1, Ordering::Relaxed);
+        if let Some(s) = evaluate::complete(&mut slot, &cand, settings.budget, Score::floor(1), stop, settings.goal) {
+            cur = Some((cand, s));
+            kept += 1;
+        }
+    }
+    cur
+}
+
+/// Proposals a kick draws per move it keeps, at most.
+const KICK_TRIES: usize = 50;
+
 /// The best chain: highest score, ties to the lowest chain number.
 pub(crate) fn best(chains: &[(Puzzle, Score)]) -> &(Puzzle, Score) {
     let mut b = 0;

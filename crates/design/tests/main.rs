@@ -110,6 +110,25 @@ fn the_same_seed_gives_the_same_puzzle_on_one_and_two_threads() {
     assert_ne!(a.puzzle, c.puzzle, "another seed, another puzzle");
 }
 
+/// With little patience the search goes through many trials, every other one a kick of the best
+/// puzzle so far: the run is still the same on one thread and two.
+#[test]
+fn kicked_trials_are_deterministic_too() {
+    let shape = volume("tbl_3_cubes_performance/Cube_5x5x5_E1.vol");
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+        let mut o = options(4, 9, 3);
+        (o.patience, o.chains, o.steps_per_round) = (1, 4, 150);
+        pool.install(|| design(&shape, &o, &NoProgress).expect("ok"))
+    };
+    let (a, b) = (run(1), run(2));
+    assert!(a.reached, "level {} after {} trials", a.level, a.trials);
+    assert!(a.trials >= 3, "kicks happened: {} trials", a.trials);
+    assert_eq!(a.puzzle, b.puzzle);
+    assert_eq!((a.trials, a.evaluations), (b.trials, b.evaluations));
+    check(&shape, a.puzzle.as_ref().expect("a puzzle"), 4, 9);
+}
+
 #[test]
 fn modify_raises_the_level_of_a_published_puzzle() {
     let row = expected_rows()
