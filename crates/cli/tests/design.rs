@@ -196,15 +196,19 @@ fn a_solid_shape_gets_an_enclosed_voxel_emptied_and_the_report_says_which() {
     let run = interlock(dir.path(), &["design", &cube(4), "--pieces", "3", "--level", "3", "--out", "c"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert_eq!(report(&dir.path().join("c"))["emptied_voxel"], Value::Null);
-    // Too thin to enclose a voxel: refused, and the message says what would help.
+    // Too thin to enclose a voxel, and convex along every axis: proved to hold no puzzle, refused
+    // at once with the reason and what would help.
     let bar = solid("bar.vol", [2, 2, 6]);
     let refused = interlock(dir.path(), &["design", &bar, "--pieces", "3", "--level", "3", "--out", "b"]);
     assert_eq!(refused.code, 2);
     assert!(
-        refused.stderr.contains("no hole or concavity") && refused.stderr.contains("enclosed"),
+        refused.stderr.contains("no interlocking puzzle can be cut")
+            && refused.stderr.contains("one run")
+            && refused.stderr.contains("a hole, a notch or a tunnel"),
         "{}",
         refused.stderr
     );
+    assert!(!dir.path().join("b").exists(), "nothing written");
 }
 
 #[test]

@@ -28,7 +28,7 @@
 use std::time::Duration;
 
 use interlock_design::{
-    DesignOptions, DesignOutcome, GraphGoal, HUNT, NoProgress, design, verify_design, without_voxel,
+    DesignError, DesignOptions, DesignOutcome, GraphGoal, HUNT, NoProgress, design, verify_design, without_voxel,
 };
 use interlock_model::{Puzzle, read_volume};
 use interlock_testkit::{generated_shape, reference_dir};
@@ -231,8 +231,18 @@ fn main() {
             done.insert(i, out);
             while let Some(out) = done.remove(&printed) {
                 let case = &cases[printed];
-                report(case, &out, &mut records);
-                outcomes.push((out.reached, out.seconds));
+                match &out {
+                    Ok(out) => {
+                        report(case, out, &mut records);
+                        outcomes.push((out.reached, out.seconds));
+                    }
+                    Err(e) => {
+                        // Counted apart: a proof that no puzzle exists is not a run out of time.
+                        let why = if matches!(e, DesignError::Impossible(_)) { "proved impossible" } else { "refused" };
+                        println!("{:<52} {:>2}  {why}: {e}", case.label, case.pieces);
+                        outcomes.push((false, 0.0));
+                    }
+                }
                 printed += 1;
             }
         }
@@ -285,14 +295,14 @@ fn print_seed_summary(cases: &[Case], outcomes: &[(bool, f64)]) {
 }
 
 /// One design run of the bench.
-fn run(case: &Case) -> DesignOutcome {
+fn run(case: &Case) -> Result<DesignOutcome, DesignError> {
     let mut o = DesignOptions::new(case.pieces, case.target.unwrap_or(HUNT));
     o.seed = case.seed;
     if let Some((goal, bound)) = case.graph {
         (o.graph, o.graph_nodes) = (goal, Some(bound));
     }
     o.time_limit = Some(Duration::from_secs_f64(case.seconds));
-    design(&case.shape, &o, &NoProgress).expect("valid request")
+    design(&case.shape, &o, &NoProgress)
 }
 
 /// A record: label, K, best level, seconds to it, (level, seconds to it) at the paper's level,

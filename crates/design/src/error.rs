@@ -41,6 +41,10 @@ pub enum DesignError {
         "the shape has no hole or concavity for a key piece to slide into, and no voxel enclosed on all six sides to empty for one; make it thicker or cut a notch"
     )]
     NoRoomForKey,
+    /// Proved: no interlocking puzzle can be cut from the shape, whatever K and L
+    /// ([`crate::no_puzzle_possible`]).
+    #[error("no interlocking puzzle can be cut from this shape: {0}; give it a hole, a notch or a tunnel")]
+    Impossible(crate::Impossible),
     /// The puzzle to modify is not a valid starting point.
     #[error("the puzzle to modify is not valid: {0}")]
     InvalidStart(crate::VerifyError),

@@ -32,6 +32,7 @@ mod carve;
 mod construct;
 mod error;
 mod evaluate;
+mod impossible;
 mod job;
 mod lines;
 mod modify;
@@ -47,6 +48,7 @@ use std::time::{Duration, Instant};
 use interlock_model::Puzzle;
 
 pub use error::DesignError;
+pub use impossible::{Impossible, no_puzzle_possible};
 pub use job::{Command, Designed, Emptied, HiddenHole, Job, JobError, Request, UNIQUENESS_GRACE, VerifiedPuzzle};
 pub use lines::{LineBest, LineContext, SearchLine, UNIT_ROUNDS};
 pub use report::{DesignReport, Improvement, PuzzleRecord, SearchRecord, TargetLevel};
@@ -473,10 +475,12 @@ fn prepare(shape: &Puzzle, options: &DesignOptions) -> Result<(Puzzle, Option<in
         return Err(DesignError::ShapeNotConnected { components });
     }
     interlock_solver::Solver::new(&shape, Default::default())?;
-    if has_room_for_key(&shape) {
+    let proof = no_puzzle_possible(&shape);
+    if proof.is_none() && has_room_for_key(&shape) {
         Ok((shape, None))
     } else {
-        let (holed, cell) = with_hidden_hole(&shape).ok_or(DesignError::NoRoomForKey)?;
+        let no_hole = || proof.map_or(DesignError::NoRoomForKey, DesignError::Impossible);
+        let (holed, cell) = with_hidden_hole(&shape).ok_or_else(no_hole)?;
         check_request(holed.filled_voxels(), options)?;
         Ok((holed, Some(cell)))
     }

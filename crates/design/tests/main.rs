@@ -154,9 +154,73 @@ fn impossible_requests_are_refused() {
         Some(DesignError::ShapeNotConnected { components: 2 })
     );
     let bar = Puzzle::new(Dims::new(2, 2, 6), [1.0; 3], vec![1; 24]).expect("valid");
-    assert_eq!(design(&bar, &options(3, 2, 1), &NoProgress).err(), Some(DesignError::NoRoomForKey));
+    assert_eq!(
+        design(&bar, &options(3, 2, 1), &NoProgress).err(),
+        Some(DesignError::Impossible(interlock_design::Impossible::OrthogonallyConvex))
+    );
     let not_interlocking = Puzzle::new(Dims::new(3, 1, 1), [1.0; 3], vec![1, 2, 3]).expect("valid");
     assert!(matches!(modify(&not_interlocking, &options(3, 2, 1), &NoProgress), Err(DesignError::InvalidStart(_))));
+}
+
+/// The proof of `no_puzzle_possible` checked by brute force: on small shapes, every partition
+/// into connected pieces of an orthogonally convex shape has no interlocking puzzle, and the
+/// proof never claims a shape on which one exists.
+#[test]
+fn shapes_proved_to_hold_no_puzzle_hold_none() {
+    use interlock_design::{Impossible, no_puzzle_possible};
+    let shape = |dims: Dims, cells: &[[i32; 3]]| {
+        let mut labels = vec![0u8; dims.cells()];
+        for &c in cells {
+            labels[dims.index(c).expect("inside")] = 1;
+        }
+        Puzzle::new(dims, [1.0; 3], labels).expect("valid")
+    };
+    let box_cells = |w: i32, h: i32, d: i32| {
+        (0..w).flat_map(|x| (0..h).flat_map(move |y| (0..d).map(move |z| [x, y, z]))).collect::<Vec<_>>()
+    };
+    // Convex: a 2x2x2 box, an L of 4, a T of 4, a 3x2 plate, a 2x3x1 with a cube on top.
+    let convex = [
+        shape(Dims::new(2, 2, 2), &box_cells(2, 2, 2)),
+        shape(Dims::new(3, 2, 1), &[[0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0]]),
+        shape(Dims::new(3, 2, 1), &[[0, 0, 0], [1, 0, 0], [2, 0, 0], [1, 1, 0]]),
+        shape(Dims::new(3, 2, 1), &box_cells(3, 2, 1)),
+        shape(Dims::new(2, 3, 2), &[[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0], [0, 2, 0], [1, 2, 0], [0, 0, 1]]),
+    ];
+    // Not convex: a U of 5 and a 3x3 ring with its centre missing; the proof does not apply.
+    let notched = [
+        shape(Dims::new(3, 2, 1), &[[0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0], [2, 1, 0]]),
+        shape(
+            Dims::new(3, 3, 1),
+            &[[0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0], [2, 1, 0], [0, 2, 0], [1, 2, 0], [2, 2, 0]],
+        ),
+    ];
+    let mut checked = 0;
+    for s in &convex {
+        assert_eq!(no_puzzle_possible(s), Some(Impossible::OrthogonallyConvex));
+        let cells: Vec<usize> = (0..s.labels().len()).filter(|&i| s.labels()[i] != 0).collect();
+        // Every labelling of the cells with 2 or 3 labels: none is an interlocking puzzle.
+        for k in 2..=3u32 {
+            for code in 0..k.pow(cells.len() as u32) {
+                let mut labels = vec![0u8; s.labels().len()];
+                let mut c = code;
+                for &i in &cells {
+                    labels[i] = (c % k) as u8 + 1;
+                    c /= k;
+                }
+                let Ok(p) = Puzzle::new(s.dims(), [1.0; 3], labels) else { continue };
+                if p.num_pieces() != k as usize || !p.disconnected_pieces().is_empty() {
+                    continue;
+                }
+                let lock = interlock_solver::Solver::new(&p, Default::default()).expect("ok").lock_state();
+                assert!(!lock.is_interlocking(), "{:?} interlocks", p.labels());
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 500, "{checked} partitions into connected pieces checked");
+    for s in &notched {
+        assert_eq!(no_puzzle_possible(s), None);
+    }
 }
 
 #[test]
