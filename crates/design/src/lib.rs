@@ -491,8 +491,14 @@ fn design_shape(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress
     let shape = shape.clone();
     let mut run = Run::new(options, progress);
     let mut modify_round = 0;
+    let mut constructions = 0;
+    // The rounds after kicks draw from streams of their own (numbered from 2^62), so the rounds
+    // after each construction are those of a search without kicks.
+    let mut kicked_round = 1 << 62;
     while !run.done() && !run.timed_out() {
-        // Every other trial kicks the best puzzle so far instead of constructing anew.
+        // Every other trial kicks the best puzzle so far instead of constructing anew. The
+        // constructions are numbered apart, so they (and the Modify rounds after them) are the
+        // ones a search without kicks makes, in the same order.
         if run.trials % 2 == 1
             && let Some(best) = run.best.as_ref().map(|b| b.0.clone())
         {
@@ -500,7 +506,7 @@ fn design_shape(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress
             run.trials += 1;
             let kicked = modify::kick(&best, KICK_MOVES, unit, run.modify_settings(), &run.stop, &run.evaluations);
             if let Some(start) = kicked {
-                run.improve(start, &mut modify_round, Some(options.patience));
+                run.improve(start, &mut kicked_round, Some(options.patience));
             }
             continue;
         }
@@ -511,7 +517,8 @@ fn design_shape(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress
             budget: options.budget,
             goal: evaluate::Goal::of(options),
         };
-        let found = construct(&shape, options.pieces, run.trials, settings, &run.stop, &run.evaluations);
+        let found = construct(&shape, options.pieces, constructions, settings, &run.stop, &run.evaluations);
+        constructions += 1;
         run.trials += 1;
         let Some((p, score)) = found.into_iter().next() else {
             run.report();

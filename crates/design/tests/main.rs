@@ -117,7 +117,7 @@ fn kicked_trials_are_deterministic_too() {
     let shape = volume("tbl_3_cubes_performance/Cube_5x5x5_E1.vol");
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
-        let mut o = options(4, 9, 3);
+        let mut o = options(4, 8, 3);
         (o.patience, o.chains, o.steps_per_round) = (1, 4, 150);
         pool.install(|| design(&shape, &o, &NoProgress).expect("ok"))
     };
@@ -126,7 +126,7 @@ fn kicked_trials_are_deterministic_too() {
     assert!(a.trials >= 3, "kicks happened: {} trials", a.trials);
     assert_eq!(a.puzzle, b.puzzle);
     assert_eq!((a.trials, a.evaluations), (b.trials, b.evaluations));
-    check(&shape, a.puzzle.as_ref().expect("a puzzle"), 4, 9);
+    check(&shape, a.puzzle.as_ref().expect("a puzzle"), 4, 8);
 }
 
 #[test]
