@@ -77,7 +77,7 @@ fn markdown_in(root: &std::path::Path) -> std::collections::BTreeSet<String> {
     names
 }
 
-/// The `name.md` words of `text`.
+/// The Markdown file names (the `*.md` words) of `text`.
 fn markdown_names(text: &str) -> Vec<String> {
     text.match_indices(".md")
         .filter(|(at, _)| !text[at + 3..].starts_with(|c: char| c.is_ascii_alphanumeric()))

@@ -278,19 +278,13 @@ fn print_seed_summary(cases: &[Case], outcomes: &[(bool, f64)]) {
         return;
     }
     println!("\n| case | reached | median s | worst s |\n|---|---|---|---|");
-    for (name, runs) in groups {
-        let mut seconds: Vec<f64> = runs.iter().map(|r| r.1).collect();
-        seconds.sort_by(f64::total_cmp);
+    for (name, mut runs) in groups {
+        // By seconds, a run that did not reach the target after one that did in the same time.
+        runs.sort_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
         let reached = runs.iter().filter(|r| r.0).count();
-        let cell = |s: f64| {
-            if runs.iter().any(|r| r.1 == s && !r.0) { format!("not reached ({s:.0})") } else { format!("{s:.1}") }
-        };
-        println!(
-            "| {name} | {reached} of {} | {} | {} |",
-            runs.len(),
-            cell(seconds[seconds.len() / 2]),
-            cell(seconds[seconds.len() - 1])
-        );
+        let cell = |&(ok, s): &(bool, f64)| if ok { format!("{s:.1}") } else { format!("not reached ({s:.0})") };
+        let (median, worst) = (cell(&runs[runs.len() / 2]), cell(&runs[runs.len() - 1]));
+        println!("| {name} | {reached} of {} | {median} | {worst} |", runs.len());
     }
 }
 

@@ -13,7 +13,7 @@
 //! shape with a voxel enclosed on all six sides is designed with that voxel emptied first, as
 //! the paper's E1 models are, and the emptied shape is no longer convex.)
 
-use interlock_model::{Axis, Puzzle};
+use interlock_model::{Dims, Direction, Puzzle};
 
 /// Why no valid puzzle can be cut from a shape.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -41,29 +41,21 @@ pub fn no_puzzle_possible(shape: &Puzzle) -> Option<Impossible> {
     is_orthogonally_convex(shape).then_some(Impossible::OrthogonallyConvex)
 }
 
-/// Whether every line of cells parallel to an axis meets the filled cells in at most one run.
+/// Whether every line of cells parallel to an axis meets the filled cells in at most one run:
+/// no line has two cells that start a run (filled, with the cell before them along the axis
+/// empty or outside the grid).
 fn is_orthogonally_convex(shape: &Puzzle) -> bool {
     let dims = shape.dims();
-    let size = dims.as_array();
     let labels = shape.labels();
-    Axis::ALL.iter().all(|&axis| {
-        let (u, v) = axis.others();
-        let a = axis.index();
-        (0..size[u.index()]).all(|cu| {
-            (0..size[v.index()]).all(|cv| {
-                let mut runs = 0;
-                let mut inside = false;
-                for ca in 0..size[a] {
-                    let mut cell = [0i32; 3];
-                    cell[a] = ca as i32;
-                    cell[u.index()] = cu as i32;
-                    cell[v.index()] = cv as i32;
-                    let filled = dims.index(cell).is_some_and(|i| labels[i] != 0);
-                    runs += usize::from(filled && !inside);
-                    inside = filled;
-                }
-                runs <= 1
-            })
+    let filled = |c| dims.index(c).is_some_and(|i| labels[i] != 0);
+    let mut lines = std::collections::HashSet::new();
+    (0..labels.len()).filter(|&i| labels[i] != 0).all(|i| {
+        let c = dims.cell(i);
+        Direction::ALL.iter().step_by(2).all(|&back| {
+            // A line is its axis and the cell's other two coordinates.
+            let mut line = c;
+            line[back.axis().index()] = -1 - back.axis().index() as i32;
+            filled(Dims::step(c, back)) || lines.insert(line)
         })
     })
 }
