@@ -35,6 +35,7 @@ mod evaluate;
 mod impossible;
 mod job;
 mod lines;
+mod mix;
 mod modify;
 mod report;
 mod stop;
@@ -258,6 +259,11 @@ impl Run<'_> {
             best: None,
             history: Vec::new(),
         }
+    }
+
+    /// The level of the best puzzle so far (0 before the first).
+    fn best_level(&self) -> usize {
+        self.best.as_ref().map_or(0, |b| b.1.level)
     }
 
     fn timed_out(&self) -> bool {
@@ -495,11 +501,14 @@ fn design_shape(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress
     // The rounds after kicks draw from streams of their own (numbered from 2^62), so the rounds
     // after each construction are those of a search without kicks.
     let mut kicked_round = 1 << 62;
+    let mut mix = mix::TrialMix::default();
     while !run.done() && !run.timed_out() {
-        // Every other trial kicks the best puzzle so far instead of constructing anew. The
+        let (level_before, spent_before) = (run.best_level(), run.evaluations.load(Ordering::Relaxed));
+        let trial = mix.next(run.best.is_some());
+        // A kick starts from the best puzzle so far instead of constructing anew. The
         // constructions are numbered apart, so they (and the Modify rounds after them) are the
         // ones a search without kicks makes, in the same order.
-        if run.trials % 2 == 1
+        if trial == mix::Trial::Kick
             && let Some(best) = run.best.as_ref().map(|b| b.0.clone())
         {
             let unit = run.trials;
@@ -508,25 +517,28 @@ fn design_shape(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress
             if let Some(start) = kicked {
                 run.improve(start, &mut kicked_round, Some(options.patience));
             }
-            continue;
+        } else {
+            let settings = ConstructSettings {
+                seed: options.seed,
+                beam_width: options.beam_width,
+                candidates_per_state: options.candidates,
+                budget: options.budget,
+                goal: evaluate::Goal::of(options),
+            };
+            let found = construct(&shape, options.pieces, constructions, settings, &run.stop, &run.evaluations);
+            constructions += 1;
+            run.trials += 1;
+            if let Some((p, score)) = found.into_iter().next() {
+                run.offer(p.clone(), score);
+                run.report();
+                run.improve((p, score), &mut modify_round, Some(options.patience));
+            } else {
+                run.report();
+            }
         }
-        let settings = ConstructSettings {
-            seed: options.seed,
-            beam_width: options.beam_width,
-            candidates_per_state: options.candidates,
-            budget: options.budget,
-            goal: evaluate::Goal::of(options),
-        };
-        let found = construct(&shape, options.pieces, constructions, settings, &run.stop, &run.evaluations);
-        constructions += 1;
-        run.trials += 1;
-        let Some((p, score)) = found.into_iter().next() else {
-            run.report();
-            continue;
-        };
-        run.offer(p.clone(), score);
-        run.report();
-        run.improve((p, score), &mut modify_round, Some(options.patience));
+        // The first puzzle found gains nothing: kicks could not have found it.
+        let gained = if level_before == 0 { 0 } else { run.best_level().saturating_sub(level_before) };
+        mix.record(trial, run.evaluations.load(Ordering::Relaxed) - spent_before, gained);
     }
     run.outcome()
 }
