@@ -313,3 +313,51 @@ def test_design_for_a_small_or_big_kernel_graph():
         interlock.design(cube5, 4, 8, graph="sideways")
     with pytest.raises(interlock.InputError, match="target level"):
         interlock.design(cube5, 4, None, graph="big")
+
+
+SCHEMAS = ROOT / "docs" / "schema"
+
+
+def _closed(schema):
+    """``schema`` with every object that lists its properties closed to others, so that a field
+    the package adds or renames without its schema fails (the committed schemas leave objects
+    open for readers of older versions)."""
+    if isinstance(schema, dict):
+        out = {k: _closed(v) for k, v in schema.items()}
+        if "properties" in out and "additionalProperties" not in out:
+            out["additionalProperties"] = False
+        return out
+    if isinstance(schema, list):
+        return [_closed(v) for v in schema]
+    return schema
+
+
+def _check(name: str, document, extra=()):
+    """``document`` validates against docs/schema/``name``, closed; ``extra`` names top-level
+    fields the package adds to the CLI's document (and documents)."""
+    import jsonschema
+
+    schema = _closed(json.loads((SCHEMAS / name).read_text()))
+    for field_name in extra:
+        schema.setdefault("properties", {})[field_name] = {}
+    errors = [f"{e.message} at {list(e.absolute_path)}" for e in jsonschema.Draft202012Validator(schema).iter_errors(document)]
+    assert not errors, f"{name}: {errors}"
+    assert not jsonschema.Draft202012Validator(schema).is_valid(12345), f"{name} takes anything"
+
+
+def test_every_document_the_package_returns_follows_the_cli_schema(tmp_path):
+    """The records and reports of analyze, design, modify, assemble, voxelize and export are the
+    CLI's documents (docs/schema), no field more or less than the schema names."""
+    row = next(r for r in expected_rows() if r["puzzle"].endswith("Sofa_7x8x6_K4_L8.puz"))
+    sofa = interlock.read(REFERENCE / "puzzles" / row["puzzle"])
+    _check("analyze.schema.json", interlock.analyze(sofa).record)
+    designed = interlock.design(cube(4), 3, 4, seed=2, time_limit=120)
+    assert designed.reached
+    _check("design-report.schema.json", designed.report)
+    raised = interlock.modify(designed.puzzle, level=designed.level + 1, seed=2, time_limit=120)
+    _check("design-report.schema.json", raised.report)
+    _check("assemble.schema.json", interlock.assemble(sofa, max=4), extra=("levels",))
+    v = interlock.voxelize(REFERENCE / "meshes" / "Moai.obj.gz", resolution=5, optimize=False)
+    _check("voxelize-report.schema.json", v.report)
+    record = interlock.export(sofa, tmp_path / "print", voxel_mm=10, layout=(250, 250))
+    _check("print-check.schema.json", record)

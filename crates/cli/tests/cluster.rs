@@ -246,6 +246,34 @@ fn modify_on_two_processes_raises_the_level_as_one_process_does() {
 }
 
 #[test]
+fn a_graph_goal_on_two_processes_meets_its_bound_as_one_process_does() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let v = cube5();
+    for (goal, bound) in [("big", 300), ("small", 15)] {
+        let nodes_arg = bound.to_string();
+        let design = |processes: &str, workers: &str, out: &str| {
+            let mut args = vec!["cluster", "--processes", processes, "--workers", workers, "--", "design", &v];
+            args.extend(["--pieces", "4", "--level", "8", "--graph", goal, "--graph-nodes", &nodes_arg]);
+            args.extend(["--time-limit", "300", "--quiet", "--out", out]);
+            interlock(dir.path(), &args)
+        };
+        let (one, two) = (format!("{goal}1"), format!("{goal}2"));
+        let (a, b) = (design("1", "2", &one), design("2", "1", &two));
+        assert_eq!((a.code, b.code), (0, 0), "{goal}: {}\n{}", a.stderr, b.stderr);
+        let puzzle = std::fs::read(dir.path().join(&one).join("puzzle.puz")).expect("one");
+        assert_eq!(puzzle, std::fs::read(dir.path().join(&two).join("puzzle.puz")).expect("two"), "{goal}");
+        let r = report(&dir.path().join(&two));
+        assert_eq!(r["graph"], goal);
+        assert!(r["level"].as_u64().expect("level") >= 8, "{r}");
+        let nodes = r["kernel_graph"]["nodes"].as_u64().expect("nodes");
+        assert!(if goal == "big" { nodes >= bound } else { nodes <= bound }, "{goal}: {nodes} nodes");
+        // Table 1's count, from the written puzzle.
+        let analysed = interlock(dir.path(), &["analyze", "--json", &format!("{two}/puzzle.puz")]);
+        assert_eq!(without_file(&analysed.stdout)["kernel_graph"]["nodes"].as_u64(), Some(nodes));
+    }
+}
+
+#[test]
 fn design_processes_started_differently_refuse_and_write_nothing() {
     let dir = tempfile::tempdir().expect("tempdir");
     let v = cube5();
@@ -254,7 +282,12 @@ fn design_processes_started_differently_refuse_and_write_nothing() {
             .map(String::from)
             .to_vec()
     };
-    for out in both_processes(dir.path(), [seed("1"), seed("2")]) {
+    let mut graph = seed("1");
+    graph.extend(["--graph", "big"].map(String::from));
+    for out in both_processes(dir.path(), [seed("1"), seed("2")])
+        .into_iter()
+        .chain(both_processes(dir.path(), [seed("1"), graph]))
+    {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{stderr}");
         assert!(stderr.contains("different inputs or settings"), "{stderr}");

@@ -1,11 +1,13 @@
 //! A design or Modify run over many workers: the search lines of `interlock_design::lines`
 //! dealt out to the workers (line l to worker l mod peers), one unit of work per line and round,
 //! then every line's best better than the agreed one sent to every worker, and all take the
-//! same new best: the highest level, then fewer nearest targets, then the lowest line number;
+//! same new best: the highest level, then fewer nearest targets, then the lowest line number
+//! (under a graph goal, a puzzle at the target level first, by its kernel graph: `LineContext::rank`);
 //! the agreed best of an earlier round keeps its place on a tie. A line's units depend only on
 //! the seed, its number and the agreed bests, never on which worker runs it, so the puzzle is
 //! the same on any number of processes and workers (unless a time limit or Ctrl-C cuts the
-//! search at a different point). The run ends after the round in which the target is reached,
+//! search at a different point). The run ends after the round in which the target is reached
+//! (and a graph goal's node bound met),
 //! or in which any worker found its time limit passed or its cancel flag set.
 
 use std::cmp::Reverse;
@@ -27,13 +29,9 @@ struct Offer {
     line: u64,
     level: u64,
     nearest: u64,
+    /// The kernel graph's nodes, when the run ranks by them (a graph goal).
+    nodes: Option<u64>,
     labels: Vec<u8>,
-}
-
-impl Offer {
-    fn key(&self) -> (u64, Reverse<u64>, Reverse<u64>) {
-        (self.level, Reverse(self.nearest), Reverse(self.line))
-    }
 }
 
 /// Per-worker numbers after each round.
@@ -255,7 +253,7 @@ fn hunt_worker(
         rounds += 1;
         let worked = Instant::now();
         working += worked - started;
-        let beats = |b: &LineBest, agreed: &Option<LineBest>| agreed.as_ref().is_none_or(|a| b.key() > a.key());
+        let beats = |b: &LineBest, agreed: &Option<LineBest>| agreed.as_ref().is_none_or(|a| cx.rank(b) > cx.rank(a));
         let sent = mine
             .iter()
             .filter_map(|l| l.best().filter(|b| beats(b, &agreed)).map(|b| (l.number(), b)))
@@ -263,24 +261,34 @@ fn hunt_worker(
                 line,
                 level: b.level as u64,
                 nearest: b.nearest_targets as u64,
+                nodes: b.graph_nodes.map(|n| n as u64),
                 labels: b.puzzle.labels().to_vec(),
             })
             .collect();
         let received = offers.exchange(worker, sent)?;
-        if let Some(best) = received.into_iter().max_by_key(Offer::key) {
-            let puzzle = Puzzle::new(shape.dims(), shape.voxel_size(), best.labels).ok()?;
-            let best = LineBest { puzzle, level: best.level as usize, nearest_targets: best.nearest as usize };
-            if beats(&best, &agreed) {
-                // A higher level is news (written out, in the history); fewer nearest targets
-                // at the same level only guide the lines.
-                if agreed.as_ref().is_none_or(|a| best.level > a.level) {
-                    history.push((cx.seconds(), best.level));
-                    if speaker {
-                        let _ = events.send(Event::Improved(best.puzzle.clone(), best.level));
-                    }
-                }
-                agreed = Some(best);
+        let mut bests = Vec::new();
+        for offer in received {
+            let puzzle = Puzzle::new(shape.dims(), shape.voxel_size(), offer.labels).ok()?;
+            let graph_nodes = offer.nodes.map(|n| n as usize);
+            let (level, nearest_targets) = (offer.level as usize, offer.nearest as usize);
+            bests.push((offer.line, LineBest { puzzle, level, nearest_targets, graph_nodes }));
+        }
+        if let Some((_, best)) = bests.into_iter().max_by_key(|(line, b)| (cx.rank(b), Reverse(*line)))
+            && beats(&best, &agreed)
+        {
+            // A higher level or, under a graph goal, a better graph is news (written out;
+            // a higher level goes in the history); fewer nearest targets at the same level
+            // only guide the lines.
+            let level_up = agreed.as_ref().is_none_or(|a| best.level > a.level);
+            let graph_up =
+                best.graph_nodes.is_some() && agreed.as_ref().is_none_or(|a| a.graph_nodes != best.graph_nodes);
+            if level_up {
+                history.push((cx.seconds(), best.level));
             }
+            if speaker && (level_up || graph_up) {
+                let _ = events.send(Event::Improved(best.puzzle.clone(), best.level));
+            }
+            agreed = Some(best);
         }
         let trials = mine.iter().map(SearchLine::trials).sum();
         let evaluations = mine.iter().map(SearchLine::evaluations).sum();
@@ -300,7 +308,7 @@ fn hunt_worker(
                 best_found_at: history.last().map(|h| h.0),
             }));
         }
-        if level >= cx.options().target_level || last.iter().any(|t| t[STOPPED] != 0) {
+        if cx.done(agreed.as_ref()) || last.iter().any(|t| t[STOPPED] != 0) {
             return Some(WorkerEnd { agreed, history, rounds, last });
         }
     }

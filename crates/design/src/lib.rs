@@ -235,6 +235,15 @@ pub struct DesignOutcome {
     pub emptied: Option<interlock_model::Cell>,
 }
 
+/// Whether a run of `options` can stop at a puzzle of `level` whose kernel graph has
+/// `graph_nodes` nodes (when ranked by them): the level is reached and, under a graph goal, its
+/// bound met (without a bound, a graph goal runs to the time limit).
+fn finished(options: &DesignOptions, level: usize, graph_nodes: Option<usize>) -> bool {
+    let (goal, bound) = (options.graph, options.graph_nodes);
+    level >= options.target_level
+        && (goal == GraphGoal::Any || bound.zip(graph_nodes).is_some_and(|(bound, n)| goal.meets(n, bound)))
+}
+
 struct Run<'a> {
     options: &'a DesignOptions,
     progress: &'a dyn Progress,
@@ -278,12 +287,7 @@ impl Run<'_> {
     /// Whether the run can stop: the level is reached and, under a graph goal, its bound met
     /// (without a bound, a graph goal runs to the time limit).
     fn done(&self) -> bool {
-        let goal = self.options.graph;
-        self.reached()
-            && (goal == GraphGoal::Any
-                || self.options.graph_nodes.is_some_and(|bound| {
-                    self.best.as_ref().and_then(|b| b.1.graph_nodes()).is_some_and(|n| goal.meets(n, bound))
-                }))
+        self.best.as_ref().is_some_and(|b| finished(self.options, b.1.level, b.1.graph_nodes()))
     }
 
     /// Keeps `puzzle` when it is better: a higher level or, under a graph goal, a higher score.

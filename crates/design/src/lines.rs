@@ -9,7 +9,8 @@
 //! new trial when the line needs one, then [`UNIT_ROUNDS`] Modify rounds (fewer when the target
 //! is reached or the run must stop). Between units, whoever runs the lines exchanges their bests
 //! and agrees on one (level, then fewer nearest targets, then the lowest line number, earlier
-//! units first); a line of [`LineContext::modify`] restarts from that agreed best when its
+//! units first; under a graph goal a puzzle at the target level ranks by its kernel graph
+//! first, as in [`design`](crate::design)); a line of [`LineContext::modify`] restarts from that agreed best when its
 //! chains have gone stale, so the lines of a Modify run feed each other.
 
 use std::cmp::Reverse;
@@ -23,7 +24,7 @@ use crate::evaluate::Score;
 use crate::modify::{self, ModifySettings};
 use crate::stop::Stop;
 use crate::streams::derive_seed;
-use crate::{DesignError, DesignOptions, assembly_is_unique, modify_start, prepare};
+use crate::{DesignError, DesignOptions, GraphGoal, assembly_is_unique, modify_start, prepare};
 
 /// Modify rounds per unit of work. Long enough that a unit costs seconds, not milliseconds,
 /// on the paper's shapes (so the exchange between units is cheap), short enough that lines
@@ -40,17 +41,25 @@ pub struct LineBest {
     pub level: usize,
     /// Configurations at distance level − 1 from which a group comes out.
     pub nearest_targets: usize,
+    /// Its kernel graph's nodes (Table 1's count) when the run ranks by them: under a graph
+    /// goal, at the target level or above; `None` otherwise.
+    pub graph_nodes: Option<usize>,
 }
 
 impl LineBest {
-    fn score(&self) -> Score {
-        Score { graph: (false, 0), level: self.level, fewer_nearest_targets: Reverse(self.nearest_targets) }
+    fn of(puzzle: Puzzle, score: Score) -> LineBest {
+        let (level, nearest_targets, graph_nodes) = (score.level, score.fewer_nearest_targets.0, score.graph_nodes());
+        LineBest { puzzle, level, nearest_targets, graph_nodes }
     }
 
-    /// The order the lines agree on: level, then fewer nearest targets (ties go to the lower
-    /// line number, which the caller compares).
-    pub fn key(&self) -> (usize, Reverse<usize>) {
-        (self.level, Reverse(self.nearest_targets))
+    fn score(&self, goal: GraphGoal) -> Score {
+        let nodes = self.graph_nodes.and_then(|n| i64::try_from(n).ok());
+        let graph = match (nodes, goal) {
+            (Some(n), GraphGoal::Big) => (true, n),
+            (Some(n), GraphGoal::Small) => (true, -n),
+            _ => (false, 0),
+        };
+        Score { graph, level: self.level, fewer_nearest_targets: Reverse(self.nearest_targets) }
     }
 }
 
@@ -82,8 +91,7 @@ impl LineContext {
     /// As [`modify`](crate::modify).
     pub fn modify(puzzle: &Puzzle, options: &DesignOptions) -> Result<LineContext, DesignError> {
         let score = modify_start(puzzle, options)?;
-        let start =
-            LineBest { puzzle: puzzle.clone(), level: score.level, nearest_targets: score.fewer_nearest_targets.0 };
+        let start = LineBest::of(puzzle.clone(), score);
         let options = DesignOptions { pieces: puzzle.num_pieces(), ..options.clone() };
         Ok(LineContext::new(puzzle.clone(), &options, Some(start), None))
     }
@@ -109,9 +117,16 @@ impl LineContext {
         self.start.as_ref()
     }
 
-    /// What the lines rank puzzles by: the level alone (a graph goal is not run on lines).
+    /// What the lines rank puzzles by: the level, or under a graph goal the kernel graph first.
     fn goal(&self) -> crate::evaluate::Goal {
-        crate::evaluate::Goal { graph: crate::GraphGoal::Any, target_level: self.options.target_level }
+        crate::evaluate::Goal::of(&self.options)
+    }
+
+    /// The order the lines agree on (ties go to the lower line number, which the caller
+    /// compares): under a graph goal, a puzzle at the target level first, by its kernel graph;
+    /// then the level, then fewer nearest targets.
+    pub fn rank(&self, best: &LineBest) -> impl Ord + Copy + use<> {
+        best.score(self.options.graph)
     }
 
     /// The settings.
@@ -129,8 +144,11 @@ impl LineContext {
         self.started.elapsed().as_secs_f64()
     }
 
-    fn reached(&self, best: Option<&LineBest>) -> bool {
-        best.is_some_and(|b| b.level >= self.options.target_level)
+    /// Whether the run can stop at `best`: the target level reached and, under a graph goal,
+    /// its node bound met (without a bound, a graph goal runs to the time limit), as
+    /// [`design`](crate::design) decides.
+    pub fn done(&self, best: Option<&LineBest>) -> bool {
+        best.is_some_and(|b| crate::finished(&self.options, b.level, b.graph_nodes))
     }
 }
 
@@ -198,7 +216,7 @@ impl SearchLine {
             goal: cx.goal(),
         };
         for _ in 0..UNIT_ROUNDS {
-            if self.chains.is_empty() || cx.reached(self.best.as_ref()) || cx.stopped() || self.stale >= patience {
+            if self.chains.is_empty() || cx.done(self.best.as_ref()) || cx.stopped() || self.stale >= patience {
                 break;
             }
             modify::round(&mut self.chains, self.rounds, settings, &cx.stop, &self.evaluations);
@@ -217,7 +235,7 @@ impl SearchLine {
         self.stale = 0;
         self.score = None;
         let from = match &cx.start {
-            Some(start) => agreed.or(Some(start)).map(|b| (b.puzzle.clone(), b.score())),
+            Some(start) => agreed.or(Some(start)).map(|b| (b.puzzle.clone(), b.score(cx.options.graph))),
             None => {
                 let settings = ConstructSettings {
                     seed: cx.options.seed,
@@ -242,12 +260,12 @@ impl SearchLine {
     /// Keeps `puzzle` as the line's best when it scores higher (and, when asked, goes together
     /// one way only).
     fn offer(&mut self, cx: &LineContext, puzzle: Puzzle, score: Score) {
-        if self.best.as_ref().is_some_and(|b| b.score() >= score) {
+        if self.best.as_ref().is_some_and(|b| b.score(cx.options.graph) >= score) {
             return;
         }
         if cx.options.unique && assembly_is_unique(&puzzle, cx.stop.deadline()) != Some(true) {
             return;
         }
-        self.best = Some(LineBest { puzzle, level: score.level, nearest_targets: score.fewer_nearest_targets.0 });
+        self.best = Some(LineBest::of(puzzle, score));
     }
 }

@@ -99,7 +99,7 @@ mod tests {
     fn the_arm_that_gains_gets_more_work_but_the_other_keeps_its_floor() {
         let kicks_pay = kick_share(4000, (100, 100), (0, 3));
         let constructions_pay = kick_share(4000, (100, 100), (3, 0));
-        assert!(kicks_pay > 0.7 && kicks_pay <= 1.0 - MIN_SHARE + 0.01, "{kicks_pay}");
-        assert!(constructions_pay < 0.3 && constructions_pay >= MIN_SHARE - 0.01, "{constructions_pay}");
+        assert!((0.7..=1.0 - MIN_SHARE + 0.01).contains(&kicks_pay), "{kicks_pay}");
+        assert!((MIN_SHARE - 0.01..0.3).contains(&constructions_pay), "{constructions_pay}");
     }
 }

@@ -36,11 +36,6 @@ pub fn modify(args: &ModifyArgs) -> anyhow::Result<Outcome> {
 /// Runs the lines of `job` on the cluster of `search`'s flags, as the module says. Every process
 /// must be started on the same shape (or puzzle) and settings.
 fn search(search: &SearchArgs, job: Job) -> anyhow::Result<Outcome> {
-    if search.graph.is_some() {
-        bail!(
-            "--graph is not supported with --cluster yet (the lines agree on the level alone); leave it out or design on one machine"
-        );
-    }
     let spec = cluster_spec(&search.cluster)?;
     // The timely workers run their lines' candidates on rayon's global pool: --jobs sizes it,
     // as it sizes the pool of a run on one machine.
@@ -52,9 +47,10 @@ fn search(search: &SearchArgs, job: Job) -> anyhow::Result<Outcome> {
     // the emptied voxel included) and the settings.
     let text = puzzle_to_string(cx.shape());
     let (request, opts) = (job.request(), &job.request().options);
+    let graph = [opts.graph as u64, opts.graph_nodes.map_or(u64::MAX, |n| n as u64)];
     let numbers = [opts.pieces as u64, opts.target_level as u64, opts.seed, search.lines, u64::from(opts.unique)];
-    let numbers: Vec<u8> =
-        numbers.iter().chain(&[request.time_limit.to_bits()]).flat_map(|n| n.to_le_bytes()).collect();
+    let numbers = numbers.iter().chain(&graph);
+    let numbers: Vec<u8> = numbers.chain(&[request.time_limit.to_bits()]).flat_map(|n| n.to_le_bytes()).collect();
     let settings = settings_hash(&[request.command.name().as_bytes(), text.as_bytes(), &numbers]);
     // Only process 0 writes, and it checks --out before any work, like a run on one machine.
     let writer = if spec.process == 0 { Some(Writer::new(search)?) } else { None };
