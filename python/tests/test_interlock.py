@@ -318,31 +318,62 @@ def test_design_for_a_small_or_big_kernel_graph():
 SCHEMAS = ROOT / "docs" / "schema"
 
 
-def _closed(schema):
-    """``schema`` with every object that lists its properties closed to others, so that a field
-    the package adds or renames without its schema fails (the committed schemas leave objects
-    open for readers of older versions)."""
-    if isinstance(schema, dict):
-        out = {k: _closed(v) for k, v in schema.items()}
-        if "properties" in out and "additionalProperties" not in out:
-            out["additionalProperties"] = False
+def _undeclared(document, schema, root, path="$"):
+    """Fields of ``document`` that ``schema`` (resolved against ``root``) names nowhere: the
+    committed schemas leave objects open for readers of older versions, so a field the package
+    adds or renames without its schema would pass plain validation."""
+    def resolve(s):
+        while isinstance(s, dict) and "$ref" in s:
+            target = root
+            for part in s["$ref"].lstrip("#/").split("/"):
+                target = target[part]
+            s = {**{k: v for k, v in s.items() if k != "$ref"}, **target}
+        return s
+
+    def properties(s):
+        s = resolve(s)
+        found = dict(s.get("properties", {})) if isinstance(s, dict) else {}
+        for key in ("allOf", "anyOf", "oneOf"):
+            for branch in s.get(key, []) if isinstance(s, dict) else []:
+                for name, sub in properties(branch).items():
+                    found.setdefault(name, sub)
+        return found
+
+    def items(s):
+        s = resolve(s)
+        out = [s["items"]] if isinstance(s, dict) and isinstance(s.get("items"), dict) else []
+        for key in ("allOf", "anyOf", "oneOf"):
+            for branch in s.get(key, []) if isinstance(s, dict) else []:
+                out += items(branch)
         return out
-    if isinstance(schema, list):
-        return [_closed(v) for v in schema]
-    return schema
+
+    missing = []
+    if isinstance(document, dict):
+        declared = properties(schema)
+        for name, value in document.items():
+            if name not in declared:
+                missing.append(f"{path}.{name}")
+            else:
+                missing += _undeclared(value, declared[name], root, f"{path}.{name}")
+    elif isinstance(document, list):
+        for n, value in enumerate(document):
+            for sub in items(schema)[:1]:
+                missing += _undeclared(value, sub, root, f"{path}[{n}]")
+    return missing
 
 
 def _check(name: str, document, extra=()):
-    """``document`` validates against docs/schema/``name``, closed; ``extra`` names top-level
-    fields the package adds to the CLI's document (and documents)."""
+    """``document`` validates against docs/schema/``name`` and has no field it does not name;
+    ``extra`` names top-level fields the package adds to the CLI's document (and documents)."""
     import jsonschema
 
-    schema = _closed(json.loads((SCHEMAS / name).read_text()))
-    for field_name in extra:
-        schema.setdefault("properties", {})[field_name] = {}
-    errors = [f"{e.message} at {list(e.absolute_path)}" for e in jsonschema.Draft202012Validator(schema).iter_errors(document)]
+    schema = json.loads((SCHEMAS / name).read_text())
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = [f"{e.message} at {list(e.absolute_path)}" for e in validator.iter_errors(document)]
     assert not errors, f"{name}: {errors}"
-    assert not jsonschema.Draft202012Validator(schema).is_valid(12345), f"{name} takes anything"
+    assert not validator.is_valid(12345), f"{name} takes anything"
+    kept = {k: v for k, v in document.items() if k not in extra}
+    assert not _undeclared(kept, schema, schema), f"{name} does not name {_undeclared(kept, schema, schema)}"
 
 
 def test_every_document_the_package_returns_follows_the_cli_schema(tmp_path):
@@ -359,5 +390,6 @@ def test_every_document_the_package_returns_follows_the_cli_schema(tmp_path):
     _check("assemble.schema.json", interlock.assemble(sofa, max=4), extra=("levels",))
     v = interlock.voxelize(REFERENCE / "meshes" / "Moai.obj.gz", resolution=5, optimize=False)
     _check("voxelize-report.schema.json", v.report)
-    record = interlock.export(sofa, tmp_path / "print", voxel_mm=10, layout=(250, 250))
-    _check("print-check.schema.json", record)
+    # A bevel makes the voxel pieces checked (voxel_check.json, the document of a print check).
+    record = interlock.export(sofa, tmp_path / "print", voxel_mm=10, bevel=0.05)
+    _check("print-check.schema.json", record["voxel_check"])
