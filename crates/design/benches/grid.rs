@@ -6,6 +6,8 @@
 //! * `spider`: Spider 12×13×6 K4 L8 (60 s);
 //! * `table2`: the paper's Table 2 "Our" levels (600 s each);
 //! * `table2max`: level 99 on the Table 2 cubes, the best level found within the cap;
+//! * `table2plus`: the Table 2 levels + 50 % (rounded up), seeds of `INTERLOCK_BENCH_SEEDS`
+//!   (`1-3` unless given: `A-B` or one seed), 600 s each, with the reached/median/worst table;
 //! * `figures`: every figure model of the paper at its K and 1.25× its level (60 s each);
 //! * `shapes`: K4 L8 and K6 L12 on 20 shapes of `interlock_testkit::generated_shape` (60 s each);
 //! * `records`: a hunt (`--level max`) on every Table 2 size and K and every figure model; prints
@@ -21,7 +23,7 @@
 //! Cases run over several seeds end with a table of how many reached the target, the median
 //! and the worst seconds.
 //!
-//! All but `table2max` and `records` run by default. `INTERLOCK_BENCH_SECONDS` caps every case
+//! All but `table2max`, `table2plus` and `records` run by default. `INTERLOCK_BENCH_SECONDS` caps every case
 //! (records: 600 s for Table 2, 60 s for the figures); `INTERLOCK_BENCH_FILTER` keeps the cases
 //! whose label contains it; `INTERLOCK_BENCH_PARALLEL=N` runs N cases at once, one thread each.
 
@@ -32,6 +34,14 @@ use interlock_design::{
 };
 use interlock_model::{Puzzle, read_volume};
 use interlock_testkit::{generated_shape, reference_dir};
+
+/// The seeds of `INTERLOCK_BENCH_SEEDS` (`A-B` or one seed; 1 to 3 unless given).
+fn seeds() -> std::ops::RangeInclusive<u64> {
+    let text = std::env::var("INTERLOCK_BENCH_SEEDS").unwrap_or_else(|_| "1-3".into());
+    let (a, b) = text.split_once('-').unwrap_or((&text, &text));
+    let parse = |s: &str| s.trim().parse::<u64>().expect("INTERLOCK_BENCH_SEEDS: A-B or one seed");
+    parse(a)..=parse(b)
+}
 
 /// The wide set: 60 drawn shapes and the reference meshes voxelised at two resolutions.
 fn wide_shapes() -> Vec<(String, Puzzle)> {
@@ -98,8 +108,9 @@ const TABLE2: [(usize, [usize; 4]); 3] = [(4, [8, 6, 8, 5]), (5, [11, 16, 14, 13
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
-    let want =
-        |name: &str| (args.is_empty() && !matches!(name, "table2max" | "records")) || args.iter().any(|a| a == name);
+    let want = |name: &str| {
+        (args.is_empty() && !matches!(name, "table2max" | "table2plus" | "records")) || args.iter().any(|a| a == name)
+    };
     let cap = std::env::var("INTERLOCK_BENCH_SECONDS").ok().and_then(|s| s.parse::<f64>().ok());
     let volumes = reference_dir().join("volumes");
     let load = |path: &str| read_volume(&volumes.join(path)).expect("reference volume").0;
@@ -164,6 +175,28 @@ fn main() {
                 graph: None,
                 seed,
             });
+        }
+    }
+    if want("table2plus") {
+        // The record: Table 2 + 50 % within 10 minutes, over several seeds.
+        for seed in seeds() {
+            for (n, levels) in TABLE2 {
+                for (i, l) in levels.into_iter().enumerate() {
+                    let (label, shape, seconds) =
+                        (format!("{} seed {seed}", cube(n)), load(&cube(n)), cap.unwrap_or(600.0));
+                    let target = Some((l * 3).div_ceil(2));
+                    graph_cases.push(Case {
+                        label,
+                        shape,
+                        pieces: i + 3,
+                        target,
+                        seconds,
+                        paper: Some(l),
+                        graph: None,
+                        seed,
+                    });
+                }
+            }
         }
     }
     if want("graph") {
