@@ -168,7 +168,7 @@ impl DesignOptions {
 }
 
 /// Voxels a kick hands over before Modify climbs again.
-const KICK_MOVES: usize = 8;
+pub(crate) const KICK_MOVES: usize = 8;
 
 /// The target level of a hunt: keep raising the level until the time limit or cancellation.
 pub const HUNT: usize = usize::MAX;

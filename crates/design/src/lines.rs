@@ -3,15 +3,17 @@
 //! gives the same puzzle on any layout.
 //!
 //! A line is a numbered stream of the work one iteration of [`design`](crate::design)'s loop
-//! does: a construction trial (trial numbers `line, line + lines, line + 2·lines, …`), then
-//! Modify chains from it until `patience` rounds pass without gain, then the next trial. All its
-//! randomness comes from the seed and its number. Its work is cut into units: one unit is a
-//! new trial when the line needs one, then [`UNIT_ROUNDS`] Modify rounds (fewer when the target
-//! is reached or the run must stop). Between units, whoever runs the lines exchanges their bests
-//! and agrees on one (level, then fewer nearest targets, then the lowest line number, earlier
-//! units first; under a graph goal a puzzle at the target level ranks by its kernel graph
-//! first, as in [`design`](crate::design)); a line of [`LineContext::modify`] restarts from that agreed best when its
-//! chains have gone stale, so the lines of a Modify run feed each other.
+//! does: a trial, then Modify chains from it until `patience` rounds pass without gain, then the
+//! next trial. A trial is a construction (trial numbers `line, line + lines, line + 2·lines, …`)
+//! or a kick of the agreed best, each kind by the share it has earned on this line (`mix.rs`).
+//! All its randomness comes from the seed and its number. Its work is cut into units: one unit
+//! is a new trial when the line needs one, then [`UNIT_ROUNDS`] Modify rounds (fewer when the
+//! target is reached or the run must stop). Between units, whoever runs the lines exchanges
+//! their bests and agrees on one (level, then fewer nearest targets, then the lowest line
+//! number, earlier units first; under a graph goal a puzzle at the target level ranks by its
+//! kernel graph first, as in [`design`](crate::design)); a line of [`LineContext::modify`]
+//! restarts from that agreed best when its chains have gone stale, so the lines of a Modify run
+//! feed each other, and a design line's kicks start from it.
 
 use std::cmp::Reverse;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -21,10 +23,11 @@ use interlock_model::{Cell, Puzzle};
 
 use crate::construct::{ConstructSettings, construct};
 use crate::evaluate::Score;
+use crate::mix::{Trial, TrialMix};
 use crate::modify::{self, ModifySettings};
 use crate::stop::Stop;
 use crate::streams::derive_seed;
-use crate::{DesignError, DesignOptions, GraphGoal, assembly_is_unique, modify_start, prepare};
+use crate::{DesignError, DesignOptions, GraphGoal, KICK_MOVES, assembly_is_unique, modify_start, prepare};
 
 /// Modify rounds per unit of work. Long enough that a unit costs seconds, not milliseconds,
 /// on the paper's shapes (so the exchange between units is cheap), short enough that lines
@@ -163,6 +166,12 @@ pub struct SearchLine {
     rounds: u64,
     evaluations: AtomicU64,
     best: Option<LineBest>,
+    /// The share of kicks and constructions among a design line's restarts (as in
+    /// [`design`](crate::design), `mix.rs`), the restart running now (its kind, the evaluations
+    /// and the best level known when it began) and the kicks made.
+    mix: TrialMix,
+    running: Option<(Trial, u64, usize)>,
+    kicks: u64,
 }
 
 impl SearchLine {
@@ -178,6 +187,9 @@ impl SearchLine {
             rounds: 0,
             evaluations: AtomicU64::new(0),
             best: None,
+            mix: TrialMix::default(),
+            running: None,
+            kicks: 0,
         }
     }
 
@@ -209,12 +221,7 @@ impl SearchLine {
         if self.chains.is_empty() || self.stale >= patience {
             self.restart(cx, agreed);
         }
-        let settings = ModifySettings {
-            seed: derive_seed(options.seed, &[0x6c69_6e65, self.number]),
-            steps_per_round: options.steps_per_round,
-            budget: options.budget,
-            goal: cx.goal(),
-        };
+        let settings = self.modify_settings(cx);
         for _ in 0..UNIT_ROUNDS {
             if self.chains.is_empty() || cx.done(self.best.as_ref()) || cx.stopped() || self.stale >= patience {
                 break;
@@ -229,25 +236,56 @@ impl SearchLine {
         self.best.as_ref()
     }
 
-    /// New chains: a design line's next construction trial, a Modify line's agreed best.
+    /// The settings of this line's Modify rounds and kicks: its own random streams.
+    fn modify_settings(&self, cx: &LineContext) -> ModifySettings {
+        ModifySettings {
+            seed: derive_seed(cx.options.seed, &[0x6c69_6e65, self.number]),
+            steps_per_round: cx.options.steps_per_round,
+            budget: cx.options.budget,
+            goal: cx.goal(),
+        }
+    }
+
+    /// New chains: a design line's next construction trial or a kick of the agreed best (by the
+    /// share of [`TrialMix`]), a Modify line's agreed best.
     fn restart(&mut self, cx: &LineContext, agreed: Option<&LineBest>) {
         self.chains.clear();
         self.stale = 0;
         self.score = None;
+        let level = |b: Option<&LineBest>| b.map_or(0, |b| b.level);
+        if let Some((trial, spent, before)) = self.running.take() {
+            // The first puzzle gains nothing: a kick could not have found it.
+            let gained = if before == 0 { 0 } else { level(self.best.as_ref()).saturating_sub(before) };
+            self.mix.record(trial, self.evaluations() - spent, gained);
+        }
         let from = match &cx.start {
             Some(start) => agreed.or(Some(start)).map(|b| (b.puzzle.clone(), b.score(cx.options.graph))),
             None => {
-                let settings = ConstructSettings {
-                    seed: cx.options.seed,
-                    beam_width: cx.options.beam_width,
-                    candidates_per_state: cx.options.candidates,
-                    budget: cx.options.budget,
-                    goal: cx.goal(),
-                };
-                let trial = self.number + self.lines * self.trials;
-                self.trials += 1;
-                let found = construct(&cx.shape, cx.options.pieces, trial, settings, &cx.stop, &self.evaluations);
-                found.into_iter().next()
+                let kick_from = agreed.or(self.best.as_ref());
+                let trial = self.mix.next(kick_from.is_some());
+                let known = level(kick_from).max(level(self.best.as_ref()));
+                self.running = Some((trial, self.evaluations(), known));
+                match kick_from.filter(|_| trial == Trial::Kick) {
+                    Some(b) => {
+                        self.kicks += 1;
+                        let settings = self.modify_settings(cx);
+                        modify::kick(&b.puzzle, KICK_MOVES, self.kicks, settings, &cx.stop, &self.evaluations)
+                    }
+                    None => {
+                        let settings = ConstructSettings {
+                            seed: cx.options.seed,
+                            beam_width: cx.options.beam_width,
+                            candidates_per_state: cx.options.candidates,
+                            budget: cx.options.budget,
+                            goal: cx.goal(),
+                        };
+                        let trial = self.number + self.lines * self.trials;
+                        self.trials += 1;
+                        construct(&cx.shape, cx.options.pieces, trial, settings, &cx.stop, &self.evaluations)
+                            .into_iter()
+                            .next()
+                    }
+                }
             }
         };
         if let Some((p, s)) = from {
@@ -267,5 +305,33 @@ impl SearchLine {
             return;
         }
         self.best = Some(LineBest::of(puzzle, score));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A design line with little patience restarts often, and some of its restarts are kicks of
+    /// the agreed best; every best it keeps is a valid puzzle of the shape.
+    #[test]
+    fn a_design_line_kicks_the_agreed_best_between_constructions() {
+        let path = interlock_testkit::reference_dir().join("volumes/tbl_2_cubes_compare/Cube_4x4x4_E1.vol");
+        let shape = interlock_model::read_volume(&path).expect("cube").0;
+        let mut options = DesignOptions::new(3, 30);
+        (options.patience, options.chains, options.steps_per_round) = (1, 2, 40);
+        let cx = LineContext::design(&shape, &options).expect("a valid request");
+        let mut line = SearchLine::new(0, 1);
+        let mut agreed: Option<LineBest> = None;
+        for _ in 0..12 {
+            let best = line.work(&cx, agreed.as_ref()).cloned();
+            if best.as_ref().is_some_and(|b| agreed.as_ref().is_none_or(|a| cx.rank(b) > cx.rank(a))) {
+                agreed = best;
+            }
+        }
+        assert!(line.kicks > 0 && line.trials > 0, "kicks {} constructions {}", line.kicks, line.trials);
+        let best = agreed.expect("a puzzle");
+        let verified = crate::verify_design(cx.shape(), &best.puzzle, 3, 1).expect("valid");
+        assert_eq!(verified.level, best.level);
     }
 }
