@@ -29,6 +29,19 @@ pub(crate) struct ConstructSettings {
     pub goal: evaluate::Goal,
 }
 
+impl ConstructSettings {
+    /// The settings of `options`' constructions.
+    pub(crate) fn of(options: &crate::DesignOptions) -> ConstructSettings {
+        ConstructSettings {
+            seed: options.seed,
+            beam_width: options.beam_width,
+            candidates_per_state: options.candidates,
+            budget: options.budget,
+            goal: evaluate::Goal::of(options),
+        }
+    }
+}
+
 struct Partial {
     puzzle: Puzzle,
     plan: CarvePlan,

@@ -522,13 +522,7 @@ fn design_shape(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress
                 run.improve(start, &mut kicked_round, Some(options.patience));
             }
         } else {
-            let settings = ConstructSettings {
-                seed: options.seed,
-                beam_width: options.beam_width,
-                candidates_per_state: options.candidates,
-                budget: options.budget,
-                goal: evaluate::Goal::of(options),
-            };
+            let settings = ConstructSettings::of(options);
             let found = construct(&shape, options.pieces, constructions, settings, &run.stop, &run.evaluations);
             constructions += 1;
             run.trials += 1;
@@ -540,9 +534,7 @@ fn design_shape(shape: &Puzzle, options: &DesignOptions, progress: &dyn Progress
                 run.report();
             }
         }
-        // The first puzzle found gains nothing: kicks could not have found it.
-        let gained = if level_before == 0 { 0 } else { run.best_level().saturating_sub(level_before) };
-        mix.record(trial, run.evaluations.load(Ordering::Relaxed) - spent_before, gained);
+        mix.record(trial, run.evaluations.load(Ordering::Relaxed) - spent_before, level_before, run.best_level());
     }
     run.outcome()
 }

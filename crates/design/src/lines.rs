@@ -15,19 +15,18 @@
 //! restarts from that agreed best when its chains have gone stale, so the lines of a Modify run
 //! feed each other, and a design line's kicks start from it.
 
-use std::cmp::Reverse;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use interlock_model::{Cell, Puzzle};
 
 use crate::construct::{ConstructSettings, construct};
-use crate::evaluate::Score;
+use crate::evaluate::{Goal, Score};
 use crate::mix::{Trial, TrialMix};
 use crate::modify::{self, ModifySettings};
 use crate::stop::Stop;
 use crate::streams::derive_seed;
-use crate::{DesignError, DesignOptions, GraphGoal, KICK_MOVES, assembly_is_unique, modify_start, prepare};
+use crate::{DesignError, DesignOptions, KICK_MOVES, assembly_is_unique, modify_start, prepare};
 
 /// Modify rounds per unit of work. Long enough that a unit costs seconds, not milliseconds,
 /// on the paper's shapes (so the exchange between units is cheap), short enough that lines
@@ -55,14 +54,10 @@ impl LineBest {
         LineBest { puzzle, level, nearest_targets, graph_nodes }
     }
 
-    fn score(&self, goal: GraphGoal) -> Score {
-        let nodes = self.graph_nodes.and_then(|n| i64::try_from(n).ok());
-        let graph = match (nodes, goal) {
-            (Some(n), GraphGoal::Big) => (true, n),
-            (Some(n), GraphGoal::Small) => (true, -n),
-            _ => (false, 0),
-        };
-        Score { graph, level: self.level, fewer_nearest_targets: Reverse(self.nearest_targets) }
+    /// Its score under `goal` (the goal it was found under: `graph_nodes` is set exactly when
+    /// that goal ranks by the graph).
+    fn score(&self, goal: Goal) -> Score {
+        Score::new(self.level, self.nearest_targets, self.graph_nodes.unwrap_or(0), goal)
     }
 }
 
@@ -121,15 +116,15 @@ impl LineContext {
     }
 
     /// What the lines rank puzzles by: the level, or under a graph goal the kernel graph first.
-    fn goal(&self) -> crate::evaluate::Goal {
-        crate::evaluate::Goal::of(&self.options)
+    fn goal(&self) -> Goal {
+        Goal::of(&self.options)
     }
 
     /// The order the lines agree on (ties go to the lower line number, which the caller
     /// compares): under a graph goal, a puzzle at the target level first, by its kernel graph;
     /// then the level, then fewer nearest targets.
     pub fn rank(&self, best: &LineBest) -> impl Ord + Copy + use<> {
-        best.score(self.options.graph)
+        best.score(self.goal())
     }
 
     /// The settings.
@@ -254,12 +249,10 @@ impl SearchLine {
         self.score = None;
         let level = |b: Option<&LineBest>| b.map_or(0, |b| b.level);
         if let Some((trial, spent, before)) = self.running.take() {
-            // The first puzzle gains nothing: a kick could not have found it.
-            let gained = if before == 0 { 0 } else { level(self.best.as_ref()).saturating_sub(before) };
-            self.mix.record(trial, self.evaluations() - spent, gained);
+            self.mix.record(trial, self.evaluations() - spent, before, level(self.best.as_ref()));
         }
         let from = match &cx.start {
-            Some(start) => agreed.or(Some(start)).map(|b| (b.puzzle.clone(), b.score(cx.options.graph))),
+            Some(start) => agreed.or(Some(start)).map(|b| (b.puzzle.clone(), b.score(cx.goal()))),
             None => {
                 let kick_from = agreed.or(self.best.as_ref());
                 let trial = self.mix.next(kick_from.is_some());
@@ -272,13 +265,7 @@ impl SearchLine {
                         modify::kick(&b.puzzle, KICK_MOVES, self.kicks, settings, &cx.stop, &self.evaluations)
                     }
                     None => {
-                        let settings = ConstructSettings {
-                            seed: cx.options.seed,
-                            beam_width: cx.options.beam_width,
-                            candidates_per_state: cx.options.candidates,
-                            budget: cx.options.budget,
-                            goal: cx.goal(),
-                        };
+                        let settings = ConstructSettings::of(&cx.options);
                         let trial = self.number + self.lines * self.trials;
                         self.trials += 1;
                         construct(&cx.shape, cx.options.pieces, trial, settings, &cx.stop, &self.evaluations)
@@ -298,7 +285,7 @@ impl SearchLine {
     /// Keeps `puzzle` as the line's best when it scores higher (and, when asked, goes together
     /// one way only).
     fn offer(&mut self, cx: &LineContext, puzzle: Puzzle, score: Score) {
-        if self.best.as_ref().is_some_and(|b| b.score(cx.options.graph) >= score) {
+        if self.best.as_ref().is_some_and(|b| b.score(cx.goal()) >= score) {
             return;
         }
         if cx.options.unique && assembly_is_unique(&puzzle, cx.stop.deadline()) != Some(true) {

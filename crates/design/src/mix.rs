@@ -48,12 +48,12 @@ impl TrialMix {
         if (self.spent[1] as f64) < share * total { Trial::Kick } else { Trial::Construct }
     }
 
-    /// Records a trial of kind `trial` that spent `evaluations` and raised the best level by
-    /// `gained`.
-    pub(crate) fn record(&mut self, trial: Trial, evaluations: u64, gained: usize) {
+    /// Records a trial of kind `trial` that spent `evaluations` and took the best level from
+    /// `before` to `after` (0: no puzzle yet; the first puzzle gains nothing).
+    pub(crate) fn record(&mut self, trial: Trial, evaluations: u64, before: usize, after: usize) {
         let arm = trial as usize;
         self.spent[arm] += evaluations;
-        self.gained[arm] += gained as u64;
+        self.gained[arm] += if before == 0 { 0 } else { after.saturating_sub(before) as u64 };
     }
 }
 
@@ -72,7 +72,7 @@ mod tests {
             counts[arm] += 1;
             let (cost, each) = if arm == 0 { (costs.0, every.0) } else { (costs.1, every.1) };
             let gain = usize::from(each > 0 && counts[arm] % each == 0);
-            mix.record(trial, cost, gain);
+            mix.record(trial, cost, 1, 1 + gain);
         }
         mix.spent[1] as f64 / (mix.spent[0] + mix.spent[1]) as f64
     }
@@ -82,7 +82,7 @@ mod tests {
         let mut mix = TrialMix::default();
         assert_eq!(mix.next(false), Trial::Construct);
         assert_eq!(mix.next(true), Trial::Construct);
-        mix.record(Trial::Construct, 500, 0);
+        mix.record(Trial::Construct, 500, 0, 6);
         assert_eq!(mix.next(false), Trial::Construct);
         assert_eq!(mix.next(true), Trial::Kick);
     }
