@@ -6,7 +6,7 @@ use std::time::Instant;
 use interlock_mesh::TriMesh;
 use rayon::prelude::*;
 
-use crate::occupancy::{OccupancyStats, occupancy_stats, sampled_occupancy};
+use crate::occupancy::{OccupancyStats, occupancy_stats, sampled_occupancy_until};
 use crate::{Grid, Voxelization, arap, mesh_opt, shell};
 
 /// Settings of [`deform_to_shell`].
@@ -137,7 +137,7 @@ pub(crate) fn fit(
     let cell = grid.voxel_size / 4.0;
     let hausdorff = vertex_hausdorff(&v, mesh.positions(), cell).max(vertex_hausdorff(mesh.positions(), &v, cell));
     let deformed = TriMesh::with_positions(mesh, v)?;
-    let occupancy = sampled_occupancy(&deformed, grid, report_samples);
+    let occupancy = sampled_occupancy_until(&deformed, grid, report_samples, options.deadline)?;
     let stats = occupancy_stats(&occupancy, labels);
     Some(Deformation {
         mesh: deformed,

@@ -28,7 +28,7 @@ mod transformation_opt;
 mod voxelize;
 
 pub use deform::{DeformOptions, Deformation, deform_to_shell};
-pub use occupancy::{InsideLattice, OccupancyStats, sampled_occupancy};
+pub use occupancy::{InsideLattice, OccupancyStats, sampled_occupancy, sampled_occupancy_until};
 pub use refine::deform_best;
 pub use report::{
     Energies, Iteration, MARGINS, Occupancy, ScaleFreeEnergies, SelfIntersection, Stage, Transform, VoxelizeMeshError,

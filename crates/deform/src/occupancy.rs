@@ -28,7 +28,7 @@ impl InsideLattice {
     }
 
     /// [`InsideLattice::new`], or `None` once `deadline` has passed: the millions of winding
-    /// numbers are evaluated a few layers at a time, with a look at the clock between.
+    /// numbers are evaluated in blocks, each of which looks at the clock first.
     pub fn new_until(
         mesh: &TriMesh,
         lo: Point,
@@ -41,23 +41,25 @@ impl InsideLattice {
         let first = [0, 1, 2].map(|a| lo[a] + 0.5 * spacing);
         let (nx, ny, nz) = (dims[0], dims[1], dims[2]);
         let layer = nx * ny;
-        // About 2^18 points between two looks at the clock (tens of milliseconds).
-        let layers_per_check = ((1 << 18) / layer.max(1)).max(1);
-        let mut inside: Vec<bool> = Vec::with_capacity(layer * nz);
-        for z0 in (0..nz).step_by(layers_per_check) {
-            if deadline.is_some_and(|d| std::time::Instant::now() >= d) {
-                return None;
-            }
-            let z1 = (z0 + layers_per_check).min(nz);
-            let chunk: Vec<bool> = (z0 * layer..z1 * layer)
-                .into_par_iter()
-                .map(|i| {
+        // Each block of points looks at the clock before it starts, so the stop comes within one
+        // block's work on one core (a winding number costs a few microseconds on a large mesh:
+        // 2^12 of them take tens of milliseconds), whatever the load beside it.
+        const BLOCK: usize = 1 << 12;
+        let mut inside = vec![false; layer * nz];
+        inside
+            .par_chunks_mut(BLOCK)
+            .enumerate()
+            .try_for_each(|(b, block)| {
+                if past(deadline) {
+                    return None;
+                }
+                for (k, out) in block.iter_mut().enumerate() {
+                    let i = b * BLOCK + k;
                     let c = [i % nx, (i / nx) % ny, i / layer];
-                    fwn.evaluate([0, 1, 2].map(|a| first[a] + c[a] as f64 * spacing)) > 0.5
-                })
-                .collect();
-            inside.extend(chunk);
-        }
+                    *out = fwn.evaluate([0, 1, 2].map(|a| first[a] + c[a] as f64 * spacing)) > 0.5;
+                }
+                Some(())
+            })?;
         let (px, py) = (nx + 1, ny + 1);
         let mut prefix = vec![0u32; px * py * (nz + 1)];
         for z in 0..nz {
@@ -128,12 +130,26 @@ impl InsideLattice {
 /// triangle's bounding box reaches is wholly inside or outside a closed mesh, so its centre
 /// alone decides it (most voxels of a coarse grid; this halves the cost of every fit).
 pub fn sampled_occupancy(mesh: &TriMesh, grid: &Grid, samples: usize) -> Vec<f64> {
+    sampled_occupancy_until(mesh, grid, samples, None).unwrap_or_else(|| unreachable!("no deadline"))
+}
+
+/// [`sampled_occupancy`], or `None` once `deadline` has passed (each voxel looks at the clock
+/// before its samples: at most `samples³` winding numbers between two looks).
+pub fn sampled_occupancy_until(
+    mesh: &TriMesh,
+    grid: &Grid,
+    samples: usize,
+    deadline: Option<std::time::Instant>,
+) -> Option<Vec<f64>> {
     let fwn = FastWindingNumber::new(mesh, FastWindingNumber::DEFAULT_BETA);
     let s = samples.max(1);
     let touched = touched_voxels(mesh, grid);
     (0..grid.cells())
         .into_par_iter()
         .map(|i| {
+            if past(deadline) {
+                return None;
+            }
             let (b0, _) = grid.cell_box(grid.cell(i));
             let n = if touched[i] { s } else { 1 };
             let inside = (0..n * n * n)
@@ -143,9 +159,14 @@ pub fn sampled_occupancy(mesh: &TriMesh, grid: &Grid, samples: usize) -> Vec<f64
                     fwn.evaluate(q) > 0.5
                 })
                 .count();
-            inside as f64 / (n * n * n) as f64
+            Some(inside as f64 / (n * n * n) as f64)
         })
         .collect()
+}
+
+/// Whether `deadline` has passed.
+fn past(deadline: Option<std::time::Instant>) -> bool {
+    deadline.is_some_and(|d| std::time::Instant::now() >= d)
 }
 
 /// The voxels that some triangle's bounding box overlaps.

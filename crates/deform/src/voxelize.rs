@@ -4,7 +4,7 @@
 use interlock_mesh::TriMesh;
 use rayon::prelude::*;
 
-use crate::occupancy::{OccupancyStats, occupancy_stats, sampled_occupancy};
+use crate::occupancy::{OccupancyStats, occupancy_stats, sampled_occupancy_until};
 use crate::{Grid, GridSize, InsideLattice, SearchLattice, empty_outer_layers, transformation_opt, voxel_energy};
 
 /// Why a mesh cannot be voxelised as asked.
@@ -204,10 +204,8 @@ pub fn voxelize(mesh: &TriMesh, options: &VoxelizeOptions) -> Result<Voxelizatio
             return Err(VoxelizeError::CannotSpan { extent, suggestion });
         }
     }
-    if past_deadline() {
-        return Err(VoxelizeError::Stopped);
-    }
-    let occupancy = sampled_occupancy(mesh, &grid, report_samples);
+    let occupancy =
+        sampled_occupancy_until(mesh, &grid, report_samples, options.deadline).ok_or(VoxelizeError::Stopped)?;
     let stats = occupancy_stats(&occupancy, &labels);
     Ok(Voxelization {
         grid,

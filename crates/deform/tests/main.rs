@@ -210,3 +210,22 @@ fn the_voxelize_report_is_typed_and_names_what_is_wrong() {
     assert_eq!(run.shape.filled_voxels(), cells.len());
     assert_eq!(stages.lock().expect("not poisoned").last(), Some(&Stage::Deforming));
 }
+
+#[test]
+fn the_winding_number_sampling_stops_at_its_deadline_and_agrees_without_one() {
+    use interlock_deform::{InsideLattice, sampled_occupancy_until};
+    let cow = read_mesh(&reference_mesh("Cow_after_optimization")).expect("cow");
+    let mut naive = VoxelizeOptions::new(GridSize::Dims([4, 7, 8]));
+    naive.search = None;
+    let v = voxelize(&cow, &naive).expect("voxelises");
+    let (lo, hi) = (v.grid.origin, v.grid.cell_box([3, 6, 7]).1);
+    let spacing = v.grid.voxel_size / 10.0;
+    let past = Some(std::time::Instant::now());
+    assert!(InsideLattice::new_until(&cow, lo, hi, spacing, past).is_none(), "a passed deadline stops the lattice");
+    assert!(sampled_occupancy_until(&cow, &v.grid, 6, past).is_none(), "and the sampling");
+    // With a deadline far off, the same numbers as without one.
+    let later = Some(std::time::Instant::now() + std::time::Duration::from_secs(3600));
+    let until = InsideLattice::new_until(&cow, lo, hi, spacing, later).expect("in time");
+    assert_eq!(until.len(), InsideLattice::new(&cow, lo, hi, spacing).len());
+    assert_eq!(sampled_occupancy_until(&cow, &v.grid, 6, later).expect("in time"), sampled_occupancy(&cow, &v.grid, 6));
+}
