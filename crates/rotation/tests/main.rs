@@ -1,0 +1,165 @@
+//! Rotation moves on cases built to know the answer (docs/notes/rotation.md §4), and against the
+//! solver on the published puzzles.
+
+use interlock_model::{Axis, Dims, Direction, Puzzle, read_puzzle};
+use interlock_rotation::{RotationOptions, Step, Turn, level_with_rotations};
+use interlock_solver::{Solver, SolverOptions};
+
+/// A 7×7×3 lock of two pieces: a key (piece 1) lying in a room of the middle layer, the frame
+/// (piece 2, pinned) everywhere else, with a slot through the top layer. The key leaves only
+/// upward, through the slot, so only in the slot's shape.
+fn keyhole(key: &[(i32, i32)], room: &[(i32, i32)], slot: &[(i32, i32)]) -> Puzzle {
+    let (w, h) = (7usize, 7usize);
+    let mut labels = vec![2u8; w * h * 3];
+    let at = |x: i32, y: i32, z: usize| x as usize + w * (y as usize + h * z);
+    for &(x, y) in room {
+        labels[at(x, y, 1)] = 0;
+    }
+    for &(x, y) in key {
+        labels[at(x, y, 1)] = 1;
+    }
+    for &(x, y) in slot {
+        labels[at(x, y, 2)] = 0;
+    }
+    Puzzle::new(Dims::new(w, h, 3), [1.0; 3], labels).expect("a valid lock")
+}
+
+/// The cells a quarter turn about the centre line of (3, 3) can reach, but for the cell beside
+/// the axis voxel on the +x side: the 3×3 block around it and the cells two away along ±y and
+/// −x (a cell's far corner is 1.58 from the axis, past the block).
+fn swing_room(beside: bool) -> Vec<(i32, i32)> {
+    let mut room: Vec<(i32, i32)> = (2..5).flat_map(|x| (2..5).map(move |y| (x, y))).collect();
+    room.retain(|&c| beside || c != (4, 3));
+    room.extend([(3, 1), (3, 5), (1, 3)]);
+    room
+}
+
+/// The L key of three cells around (3, 3); its slot is the L turned +90° about the line through
+/// the centre of (3, 3). `beside`: whether the room also holds (4, 3), the cell beside the axis
+/// voxel that no cell of the key passes through.
+fn l_lock(beside: bool) -> Puzzle {
+    keyhole(&[(2, 3), (3, 3), (3, 4)], &swing_room(beside), &[(3, 2), (3, 3), (2, 3)])
+}
+
+fn with(gap: f64, bevel: f64) -> RotationOptions {
+    RotationOptions { gap, bevel, ..RotationOptions::default() }
+}
+
+fn slides_only() -> RotationOptions {
+    RotationOptions { turns: false, ..RotationOptions::default() }
+}
+
+fn level(p: &Puzzle, o: &RotationOptions) -> Option<usize> {
+    level_with_rotations(p, o).expect("fits the budget").level
+}
+
+#[test]
+fn a_key_turned_in_its_room_leaves_through_the_slot() {
+    let lock = l_lock(true);
+    // No slide takes the key out: in no position of its room does it match the slot.
+    assert_eq!(level(&lock, &slides_only()), None);
+    let solver = Solver::new(&lock, SolverOptions::default()).expect("solvable").analyze().expect("small");
+    assert_eq!(solver.level, None, "the solver agrees");
+    // One turn, then out upwards.
+    let r = level_with_rotations(&lock, &RotationOptions::default()).expect("small");
+    assert_eq!(r.level, Some(2));
+    let turn = Turn::new(Axis::Z, true, [7, 7]).expect("through the centre of (3, 3)");
+    assert_eq!(
+        r.plan,
+        vec![Step::Turn { group: vec![0], turn }, Step::Remove { group: vec![0], direction: Direction::from_index(5) }]
+    );
+    assert_eq!(turn.describe(), "+90° about z through (3.5, 3.5)");
+}
+
+#[test]
+fn a_neighbour_beside_the_axis_voxel_blocks_the_turn() {
+    // The frame at (4, 3): no voxel of the key passes through it, but the corner of the square
+    // axis voxel swings out to 0.48·√2 = 0.68 from the axis, past the neighbour's face at 0.52.
+    let lock = l_lock(false);
+    assert_eq!(level(&lock, &with(0.02, 0.0)), None);
+    // (0.5 − g)·√2 < 0.5 + g once g > 0.0858: a gap of 0.1 lets the turn through ...
+    assert_eq!(level(&lock, &with(0.1, 0.0)), Some(2));
+    assert_eq!(level(&lock, &with(0.08, 0.0)), None, "... 0.08 does not");
+    // ... and so does a bevel of the corner's edge: at gap 0.04 its farthest point is at
+    // √(0.46² + 0.21²) = 0.506 < 0.54 with 0.25, at 0.46·√2 = 0.65 without.
+    assert_eq!(level(&lock, &with(0.04, 0.0)), None);
+    assert_eq!(level(&lock, &with(0.04, 0.25)), Some(2));
+}
+
+#[test]
+fn a_turn_blocked_only_midway_is_blocked() {
+    // A bar of three turned about its middle: free at 0° and at 90° (the cross of cells up to
+    // two away holds both), but at 45° its ends reach 1.58 from the axis, into the diagonal cells.
+    let bar = [(2, 3), (3, 3), (4, 3)];
+    let slot = [(3, 2), (3, 3), (3, 4)];
+    let cross: Vec<(i32, i32)> = (1..6).flat_map(|i| [(i, 3), (3, i)]).collect();
+    let mut swing = swing_room(true);
+    swing.push((5, 3));
+    assert_eq!(level(&keyhole(&bar, &cross, &slot), &RotationOptions::default()), None);
+    assert_eq!(level(&keyhole(&bar, &swing, &slot), &RotationOptions::default()), Some(2));
+    assert_eq!(level(&keyhole(&bar, &swing, &slot), &slides_only()), None);
+}
+
+/// `puzzle` with its grid mapped by `f` (cells to cells, into a box of `dims`).
+fn mapped(puzzle: &Puzzle, dims: [usize; 3], f: &dyn Fn([i32; 3]) -> [i32; 3]) -> Puzzle {
+    let d = puzzle.dims();
+    let mut labels = vec![0u8; dims[0] * dims[1] * dims[2]];
+    for i in 0..d.cells() {
+        let c = f(d.cell(i));
+        labels[c[0] as usize + dims[0] * (c[1] as usize + dims[1] * c[2] as usize)] = puzzle.labels()[i];
+    }
+    Puzzle::new(Dims::new(dims[0], dims[1], dims[2]), puzzle.voxel_size(), labels).expect("same puzzle")
+}
+
+/// The 24 rotations and their mirror images of `puzzle`, each moved back into a box.
+fn symmetric_copies(puzzle: &Puzzle) -> Vec<Puzzle> {
+    let d = puzzle.dims().as_array().map(|x| x as i32);
+    let mut out = Vec::new();
+    for t in 0..24 {
+        for mirror in [false, true] {
+            let f = |c: [i32; 3]| {
+                let c = if mirror { [-c[0], c[1], c[2]] } else { c };
+                interlock_model::rotate(t, c)
+            };
+            let corners: Vec<[i32; 3]> =
+                (0..8).map(|k| f([(k & 1) * (d[0] - 1), ((k >> 1) & 1) * (d[1] - 1), ((k >> 2) & 1) * (d[2] - 1)])).collect();
+            let lo = [0, 1, 2].map(|a| corners.iter().map(|c| c[a]).min().expect("corners"));
+            let hi = [0, 1, 2].map(|a| corners.iter().map(|c| c[a]).max().expect("corners"));
+            let dims = [0, 1, 2].map(|a| (hi[a] - lo[a] + 1) as usize);
+            out.push(mapped(puzzle, dims, &|c| {
+                let m = f(c);
+                [0, 1, 2].map(|a| m[a] - lo[a])
+            }));
+        }
+    }
+    out
+}
+
+#[test]
+fn rotated_and_mirrored_locks_give_the_same_answers() {
+    for (lock, o, want) in [
+        (l_lock(true), with(0.02, 0.0), Some(2)),
+        (l_lock(false), with(0.02, 0.0), None),
+        (l_lock(false), with(0.04, 0.25), Some(2)),
+    ] {
+        for (i, copy) in symmetric_copies(&lock).iter().enumerate() {
+            assert_eq!(level(copy, &o), want, "copy {i} (rotation {}, mirrored {})", i / 2, i % 2 == 1);
+        }
+    }
+}
+
+#[test]
+fn slides_alone_give_the_solvers_level_and_turns_never_raise_it_on_the_published_puzzles() {
+    let rows = interlock_testkit::expected_rows();
+    assert_eq!(rows.len(), 52);
+    let mut lines = Vec::new();
+    for row in &rows {
+        let puzzle = read_puzzle(&row.path()).expect("reads");
+        let slides = level(&puzzle, &slides_only());
+        assert_eq!(slides, Some(row.level), "{}: slides only", row.name());
+        let turns = level(&puzzle, &RotationOptions::default()).expect("something comes out");
+        assert!(turns <= row.level, "{}: {turns} with turns, {} without", row.name(), row.level);
+        lines.push(format!("{} {} -> {turns}", row.name(), row.level));
+    }
+    eprintln!("{}", lines.join("\n"));
+}
