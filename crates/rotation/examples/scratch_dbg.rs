@@ -1,20 +1,13 @@
-//! scratch
+//! scratch: timing per published puzzle
 use interlock_rotation::*;
 fn main() {
-    // A single cube rolling about its edge on an empty plane: the still part is far.
-    let moving = printed_parts(&[[0, 0, 0]], 0.02, 0.0);
-    let still = printed_parts(&[[5, 5, 5]], 0.02, 0.0);
-    let f = Frame { axis: 2, point: [1.0, 1.0, 0.0], sense: -1.0 };
-    let m: Vec<&Part> = moving.iter().collect();
-    let s: Vec<&Part> = still.iter().collect();
-    println!("far: {:?}", sweep(&f, &m, &s));
-    // A neighbour at (1,0,0): the cube rolls up-left away from it (clockwise about (1,1)).
-    let still = printed_parts(&[[1, 0, 0]], 0.02, 0.0);
-    let s: Vec<&Part> = still.iter().collect();
-    println!("right neighbour, roll away: {:?}", sweep(&f, &m, &s));
-    let f2 = Frame { axis: 2, point: [1.0, 1.0, 0.0], sense: 1.0 };
-    println!("right neighbour, roll into it: {:?}", sweep(&f2, &m, &s));
-    let still = printed_parts(&[[-1, 0, 0]], 0.02, 0.0);
-    let s: Vec<&Part> = still.iter().collect();
-    println!("left neighbour, roll towards: {:?}", sweep(&f, &m, &s));
+    for row in interlock_testkit::expected_rows() {
+        let p = interlock_model::read_puzzle(&row.path()).unwrap();
+        let t = std::time::Instant::now();
+        let r = level_with_rotations(&p, &RotationOptions { turns: false, ..Default::default() }).unwrap();
+        let t1 = t.elapsed().as_secs_f64();
+        let t = std::time::Instant::now();
+        let q = level_with_rotations(&p, &RotationOptions::default()).unwrap();
+        println!("{:50} K{} L{} slides {:?} {:.3}s ({} cfg) turns {:?} {:.3}s ({} cfg, tested {}, free {}, undecided {})", row.name(), p.num_pieces(), row.level, r.level, t1, r.configurations, q.level, t.elapsed().as_secs_f64(), q.configurations, q.turns_tested, q.turns_free, q.turns_undecided);
+    }
 }

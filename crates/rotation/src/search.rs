@@ -262,6 +262,7 @@ pub fn level_with_rotations(puzzle: &Puzzle, options: &RotationOptions) -> Resul
         return Ok(result);
     }
     let movable = (1u32 << (k - 1)) - 1;
+    let core = core_radius(options.gap, options.bevel);
     let root = vec![Pose::ASSEMBLED; k];
     let mut configs: Vec<Vec<Pose>> = vec![root.clone()];
     let mut parent: Vec<Option<(u32, Step)>> = vec![None];
@@ -333,7 +334,7 @@ pub fn level_with_rotations(puzzle: &Puzzle, options: &RotationOptions) -> Resul
                 let lands = inside.iter().all(|&i| {
                     layout.cells[i].iter().all(|&c| layout.at(turn.cell(c)).is_none_or(|j| g & (1 << j) != 0))
                 });
-                if !lands {
+                if !lands || centres_collide(&layout, g, &turn, core) {
                     continue;
                 }
                 result.turns_tested += 1;
@@ -374,6 +375,45 @@ pub fn level_with_rotations(puzzle: &Puzzle, options: &RotationOptions) -> Resul
     }
     result.configurations = configs.len();
     Ok(result)
+}
+
+/// The radius of the ball about a cell's centre that its printed part always holds, whatever
+/// its neighbours: the central box's half-side `0.5 − gap`, or less where a chamfer cuts (the
+/// plane `bevel` in from an edge of that box is `(1 − 2·gap − bevel)/√2` from the centre).
+fn core_radius(gap: f64, bevel: f64) -> f64 {
+    let half = 0.5 - gap;
+    if bevel > 0.0 { half.min((1.0 - 2.0 * gap - bevel) / std::f64::consts::SQRT_2) } else { half }
+}
+
+/// A quick certain collision: at some angle on the way, a cell centre of the group comes within
+/// `2·core` of the centre of another piece's cell, so the balls of radius `core` both parts hold
+/// there overlap and the parts penetrate by more than EPS. (Turns that pass go to the exact
+/// sweep; this only spares it the obvious cases.)
+fn centres_collide(layout: &Layout, group: u32, turn: &Turn, core: f64) -> bool {
+    let frame = Frame { axis: turn.axis.index(), point: turn.point(), sense: if turn.positive { 1.0 } else { -1.0 } };
+    let quarter = std::f64::consts::FRAC_PI_2;
+    let reach = 2.0 * core - 2.0 * crate::sweep::EPS;
+    for angle in [0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875] {
+        for i in (0..layout.k).filter(|i| group & (1 << i) != 0) {
+            for c in &layout.cells[i] {
+                let centre = c.map(|x| f64::from(x) + 0.5);
+                let p = frame.turn(centre, frame.sense * angle * quarter);
+                let base = p.map(|x| (x - 0.5).floor() as i32);
+                for corner in 0..8 {
+                    let q = [base[0] + (corner & 1), base[1] + ((corner >> 1) & 1), base[2] + ((corner >> 2) & 1)];
+                    let Some(j) = layout.at(q) else { continue };
+                    if group & (1 << j) != 0 {
+                        continue;
+                    }
+                    let d2: f64 = (0..3).map(|a| (p[a] - (f64::from(q[a]) + 0.5)).powi(2)).sum();
+                    if d2 < reach * reach {
+                        return true;
+                    }
+                }
+            }
+        }
+    }
+    false
 }
 
 /// Every quarter turn of `group` about a line through its bounding box, boundary included.

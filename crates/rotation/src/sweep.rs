@@ -56,7 +56,7 @@ impl Frame {
     }
 
     /// `p` turned by `theta` (radians, signed by the sense already) about the line.
-    fn turn(&self, p: [f64; 3], theta: f64) -> [f64; 3] {
+    pub fn turn(&self, p: [f64; 3], theta: f64) -> [f64; 3] {
         let (u, v) = self.uv();
         let (s, c) = theta.sin_cos();
         let (x, y) = (p[u] - self.point[u], p[v] - self.point[v]);

@@ -163,3 +163,73 @@ fn slides_alone_give_the_solvers_level_and_turns_never_raise_it_on_the_published
     }
     eprintln!("{}", lines.join("\n"));
 }
+
+/// Whether some of a dense set of points of the parts of `moving` (boxes: no bevel), turned at
+/// `steps` angles evenly over the quarter turn, lies inside a box of `still` by more than
+/// `margin`: an independent check of the sweep by sampling (it can miss thin overlaps; it can
+/// never invent one).
+fn sampled_collision(turn: &Turn, moving: &[[i32; 3]], still: &[[i32; 3]], gap: f64, steps: usize, margin: f64) -> bool {
+    use interlock_rotation::{Frame, printed_parts};
+    let m = printed_parts(moving, gap, 0.0);
+    let s = printed_parts(still, gap, 0.0);
+    let frame = Frame { axis: turn.axis.index(), point: turn.point(), sense: if turn.positive { 1.0 } else { -1.0 } };
+    let n = 7;
+    for k in 0..=steps {
+        let theta = frame.sense * std::f64::consts::FRAC_PI_2 * k as f64 / steps as f64;
+        for part in &m {
+            for i in 0..n * n * n {
+                let f = [i % n, (i / n) % n, i / (n * n)].map(|x| x as f64 / (n - 1) as f64);
+                let p = [0, 1, 2].map(|a| part.lo[a] + f[a] * (part.hi[a] - part.lo[a]));
+                let q = frame.turn(p, theta);
+                if s.iter().any(|b| (0..3).all(|a| q[a] > b.lo[a] + margin && q[a] < b.hi[a] - margin)) {
+                    return true;
+                }
+            }
+        }
+    }
+    false
+}
+
+#[test]
+fn sampling_agrees_with_the_sweep_on_the_locks_and_on_every_turn_of_the_published_plans() {
+    // The blocked turn of the L lock collides in the samples; the free one does not.
+    let turn = Turn::new(Axis::Z, true, [7, 7]).expect("admissible");
+    for (beside, blocked) in [(false, true), (true, false)] {
+        let lock = l_lock(beside);
+        let (key, frame) = (lock.piece_cells(0), lock.piece_cells(1));
+        assert_eq!(sampled_collision(&turn, &key, &frame, 0.02, 720, 1e-6), blocked, "beside {beside}");
+    }
+    // Every turn in the plans with turns of the published puzzles, replayed.
+    let mut turns = 0;
+    for row in interlock_testkit::expected_rows() {
+        let puzzle = read_puzzle(&row.path()).expect("reads");
+        let r = level_with_rotations(&puzzle, &RotationOptions::default()).expect("fits");
+        let mut cells: Vec<Vec<[i32; 3]>> = (0..puzzle.num_pieces()).map(|p| puzzle.piece_cells(p)).collect();
+        for step in &r.plan {
+            match step {
+                Step::Slide { group, direction, distance } => {
+                    let u = direction.unit();
+                    for &i in group {
+                        for c in &mut cells[i] {
+                            *c = [0, 1, 2].map(|a| c[a] + u[a] * *distance as i32);
+                        }
+                    }
+                }
+                Step::Turn { group, turn } => {
+                    turns += 1;
+                    let moving: Vec<[i32; 3]> = group.iter().flat_map(|&i| cells[i].clone()).collect();
+                    let still: Vec<[i32; 3]> =
+                        (0..cells.len()).filter(|i| !group.contains(i)).flat_map(|i| cells[i].clone()).collect();
+                    assert!(!sampled_collision(turn, &moving, &still, 0.02, 360, 1e-6), "{}: {turn:?}", row.name());
+                    for &i in group {
+                        for c in &mut cells[i] {
+                            *c = turn.cell(*c);
+                        }
+                    }
+                }
+                Step::Remove { .. } => {}
+            }
+        }
+    }
+    assert!(turns > 0, "some published plan turns (the Shelf's does)");
+}
