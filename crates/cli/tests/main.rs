@@ -10,6 +10,7 @@ mod design;
 mod export;
 mod front_ends;
 mod render;
+mod rotations;
 mod schema;
 mod studio;
 mod time_limits;

@@ -120,7 +120,11 @@ fn every_document_validates_against_its_schema() {
 
     // analyze --json: an analysed puzzle, one over its budget, and a file that cannot be read.
     let broken = file(d, "broken.puz", b"2 2 x");
-    for args in [vec!["analyze", "--json", &puz], vec!["analyze", "--json", "--max-configs", "3", &puz]] {
+    for args in [
+        vec!["analyze", "--json", &puz],
+        vec!["analyze", "--json", "--max-configs", "3", &puz],
+        vec!["analyze", "--json", "--rotations", "--bevel", "0.06", &puz],
+    ] {
         let run = interlock(d, &args);
         checker.check_text("analyze.schema.json", run.stdout.lines().next().expect("a line"));
     }

@@ -11,7 +11,9 @@
 mod dot;
 mod motion;
 mod report;
+mod rotation_report;
 
 pub use dot::{complete_graph_dot, kernel_graph_dot};
 pub use motion::{format_g9, motion_xml};
 pub use report::{CompleteSizes, FileReport, KernelGraphStatus, KernelMaze, KernelSizes, State, StepReport};
+pub use rotation_report::{RotationReport, RotationStatus, RotationStepReport};

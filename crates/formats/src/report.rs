@@ -140,6 +140,13 @@ pub struct FileReport {
     pub disassemblable: Option<bool>,
     /// The disassembly plan (as far as it got).
     pub plan: Vec<StepReport>,
+    /// With `--rotations`: the level when groups may also turn a quarter turn (at the printed
+    /// gap and bevel of `rotations`), `null` when nothing can come out or the search stopped.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub level_with_rotations: Option<Option<usize>>,
+    /// With `--rotations`: the search with turns and its plan.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotations: Option<crate::RotationReport>,
     /// Warnings about the input.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,

@@ -115,7 +115,7 @@ impl Turn {
         let half = |d: i32| if d % 2 == 0 { (d / 2).to_string() } else { format!("{}", f64::from(d) / 2.0) };
         format!(
             "{}90° about {} through ({}, {})",
-            if self.positive { "+" } else { "−" },
+            if self.positive { "+" } else { "-" },
             self.axis.name(),
             half(self.line[0]),
             half(self.line[1])

@@ -142,11 +142,9 @@ fn merge_boxes(kept: &mut [[[bool; 3]; 3]; 3], slabs: &[usize]) -> Vec<([usize; 
                 while k1 < last && (j..=j1).all(|y| row(y, k1 + 1, kept)) {
                     k1 += 1;
                 }
-                for z in k..=k1 {
-                    for y in j..=j1 {
-                        for x in i..=i1 {
-                            kept[x][y][z] = false;
-                        }
+                for plane in &mut kept[i..=i1] {
+                    for row in &mut plane[j..=j1] {
+                        row[k..=k1].fill(false);
                     }
                 }
                 out.push(([i, j, k], [i1, j1, k1]));

@@ -40,6 +40,32 @@ pub struct RotationOptions {
     pub deadline: Option<Instant>,
 }
 
+impl RotationOptions {
+    /// Refuses a gap or bevel that `interlock export` would refuse: `0 ≤ gap < 0.5`,
+    /// `0 ≤ bevel ≤ 0.25`, and with a bevel `gap + bevel < 0.5` (or a thin piece is cut through).
+    ///
+    /// # Errors
+    /// [`RotationError::BadPrint`] saying which.
+    pub fn check(&self) -> Result<(), RotationError> {
+        if !(0.0..0.5).contains(&self.gap) {
+            return Err(RotationError::BadPrint(format!(
+                "gap {}: give a fraction of the voxel size from 0 up to (not including) 0.5",
+                self.gap
+            )));
+        }
+        if !(0.0..=0.25).contains(&self.bevel) {
+            return Err(RotationError::BadPrint(format!("bevel {}: give a fraction of the voxel size from 0 to 0.25", self.bevel)));
+        }
+        if self.bevel > 0.0 && self.gap + self.bevel >= 0.5 {
+            return Err(RotationError::BadPrint(format!(
+                "bevel {} with a gap of {}: together they must stay under half a voxel, or a thin piece is cut through",
+                self.bevel, self.gap
+            )));
+        }
+        Ok(())
+    }
+}
+
 impl Default for RotationOptions {
     fn default() -> RotationOptions {
         RotationOptions { gap: 0.02, bevel: 0.0, turns: true, max_configs: 1_000_000, deadline: None }
@@ -186,12 +212,10 @@ impl Layout {
                         if index(self.lo, self.size, p).is_none() {
                             break;
                         }
-                        if let Some(j) = self.at(p) {
-                            if seen & (1 << j) == 0 {
-                                seen |= 1 << j;
-                                let slot = &mut self.limits[(i * k + j) * 6 + d.index()];
-                                *slot = (*slot).min(steps);
-                            }
+                        if let Some(j) = self.at(p).filter(|&j| seen & (1 << j) == 0) {
+                            seen |= 1 << j;
+                            let slot = &mut self.limits[(i * k + j) * 6 + d.index()];
+                            *slot = (*slot).min(steps);
                         }
                         steps += 1;
                     }
@@ -249,11 +273,17 @@ fn members(group: u32, k: usize) -> Vec<usize> {
 /// The level of `puzzle` when groups may also turn (or, with `options.turns` off, slide only).
 ///
 /// # Errors
-/// [`RotationError`]: too many pieces, a breached budget or deadline.
+/// [`RotationError`]: a bad gap or bevel, too many pieces, voxels that are not cubes (with
+/// turns), a breached budget or deadline.
 pub fn level_with_rotations(puzzle: &Puzzle, options: &RotationOptions) -> Result<RotationLevel, RotationError> {
+    options.check()?;
     let k = puzzle.num_pieces();
     if k > MAX_ROTATION_PIECES {
         return Err(RotationError::TooManyPieces(k));
+    }
+    let v = puzzle.voxel_size();
+    if options.turns && ((v[1] - v[0]).abs() > 1e-9 * v[0] || (v[2] - v[0]).abs() > 1e-9 * v[0]) {
+        return Err(RotationError::NotCubic(v));
     }
     let shapes = Shapes::new(puzzle, options.gap, options.bevel);
     let mut result =
@@ -315,8 +345,8 @@ pub fn level_with_rotations(puzzle: &Puzzle, options: &RotationOptions) -> Resul
                 for distance in 1..=steps {
                     let mut next = poses.clone();
                     for i in members(g, k) {
-                        for a in 0..3 {
-                            next[i].shift[a] += (u[a] * distance as i32) as i16;
+                        for (s, &step) in next[i].shift.iter_mut().zip(&u) {
+                            *s += (step * distance as i32) as i16;
                         }
                     }
                     let step = Step::Slide { group: members(g, k), direction: Direction::from_index(d), distance };

@@ -84,7 +84,7 @@ pub fn sweep(frame: &Frame, moving: &[&Part], still: &[&Part]) -> Verdict {
             let offsets: Vec<[f64; 2]> =
                 p.vertices.iter().map(|x| [x[u] - frame.point[u], x[v] - frame.point[v]]).collect();
             let radius = offsets.iter().map(|o| (o[0] * o[0] + o[1] * o[1]).sqrt()).fold(0.0, f64::max);
-            Moving { part: *p, offsets, radius }
+            Moving { part: p, offsets, radius }
         })
         .collect();
     // The pairs that can meet: overlapping along the axis by more than EPS (the turn keeps

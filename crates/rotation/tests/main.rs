@@ -233,3 +233,18 @@ fn sampling_agrees_with_the_sweep_on_the_locks_and_on_every_turn_of_the_publishe
     }
     assert!(turns > 0, "some published plan turns (the Shelf's does)");
 }
+
+#[test]
+fn the_budget_and_the_deadline_stop_the_search_with_a_count() {
+    let row = interlock_testkit::expected_rows().into_iter().find(|r| r.name().starts_with("Shelf")).expect("the Shelf");
+    let shelf = read_puzzle(&row.path()).expect("reads");
+    let tight = RotationOptions { max_configs: 10, ..RotationOptions::default() };
+    assert!(matches!(
+        level_with_rotations(&shelf, &tight),
+        Err(interlock_rotation::RotationError::TooLarge { configurations: 10, budget: 10 })
+    ));
+    let past = RotationOptions { deadline: Some(std::time::Instant::now()), ..RotationOptions::default() };
+    assert!(matches!(level_with_rotations(&shelf, &past), Err(interlock_rotation::RotationError::Stopped { .. })));
+    let bad = RotationOptions { gap: 0.3, bevel: 0.2, ..RotationOptions::default() };
+    assert!(matches!(level_with_rotations(&shelf, &bad), Err(interlock_rotation::RotationError::BadPrint(_))));
+}

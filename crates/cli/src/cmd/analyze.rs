@@ -9,7 +9,10 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
-use interlock_formats::{FileReport, State, complete_graph_dot, kernel_graph_dot, motion_xml};
+use interlock_formats::{
+    FileReport, RotationReport, RotationStatus, State, complete_graph_dot, kernel_graph_dot, motion_xml,
+};
+use interlock_rotation::RotationOptions;
 use interlock_output::write_atomic;
 use interlock_solver::{Solver, SolverOptions};
 use rayon::prelude::*;
@@ -79,6 +82,9 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
     for dir in [&args.dot, &args.motion].into_iter().flatten() {
         std::fs::create_dir_all(dir).map_err(|e| interlock_output::OutputError::write(dir, e))?;
     }
+    if args.rotations {
+        rotation_options(&args, None).check()?;
+    }
     let names = output_names(&args.files);
     let progress = Arc::new(AtomicUsize::new(0));
     let options = SolverOptions {
@@ -125,6 +131,9 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
             Some(State::TooLarge | State::Stopped) => Outcome::TaskFailed,
             _ => Outcome::Success,
         });
+        if rep.rotations.as_ref().is_some_and(|r| r.status != RotationStatus::Done) {
+            outcome = outcome.max(Outcome::TaskFailed);
+        }
         for w in &rep.warnings {
             say!("interlock: {}: warning: {w}", rep.file);
         }
@@ -160,6 +169,7 @@ fn analyze_file(file: &Path, name: &str, args: &AnalyzeArgs, mut options: Solver
         let msg = format!("{shown}: one piece only: nothing to take apart (a volume is input for `interlock design`)");
         return Outputs { report: FileReport::failed(&shown, Some(&puzzle), msg, State::Error), files: Vec::new() };
     }
+    let deadline = options.deadline;
     let analysis = match Solver::new(&puzzle, options).and_then(|mut s| s.analyze()) {
         Ok(a) => a,
         Err(e) => {
@@ -187,7 +197,41 @@ fn analyze_file(file: &Path, name: &str, args: &AnalyzeArgs, mut options: Solver
     if let Some(interlock_solver::Completion::TooLarge(e)) = analysis.disassembly.as_ref().map(|d| &d.completion) {
         report.error = report.error.map(|m| crate::hint::with(m, crate::hint::solver(e)));
     }
+    if args.rotations {
+        with_rotations(&mut report, &puzzle, &rotation_options(args, deadline), analysis.level);
+    }
     Outputs { report, files }
+}
+
+/// The search with turns that `args` ask for.
+fn rotation_options(args: &AnalyzeArgs, deadline: Option<Instant>) -> RotationOptions {
+    RotationOptions {
+        gap: args.tolerance,
+        bevel: args.bevel,
+        turns: true,
+        max_configs: usize::try_from(args.max_configs).unwrap_or(usize::MAX),
+        deadline,
+    }
+}
+
+/// Adds the level with rotations to `report`; `slides` is the level without.
+fn with_rotations(report: &mut FileReport, puzzle: &interlock_model::Puzzle, o: &RotationOptions, slides: Option<usize>) {
+    match interlock_rotation::level_with_rotations(puzzle, o) {
+        Ok(r) => {
+            report.level_with_rotations = Some(r.level);
+            report.rotations = Some(RotationReport::of(&r, o.gap, o.bevel, slides));
+        }
+        Err(e) => match RotationReport::stopped(&e, o.gap, o.bevel) {
+            Some(stopped) => {
+                report.level_with_rotations = Some(None);
+                report.rotations = Some(stopped);
+            }
+            None => {
+                report.state = Some(State::Error);
+                report.error = Some(format!("{}: --rotations: {e}", report.file));
+            }
+        },
+    }
 }
 
 /// File stems, made unique by a `_2`, `_3`, … suffix where several inputs share one.
@@ -281,6 +325,34 @@ pub(super) fn write_row(out: &mut impl Write, name: &str, r: &FileReport, plan: 
                 None => format!("remove {} along {}", pieces.join("+"), s.direction),
             };
             writeln!(out, "    {:>3}. {what}", i + 1)?;
+        }
+    }
+    if let Some(rot) = &r.rotations {
+        write_rotations(out, rot, r.level, r.level_with_rotations.flatten(), plan)?;
+    }
+    Ok(())
+}
+
+/// The line under a row for `--rotations`, and with `plan` its moves.
+fn write_rotations(
+    out: &mut impl Write,
+    rot: &RotationReport,
+    slides: Option<usize>,
+    turns: Option<usize>,
+    plan: bool,
+) -> std::io::Result<()> {
+    let print = if rot.bevel > 0.0 { format!("gap {}, bevel {}", rot.gap, rot.bevel) } else { format!("gap {}", rot.gap) };
+    let verdict = match (rot.status, turns, slides) {
+        (RotationStatus::Done, Some(t), Some(s)) if t < s => format!("level {t}: turns take {} moves off", s - t),
+        (RotationStatus::Done, Some(t), Some(_)) => format!("level {t}: turns do not shorten it"),
+        (RotationStatus::Done, Some(t), None) => format!("level {t}: only turns get a piece out"),
+        (RotationStatus::Done, None, _) => "nothing comes out, with turns either".to_string(),
+        (_, _, _) => rot.error.clone().unwrap_or_else(|| "stopped".into()),
+    };
+    writeln!(out, "    with turns ({print}): {verdict} ({} turns swept, {} free)", rot.turns_tested, rot.turns_free)?;
+    if plan && rot.plan.iter().any(|s| s.kind == "turn") {
+        for (i, s) in rot.plan.iter().enumerate() {
+            writeln!(out, "      {:>3}. {}", i + 1, s.text)?;
         }
     }
     Ok(())
