@@ -378,6 +378,17 @@ pub struct SearchArgs {
     /// this many nodes, counted as Table 1 counts them.
     #[arg(long, value_name = "N")]
     pub graph_nodes: Option<usize>,
+    /// Accept only puzzles whose level stays at least L when the printed pieces may also be
+    /// turned a quarter turn out of their place (checked exactly, at --tolerance and --bevel,
+    /// whenever a puzzle would become the best so far); report.json gives the level with turns.
+    #[arg(long)]
+    pub rotation_safe: bool,
+    /// The printed gap --rotation-safe tests turns with, as `export --tolerance`.
+    #[arg(long, value_name = "T", default_value_t = interlock_mesh::DEFAULT_TOLERANCE, requires = "rotation_safe", allow_negative_numbers = true)]
+    pub tolerance: f64,
+    /// The bevel --rotation-safe tests turns with, as `export --bevel` (0 for none).
+    #[arg(long, value_name = "R", default_value_t = 0.0, requires = "rotation_safe", allow_negative_numbers = true)]
+    pub bevel: f64,
     /// Folder for puzzle.puz, report.json, kernel_graph.dot, complete_graph.dot and
     /// animation.motion.xml (created if missing).
     #[arg(long, value_name = "DIR")]

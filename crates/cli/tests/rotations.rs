@@ -103,3 +103,30 @@ fn print_settings_the_pieces_cannot_have_exit_2() {
         assert!(run.stderr.contains(says) && !run.stderr.contains("panicked"), "{args:?}: {}", run.stderr);
     }
 }
+
+#[test]
+fn a_rotation_safe_design_reports_its_level_with_turns_as_analyze_finds_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    let cube = arg(&interlock_testkit::reference_dir().join("volumes/tbl_2_cubes_compare/Cube_5x5x5_E1.vol"));
+    let args = ["design", &cube, "--pieces", "4", "--level", "10", "--rotation-safe", "--bevel", "0.06", "--quiet", "--out", "o"];
+    let run = interlock(d, &args);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(run.stderr.contains("with turns (gap 0.02, bevel 0.06)") && run.stderr.contains("rotation-safe"), "{}", run.stderr);
+    let report: Value = serde_json::from_str(&std::fs::read_to_string(d.join("o/report.json")).expect("report")).expect("JSON");
+    let r = &report["rotations"];
+    assert_eq!((r["gap"].as_f64(), r["bevel"].as_f64(), r["safe"].as_bool()), (Some(0.02), Some(0.06), Some(true)), "{r}");
+    let turns = r["level_with_rotations"].as_u64().expect("a level");
+    assert!(turns >= 10, "{r}");
+    let puz = arg(&d.join("o/puzzle.puz"));
+    let run = interlock(d, &["analyze", "--json", "--rotations", "--bevel", "0.06", &puz]);
+    assert_eq!(json(&run)["level_with_rotations"].as_u64(), Some(turns), "analyze agrees");
+    // Bad print settings are refused before any search.
+    for bad in [vec!["--rotation-safe", "--tolerance", "0.6"], vec!["--bevel", "0.1"]] {
+        let mut all = vec!["design", &cube, "--pieces", "4", "--level", "10", "--quiet", "--out", "b"];
+        all.extend(&bad);
+        let run = interlock(d, &all);
+        assert_eq!(run.code, 2, "{bad:?}: {}", run.stderr);
+        assert!(!d.join("b/puzzle.puz").exists());
+    }
+}

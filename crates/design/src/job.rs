@@ -15,6 +15,9 @@ use std::time::{Duration, Instant};
 
 use interlock_model::{Cell, Puzzle};
 
+/// Configurations the written puzzle's search with turns may create.
+const ROTATION_CHECK_BUDGET: usize = 1_000_000;
+
 use crate::{
     DesignError, DesignOptions, DesignOutcome, DesignReport, LineContext, Progress, PuzzleRecord, SearchRecord,
     Verified, VerifyError, assembly_is_unique, has_room_for_key, with_hidden_hole, without_voxel,
@@ -137,6 +140,9 @@ pub enum JobError {
     /// The best puzzle's `.puz` text did not read back: a bug.
     #[error("the designed puzzle did not read back from its text: {0}")]
     Text(String),
+    /// A rotation-safe design's gap or bevel the printed pieces cannot have.
+    #[error("--rotation-safe: {0}")]
+    Print(String),
 }
 
 /// Time the report's uniqueness check may take past the run's time limit.
@@ -215,6 +221,9 @@ impl Job {
         }
         if request.threads == Some(0) {
             return Err(JobError::NoThreads);
+        }
+        if let Some(safety) = request.options.rotation_safe {
+            safety.options(1, None).check().map_err(|e| JobError::Print(e.to_string()))?;
         }
         let (start, emptied_first) = match (request.command, request.hidden_hole) {
             (Command::Modify, _) | (Command::Design, HiddenHole::IfNoRoom) => (request.start.clone(), None),
@@ -341,7 +350,7 @@ impl Job {
         Ok((checked, report))
     }
 
-    /// `best` written as text, read back and verified against `shape`; its record with the
+/// `best` written as text, read back and verified against `shape`; its record with the
     /// uniqueness decided by the run's deadline (at least [`UNIQUENESS_GRACE`] from now).
     fn check(
         &self,
@@ -356,7 +365,17 @@ impl Job {
         let limit = Duration::from_secs_f64(self.request.time_limit);
         let deadline = (self.request.started + limit).max(Instant::now() + UNIQUENESS_GRACE);
         let unique = assembly_is_unique(&puzzle, Some(deadline));
-        let record = PuzzleRecord::of(&puzzle, &verified.analysis, unique, found_at);
+        let mut record = PuzzleRecord::of(&puzzle, &verified.analysis, unique, found_at);
+        if let Some(safety) = self.request.options.rotation_safe {
+            let level = safety.level(&puzzle, ROTATION_CHECK_BUDGET, Some(deadline));
+            let target = self.request.options.target_level;
+            record.rotations = Some(crate::RotationRecord {
+                gap: safety.gap,
+                bevel: safety.bevel,
+                level_with_rotations: level,
+                safe: level.is_some_and(|l| l >= target.min(verified.level)),
+            });
+        }
         Ok((VerifiedPuzzle { puzzle, text, verified }, record))
     }
 }

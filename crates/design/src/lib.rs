@@ -40,6 +40,7 @@ mod modify;
 mod report;
 mod stop;
 mod streams;
+mod turns;
 mod verify;
 
 use std::sync::Arc;
@@ -52,7 +53,8 @@ pub use error::DesignError;
 pub use impossible::{Impossible, no_puzzle_possible};
 pub use job::{Command, Designed, Emptied, HiddenHole, Job, JobError, Request, UNIQUENESS_GRACE, VerifiedPuzzle};
 pub use lines::{LineBest, LineContext, SearchLine, UNIT_ROUNDS};
-pub use report::{DesignReport, Improvement, PuzzleRecord, SearchRecord, TargetLevel};
+pub use report::{DesignReport, Improvement, PuzzleRecord, RotationRecord, SearchRecord, TargetLevel};
+pub use turns::RotationSafety;
 pub use verify::{Verified, VerifyError, verify_design};
 
 use construct::{ConstructSettings, construct};
@@ -96,6 +98,10 @@ pub struct DesignOptions {
     /// With a graph goal: stop as soon as the kernel graph has at least (`Big`) or at most
     /// (`Small`) this many nodes; without, the search runs to its time limit.
     pub graph_nodes: Option<usize>,
+    /// Count a puzzle's level with quarter turns of its printed pieces (at this gap and bevel)
+    /// whenever it would become the best so far: only puzzles whose level with turns is at least
+    /// L reach the target.
+    pub rotation_safe: Option<RotationSafety>,
 }
 
 /// What a design makes of the kernel graph beside the level. With `Big` or `Small`, the level
@@ -163,6 +169,7 @@ impl DesignOptions {
             unique: false,
             graph: GraphGoal::Any,
             graph_nodes: None,
+            rotation_safe: None,
         }
     }
 }
@@ -293,6 +300,10 @@ impl Run<'_> {
     /// Keeps `puzzle` when it is better: a higher level or, under a graph goal, a higher score.
     fn offer(&mut self, puzzle: Puzzle, score: Score) {
         let deadline = self.stop.deadline();
+        if self.best.as_ref().is_some_and(|b| b.1 >= score) {
+            return;
+        }
+        let score = turns::safe_score(self.options.rotation_safe, &puzzle, score, self.options.budget, deadline);
         let better = self
             .best
             .as_ref()

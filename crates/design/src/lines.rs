@@ -288,6 +288,10 @@ impl SearchLine {
         if self.best.as_ref().is_some_and(|b| b.score(cx.goal()) >= score) {
             return;
         }
+        let score = crate::turns::safe_score(cx.options.rotation_safe, &puzzle, score, cx.options.budget, cx.stop.deadline());
+        if self.best.as_ref().is_some_and(|b| b.score(cx.goal()) >= score) {
+            return;
+        }
         if cx.options.unique && assembly_is_unique(&puzzle, cx.stop.deadline()) != Some(true) {
             return;
         }

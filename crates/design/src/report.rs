@@ -120,6 +120,22 @@ pub struct PuzzleRecord {
     pub complete_graph: Option<CompleteSizes>,
     /// When the search found it (seconds since the start).
     pub found_at_seconds: Option<f64>,
+    /// With `--rotation-safe`: its level when the printed pieces may also turn.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotations: Option<RotationRecord>,
+}
+
+/// The level with turns of a rotation-safe design (docs/notes/rotation.md).
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
+pub struct RotationRecord {
+    /// The printed gap the turns were tested with.
+    pub gap: f64,
+    /// The printed bevel (0 for none).
+    pub bevel: f64,
+    /// The level with turns; `null` when the search did not end within its budget and time.
+    pub level_with_rotations: Option<usize>,
+    /// Whether it is at least the target level: the puzzle stays as hard when printed.
+    pub safe: bool,
 }
 
 impl PuzzleRecord {
@@ -131,6 +147,7 @@ impl PuzzleRecord {
             kernel_graph: KernelSizes::of(analysis),
             complete_graph: CompleteSizes::of(analysis),
             found_at_seconds,
+            rotations: None,
         }
     }
 }

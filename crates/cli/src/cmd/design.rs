@@ -93,6 +93,8 @@ pub(super) fn request_from(mut request: Request, search: &SearchArgs, started: I
     request.options.target_level = search.level;
     request.options.graph = search.graph.unwrap_or_default();
     request.options.graph_nodes = search.graph_nodes;
+    request.options.rotation_safe =
+        search.rotation_safe.then_some(interlock_design::RotationSafety { gap: search.tolerance, bevel: search.bevel });
     request = request.with(search.seed, search.unique, Some(ctrl_c_flag()));
     request.time_limit = search.time_limit;
     request.started = started;
@@ -372,6 +374,15 @@ impl<'a> Writer<'a> {
             outcome.evaluations,
             self.search.out.display()
         );
+        if let Some(r) = &written.rotations {
+            let turns = r.level_with_rotations.map_or("unknown (the search did not end)".to_string(), |l| l.to_string());
+            say!(
+                "interlock: with turns (gap {}, bevel {}): level {turns}{}",
+                r.gap,
+                r.bevel,
+                if r.safe { ": rotation-safe" } else { ": turns shorten it" }
+            );
+        }
         if !reached {
             say!(
                 "interlock: level {level} is below the target {target}: give it more --time-limit, try another --seed, or lower --level"
