@@ -14,7 +14,7 @@ fn shelf() -> String {
 /// layer, turned about the centre line of (3, 3) it fits the slot in the top; the frame (piece
 /// 2) holds the cell beside the axis voxel, which blocks the turn unless the gap is large.
 fn l_lock() -> Vec<u8> {
-    let mut labels = vec![2u8; 7 * 7 * 3];
+    let mut labels = [2u8; 7 * 7 * 3];
     let at = |x: usize, y: usize, z: usize| x + 7 * (y + 7 * z);
     for x in 2..5 {
         for y in 2..5 {
