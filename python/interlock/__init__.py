@@ -159,6 +159,19 @@ class Analysis:
     """The whole record, as JSON would give it."""
 
     @property
+    def level_with_rotations(self) -> Optional[int]:
+        """With ``analyze(rotations=True)``: the level when printed pieces may also turn a quarter
+        turn (None when nothing comes out or the search stopped; ``record["rotations"]`` says
+        which, with the plan and its turns)."""
+        return self.record.get("level_with_rotations")
+
+    @property
+    def rotations(self) -> Optional[Dict[str, Any]]:
+        """With ``analyze(rotations=True)``: the search with turns (gap, bevel, status, shortens,
+        plan with each turn's axis, angle and line, counts); None otherwise."""
+        return self.record.get("rotations")
+
+    @property
     def interlocking(self) -> bool:
         """Whether only one piece (the key) can move in the assembled puzzle."""
         return self.lock_state == "interlocking"
@@ -210,14 +223,26 @@ def read(path: PathLike, problem: int = 1) -> Puzzle:
 
 
 def analyze(
-    puzzle: Puzzle, max_configs: int = 10_000_000, time_limit: Optional[float] = None, name: str = "puzzle"
+    puzzle: Puzzle,
+    max_configs: int = 10_000_000,
+    time_limit: Optional[float] = None,
+    name: str = "puzzle",
+    rotations: bool = False,
+    tolerance: float = 0.02,
+    bevel: float = 0.0,
 ) -> Analysis:
     """The level, the kernel and complete graph sizes and the disassembly plan of ``puzzle``.
 
+    With ``rotations``, also the level when its printed pieces (gap ``tolerance``, bevel
+    ``bevel``, fractions of the voxel as in ``export``) may turn a quarter turn, decided exactly
+    (``Analysis.level_with_rotations``, ``Analysis.rotations``), as ``analyze --rotations``.
+
     Raises TaskError when the graph needs more than ``max_configs`` configurations or
-    ``time_limit`` seconds; the GIL is released meanwhile and Ctrl-C interrupts.
+    ``time_limit`` seconds, ValueError for a gap or bevel the pieces cannot have; the GIL is
+    released meanwhile and Ctrl-C interrupts.
     """
-    return _analysis(json.loads(_native.analyze(puzzle._p, max_configs, time_limit, name)))
+    text = _native.analyze(puzzle._p, max_configs, time_limit, name, rotations, tolerance, bevel)
+    return _analysis(json.loads(text))
 
 
 ProgressCallback = Callable[[Dict[str, Any]], None]
@@ -235,11 +260,15 @@ class _Search:
         jobs: Optional[int],
         graph: Optional[str] = None,
         graph_nodes: Optional[int] = None,
+        rotation_safe: bool = False,
+        tolerance: float = 0.02,
+        bevel: float = 0.0,
     ) -> None:
         if level is not None and (not isinstance(level, int) or level < 1):
             raise InputError(f"level {level!r}: give a level of at least 1, or None for as high as possible")
         self.level, self.seed, self.time_limit, self.unique, self.jobs = level, seed, float(time_limit), unique, jobs
         self.graph, self.graph_nodes = graph, graph_nodes
+        self.rotation_safe = (float(tolerance), float(bevel)) if rotation_safe else None
 
 
 def _result(found: Tuple[Optional[Any], str]) -> DesignResult:
@@ -265,6 +294,9 @@ def design(
     e1: bool = False,
     graph: Optional[str] = None,
     graph_nodes: Optional[int] = None,
+    rotation_safe: bool = False,
+    tolerance: float = 0.02,
+    bevel: float = 0.0,
     progress: Optional[ProgressCallback] = None,
 ) -> DesignResult:
     """Designs ``pieces`` interlocking pieces of level at least ``level`` from ``shape`` (its
@@ -274,11 +306,13 @@ def design(
     called with a dict (seconds, trials, evaluations, best_level, best_found_at) as the search
     goes. ``graph="big"`` (or ``"small"``) designs for the kernel graph too: once the level is
     reached, its kernel graph is made as large (a maze) or as small (a clean sequential puzzle)
-    as ``time_limit`` allows, or until it has at least (at most) ``graph_nodes`` nodes. The same
-    seed gives the same puzzle on any thread count. The GIL is released; Ctrl-C stops the search
-    and raises KeyboardInterrupt.
+    as ``time_limit`` allows, or until it has at least (at most) ``graph_nodes`` nodes.
+    ``rotation_safe`` accepts only puzzles whose level stays at least ``level`` when the printed
+    pieces (gap ``tolerance``, bevel ``bevel``) may also turn; ``report["rotations"]`` gives the
+    level with turns. The same seed gives the same puzzle on any thread count. The GIL is
+    released; Ctrl-C stops the search and raises KeyboardInterrupt.
     """
-    search = _Search(level, seed, time_limit, unique, jobs, graph, graph_nodes)
+    search = _Search(level, seed, time_limit, unique, jobs, graph, graph_nodes, rotation_safe, tolerance, bevel)
     return _result(_native.design(shape._p, pieces, search, e1, progress))
 
 

@@ -49,7 +49,15 @@ def export(
     mesh: Optional[str] = ...,
     time_limit: Optional[float] = ...,
 ) -> str: ...
-def analyze(puzzle: Puzzle, max_configs: int = ..., time_limit: Optional[float] = ..., name: str = ...) -> str: ...
+def analyze(
+    puzzle: Puzzle,
+    max_configs: int = ...,
+    time_limit: Optional[float] = ...,
+    name: str = ...,
+    rotations: bool = ...,
+    tolerance: float = ...,
+    bevel: float = ...,
+) -> str: ...
 def design(
     shape: Puzzle,
     pieces: int,

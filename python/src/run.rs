@@ -81,31 +81,45 @@ fn supervised<T: Send>(
 }
 
 /// The analysis of `puzzle` (JSON: the record `interlock analyze --json` prints, plan included),
-/// within `max_configs` configurations and `time_limit` seconds.
+/// within `max_configs` configurations and `time_limit` seconds; with `rotations`, also the
+/// level when its printed pieces (gap `tolerance`, bevel `bevel`) may turn, as `--rotations`.
 #[pyfunction]
-#[pyo3(signature = (puzzle, max_configs = interlock_solver::DEFAULT_MAX_CONFIGS, time_limit = None, name = "puzzle"))]
+#[pyo3(signature = (puzzle, max_configs = interlock_solver::DEFAULT_MAX_CONFIGS, time_limit = None, name = "puzzle", rotations = false, tolerance = 0.02, bevel = 0.0))]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn analyze(
     py: Python<'_>,
     puzzle: &Puzzle,
     max_configs: usize,
     time_limit: Option<f64>,
     name: &str,
+    rotations: bool,
+    tolerance: f64,
+    bevel: f64,
 ) -> PyResult<String> {
     if max_configs == 0 {
         return Err(input_error("max_configs 0: give a configuration budget of at least 1"));
     }
     let deadline = crate::deadline_in(time_limit)?;
+    let turns = interlock_rotation::RotationOptions { gap: tolerance, bevel, turns: true, max_configs, deadline };
+    if rotations {
+        turns.check().map_err(input_error)?;
+    }
     let cancel = Arc::new(AtomicBool::new(false));
     let options = SolverOptions { deadline, cancel: Some(cancel.clone()), ..SolverOptions::with_budget(max_configs) };
     let p = &puzzle.inner;
     let analysis = supervised(py, None, &cancel, |_| Solver::new(p, options).and_then(|mut s| s.analyze()))?;
-    match analysis {
-        Ok(a) => Ok(FileReport::analysed(name, p, &a).to_json_line()),
+    let mut report = match analysis {
+        Ok(a) => FileReport::analysed(name, p, &a),
         Err(
             e @ (interlock_solver::SolveError::GraphTooLarge { .. } | interlock_solver::SolveError::TimeLimit { .. }),
-        ) => Err(task_error(format!("{e} (raise max_configs or time_limit)"))),
-        Err(e) => Err(input_error(e)),
+        ) => return Err(task_error(format!("{e} (raise max_configs or time_limit)"))),
+        Err(e) => return Err(input_error(e)),
+    };
+    if rotations {
+        let added = supervised(py, None, &cancel, |_| report.add_rotations(p, &turns))?;
+        added.map_err(input_error)?;
     }
+    Ok(report.to_json_line())
 }
 
 /// The search settings shared by design and modify.
@@ -118,6 +132,8 @@ pub(crate) struct Search {
     jobs: Option<usize>,
     graph: Option<String>,
     graph_nodes: Option<usize>,
+    /// `(gap, bevel)` for a rotation-safe search, or `None`.
+    rotation_safe: Option<(f64, f64)>,
 }
 
 /// The library's job of `request` with the search settings, checked with Python's names for
@@ -133,6 +149,8 @@ fn job(mut request: Request, search: &Search, cancel: &Arc<AtomicBool>) -> PyRes
         None => interlock_design::GraphGoal::Any,
     };
     request.options.graph_nodes = search.graph_nodes;
+    request.options.rotation_safe =
+        search.rotation_safe.map(|(gap, bevel)| interlock_design::RotationSafety { gap, bevel });
     request = request.with(search.seed, search.unique, Some(cancel.clone()));
     request.time_limit = search.time_limit;
     request.threads = search.jobs;

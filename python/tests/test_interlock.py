@@ -105,6 +105,26 @@ def test_a_graph_over_its_budget_is_a_task_error():
         interlock.analyze(p, max_configs=5)
 
 
+def test_rotations_find_the_shelfs_shortcut_and_a_rotation_safe_design_keeps_its_level():
+    row = next(r for r in expected_rows() if "Shelf" in r["puzzle"])
+    shelf = interlock.read(REFERENCE / "puzzles" / row["puzzle"])
+    plain = interlock.analyze(shelf)
+    assert plain.level == 15 and plain.level_with_rotations is None and plain.rotations is None
+    turned = interlock.analyze(shelf, rotations=True)
+    assert turned.level == 15 and turned.level_with_rotations == 11
+    r = turned.rotations
+    assert r["gap"] == 0.02 and r["shortens"] and r["status"] == "done"
+    turns = [s for s in r["plan"] if s["kind"] == "turn"]
+    assert turns and abs(turns[0]["angle"]) == 90 and turns[0]["axis"] in "xyz"
+    with pytest.raises(ValueError, match="bevel 0.3"):
+        interlock.analyze(shelf, rotations=True, bevel=0.3)
+    safe = interlock.design(cube(5), pieces=4, level=10, seed=1, time_limit=60, rotation_safe=True, bevel=0.06)
+    assert safe.reached
+    rec = safe.report["rotations"]
+    assert rec["safe"] and rec["level_with_rotations"] >= 10 and rec["bevel"] == 0.06
+    assert interlock.analyze(safe.puzzle, rotations=True, bevel=0.06).level_with_rotations == rec["level_with_rotations"]
+
+
 def test_design_reaches_its_level_deterministically_and_round_trips(tmp_path):
     seen = []
     result = interlock.design(cube(4), pieces=3, level=4, seed=7, time_limit=60, progress=seen.append)
@@ -382,6 +402,7 @@ def test_every_document_the_package_returns_follows_the_cli_schema(tmp_path):
     row = next(r for r in expected_rows() if r["puzzle"].endswith("Sofa_7x8x6_K4_L8.puz"))
     sofa = interlock.read(REFERENCE / "puzzles" / row["puzzle"])
     _check("analyze.schema.json", interlock.analyze(sofa).record)
+    _check("analyze.schema.json", interlock.analyze(sofa, rotations=True, bevel=0.06).record)
     designed = interlock.design(cube(4), 3, 4, seed=2, time_limit=120)
     assert designed.reached
     _check("design-report.schema.json", designed.report)

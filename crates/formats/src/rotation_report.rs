@@ -125,7 +125,7 @@ fn leave_word(group: &[usize]) -> &'static str {
 
 impl RotationReport {
     /// The report of a search that ended; `slides` is the level without turns, when known.
-    pub fn of(r: &RotationLevel, gap: f64, bevel: f64, slides: Option<usize>) -> RotationReport {
+    fn of(r: &RotationLevel, gap: f64, bevel: f64, slides: Option<usize>) -> RotationReport {
         RotationReport {
             gap,
             bevel,
@@ -146,7 +146,7 @@ impl RotationReport {
 
     /// The report of a search stopped by its budget or the time limit, or `None` for an error
     /// that is the input's (a bad gap, too many pieces, voxels that are not cubes).
-    pub fn stopped(e: &RotationError, gap: f64, bevel: f64) -> Option<RotationReport> {
+    fn stopped(e: &RotationError, gap: f64, bevel: f64) -> Option<RotationReport> {
         let (status, configurations) = match e {
             RotationError::TooLarge { configurations, .. } => (RotationStatus::TooLarge, *configurations),
             RotationError::Stopped { configurations } => (RotationStatus::Stopped, *configurations),
@@ -164,5 +164,36 @@ impl RotationReport {
             turns_undecided: 0,
             error: Some(e.to_string()),
         })
+    }
+}
+
+impl crate::FileReport {
+    /// Adds the level with turns of `puzzle` to the report (`level_with_rotations`, `rotations`),
+    /// the level without being the report's own: what `analyze --rotations` and Python's
+    /// `analyze(rotations=True)` both print. A search stopped by its budget or deadline is
+    /// reported as such.
+    ///
+    /// # Errors
+    /// The input's errors (a bad gap or bevel, too many pieces, voxels that are not cubes), for
+    /// the caller to report its way.
+    pub fn add_rotations(
+        &mut self,
+        puzzle: &interlock_model::Puzzle,
+        options: &interlock_rotation::RotationOptions,
+    ) -> Result<(), RotationError> {
+        let (gap, bevel) = (options.gap, options.bevel);
+        match interlock_rotation::level_with_rotations(puzzle, options) {
+            Ok(r) => {
+                self.level_with_rotations = Some(r.level);
+                self.rotations = Some(RotationReport::of(&r, gap, bevel, self.level));
+                Ok(())
+            }
+            Err(e) => {
+                let stopped = RotationReport::stopped(&e, gap, bevel).ok_or(e)?;
+                self.level_with_rotations = Some(None);
+                self.rotations = Some(stopped);
+                Ok(())
+            }
+        }
     }
 }

@@ -197,8 +197,11 @@ fn analyze_file(file: &Path, name: &str, args: &AnalyzeArgs, mut options: Solver
     if let Some(interlock_solver::Completion::TooLarge(e)) = analysis.disassembly.as_ref().map(|d| &d.completion) {
         report.error = report.error.map(|m| crate::hint::with(m, crate::hint::solver(e)));
     }
-    if args.rotations {
-        with_rotations(&mut report, &puzzle, &rotation_options(args, deadline), analysis.level);
+    if args.rotations
+        && let Err(e) = report.add_rotations(&puzzle, &rotation_options(args, deadline))
+    {
+        report.state = Some(State::Error);
+        report.error = Some(format!("{}: --rotations: {e}", report.file));
     }
     Outputs { report, files }
 }
@@ -214,25 +217,6 @@ fn rotation_options(args: &AnalyzeArgs, deadline: Option<Instant>) -> RotationOp
     }
 }
 
-/// Adds the level with rotations to `report`; `slides` is the level without.
-fn with_rotations(report: &mut FileReport, puzzle: &interlock_model::Puzzle, o: &RotationOptions, slides: Option<usize>) {
-    match interlock_rotation::level_with_rotations(puzzle, o) {
-        Ok(r) => {
-            report.level_with_rotations = Some(r.level);
-            report.rotations = Some(RotationReport::of(&r, o.gap, o.bevel, slides));
-        }
-        Err(e) => match RotationReport::stopped(&e, o.gap, o.bevel) {
-            Some(stopped) => {
-                report.level_with_rotations = Some(None);
-                report.rotations = Some(stopped);
-            }
-            None => {
-                report.state = Some(State::Error);
-                report.error = Some(format!("{}: --rotations: {e}", report.file));
-            }
-        },
-    }
-}
 
 /// File stems, made unique by a `_2`, `_3`, … suffix where several inputs share one.
 fn output_names(files: &[PathBuf]) -> Vec<String> {
