@@ -303,7 +303,8 @@ impl Run<'_> {
         if self.best.as_ref().is_some_and(|b| b.1 >= score) {
             return;
         }
-        let score = turns::safe_score(self.options.rotation_safe, &puzzle, score, self.options.budget, deadline);
+        let o = self.options;
+        let score = turns::safe_score(o.rotation_safe, o.target_level, &puzzle, score, o.budget, deadline);
         let better = self
             .best
             .as_ref()

@@ -288,7 +288,8 @@ impl SearchLine {
         if self.best.as_ref().is_some_and(|b| b.score(cx.goal()) >= score) {
             return;
         }
-        let score = crate::turns::safe_score(cx.options.rotation_safe, &puzzle, score, cx.options.budget, cx.stop.deadline());
+        let o = &cx.options;
+        let score = crate::turns::safe_score(o.rotation_safe, o.target_level, &puzzle, score, o.budget, cx.stop.deadline());
         if self.best.as_ref().is_some_and(|b| b.score(cx.goal()) >= score) {
             return;
         }

@@ -1,8 +1,10 @@
 //! Rotation-safe designs (`design --rotation-safe`): a printed puzzle whose pieces could be
 //! turned out of their notches is only as hard as its level with turns
-//! ([`interlock_rotation`], docs/notes/rotation.md). Like `--unique`, the check runs whenever a
-//! puzzle would become the best so far (a few dozen times a run, never per evaluation): its
-//! score then counts the level with turns.
+//! ([`interlock_rotation`], docs/notes/rotation.md). The check runs when a puzzle at the target
+//! level would become the best so far (in a hunt, every new best): its score then counts the
+//! level with turns. Below the target the search goes as without the check, so a design whose
+//! puzzles keep their level with turns (nearly all: docs/notes/rotation.md §5) takes the same
+//! path and only pays for one check at the end.
 
 use std::time::Instant;
 
@@ -32,16 +34,21 @@ impl RotationSafety {
     }
 }
 
-/// `score` of `puzzle` as a rotation-safe design counts it: unchanged when turns do not shorten
-/// the level, else the lowest score at the level with turns (0 when that is unknown).
+/// `score` of `puzzle` as a rotation-safe design aiming at `target` counts it: unchanged below
+/// the target or when turns do not shorten the level, else the lowest score at the level with
+/// turns (0 when that is unknown).
 pub(crate) fn safe_score(
     safety: Option<RotationSafety>,
+    target: usize,
     puzzle: &Puzzle,
     score: Score,
     budget: usize,
     deadline: Option<Instant>,
 ) -> Score {
     let Some(safety) = safety else { return score };
+    if score.level < target && target != crate::HUNT {
+        return score;
+    }
     match safety.level(puzzle, budget, deadline) {
         Some(level) if level >= score.level => score,
         Some(level) => Score::floor(level),
@@ -59,12 +66,13 @@ mod tests {
         let shelf = interlock_model::read_puzzle(&row.path()).expect("reads");
         let score = Score::floor(15);
         let safety = RotationSafety { gap: 0.02, bevel: 0.0 };
-        assert_eq!(safe_score(Some(safety), &shelf, score, 100_000, None), Score::floor(11), "a turn takes 4 moves off");
-        assert_eq!(safe_score(None, &shelf, score, 100_000, None), score, "not asked: unchanged");
-        assert_eq!(safe_score(Some(safety), &shelf, score, 5, None), Score::floor(0), "unknown counts as nothing");
+        assert_eq!(safe_score(Some(safety), 15, &shelf, score, 100_000, None), Score::floor(11), "a turn takes 4 moves off");
+        assert_eq!(safe_score(Some(safety), 16, &shelf, score, 100_000, None), score, "below the target: not checked");
+        assert_eq!(safe_score(None, 15, &shelf, score, 100_000, None), score, "not asked: unchanged");
+        assert_eq!(safe_score(Some(safety), 15, &shelf, score, 5, None), Score::floor(0), "unknown counts as nothing");
         // A puzzle whose turns change nothing keeps its score.
         let cube = interlock_testkit::expected_rows().into_iter().find(|r| r.name() == "Cube_4x4x4_E1_K3_L8.puz").expect("cube");
         let cube = interlock_model::read_puzzle(&cube.path()).expect("reads");
-        assert_eq!(safe_score(Some(safety), &cube, Score::floor(8), 100_000, None), Score::floor(8));
+        assert_eq!(safe_score(Some(safety), 8, &cube, Score::floor(8), 100_000, None), Score::floor(8));
     }
 }

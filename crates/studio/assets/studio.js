@@ -43,6 +43,11 @@ function showVerdict(v) {
     ['disassembly', yes(v.disassemblable, 'comes fully apart', 'does not come fully apart')],
     ['assembly', v.unique === true ? ['unique', 'good'] : v.unique === false ? ['not unique: the pieces go together another way too', 'bad'] : ['not checked (one piece, or over the time)']],
     ['kernel graph', [`${v.kernel.nodes} configurations, ${v.kernel.edges} moves, ${v.kernel.targets} targets`]],
+    ['printed', !v.rotations_decided ? ['gap 0.02: turns not checked (over the time)']
+      : v.level_with_rotations === v.level ? ['gap 0.02: rotation-safe, no quarter turn of a printed piece shortens it', 'good']
+      : v.level_with_rotations == null ? ['gap 0.02: nothing comes out with turns either']
+      : v.level == null ? [`gap 0.02: a turned piece comes out in ${v.level_with_rotations} moves`, 'bad']
+      : [`gap 0.02: turns take it to level ${v.level_with_rotations}, a printed piece can be turned out`, 'bad']],
   ];
   if (v.pieces < 2) {
     // One piece is a shape, not a puzzle: say what to do next rather than "dead lock".
@@ -109,13 +114,15 @@ $('run-design').onclick = () => {
   jobs.start('/api/design', {
     shape: { dims: g.dims, labels: Array.from(g.labels), name: page.verdict?.name ?? 'puzzle' },
     pieces: Number($('k').value), level: hunt ? null : Number($('target').value),
-    unique: $('unique').checked, seed: Number($('seed').value) || 0, seconds: Number($('seconds').value),
+    unique: $('unique').checked, rotation_safe: $('rotation-safe').checked,
+    seed: Number($('seed').value) || 0, seconds: Number($('seconds').value),
     graph: hunt ? null : ($('graph').value || null),
   }, 'Design');
 };
 $('run-modify').onclick = () => jobs.start('/api/design', {
   modify: true, level: $('hunt').checked ? null : Number($('target').value),
-  unique: $('unique').checked, seed: Number($('seed').value) || 0, seconds: Number($('seconds').value),
+  unique: $('unique').checked, rotation_safe: $('rotation-safe').checked,
+  seed: Number($('seed').value) || 0, seconds: Number($('seconds').value),
   graph: $('hunt').checked ? null : ($('graph').value || null),
 }, 'Modify');
 $('hunt').addEventListener('change', (e) => {

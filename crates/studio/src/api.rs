@@ -33,6 +33,11 @@ pub struct Verdict {
     pub disassemblable: bool,
     /// Whether the pieces go together only one way; `null` when not decided in time.
     pub unique: Option<bool>,
+    /// The level when the printed pieces (gap 0.02, no bevel) may also turn a quarter turn;
+    /// `null` when nothing comes out, or not decided in time (`rotations_decided`).
+    pub level_with_rotations: Option<usize>,
+    /// Whether the search with turns ended within its time.
+    pub rotations_decided: bool,
     /// The kernel graph's sizes.
     pub kernel: KernelInfo,
     /// The complete graph's sizes, when it comes fully apart.

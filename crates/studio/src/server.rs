@@ -223,6 +223,9 @@ struct DesignRequest {
     level: Option<usize>,
     #[serde(default)]
     unique: bool,
+    /// Only puzzles whose level stays at least L when the printed pieces (gap 0.02) may turn.
+    #[serde(default)]
+    rotation_safe: bool,
     #[serde(default = "one")]
     seed: u64,
     /// Time limit.
@@ -296,6 +299,7 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
         asked.options.graph = g.parse().map_err(Refusal::unprocessable)?;
     }
     asked.options.graph_nodes = request.graph_nodes;
+    asked.options.rotation_safe = request.rotation_safe.then_some(interlock_design::RotationSafety { gap: 0.02, bevel: 0.0 });
     interlock_design::check_goal(&asked.options).map_err(|e| Refusal::unprocessable(e.to_string()))?;
     let pieces = asked.options.pieces;
     let studio = studio.clone();

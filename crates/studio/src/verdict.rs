@@ -18,6 +18,9 @@ use interlock_viewer::{PuzzleView, ViewOptions};
 /// How long the uniqueness check of a verdict may take.
 pub(crate) const UNIQUE_SECONDS: f64 = 0.5;
 
+/// How long the search with turns of a verdict may take.
+pub(crate) const ROTATION_SECONDS: f64 = 2.0;
+
 /// The interlocking test in the page's words: whether it interlocks, then the solver's reason.
 fn lock_name(state: LockState) -> String {
     let verdict = if state.is_interlocking() { "interlocking" } else { "not interlocking" };
@@ -48,6 +51,12 @@ pub(crate) fn set_current(
     } else {
         None
     };
+    // The level with turns of the printed pieces, at export's default gap.
+    let turns = interlock_rotation::RotationOptions {
+        deadline: Some(Instant::now() + Duration::from_secs_f64(ROTATION_SECONDS)),
+        ..interlock_rotation::RotationOptions::default()
+    };
+    let with_turns = (pieces >= 2).then(|| interlock_rotation::level_with_rotations(&puzzle, &turns).ok()).flatten();
     let verdict = Verdict {
         name: name.to_string(),
         dims: puzzle.dims().as_array(),
@@ -60,6 +69,8 @@ pub(crate) fn set_current(
         lock: lock_name(lock_state),
         disassemblable: analysis.complete.is_some(),
         unique,
+        level_with_rotations: with_turns.as_ref().and_then(|r| r.level),
+        rotations_decided: with_turns.is_some(),
         kernel: analysis.kernel,
         complete: analysis.complete,
         from_mesh: mesh.is_some(),
@@ -84,6 +95,7 @@ mod tests {
         let v = set_current(&studio, puzzle, "ref", None).expect("analyses");
         assert_eq!(v.level, Some(row.level));
         assert_eq!(v.kernel.nodes, row.kernel[0]);
+        assert!(v.rotations_decided && v.level_with_rotations == Some(row.level), "{v:?}");
         assert!(v.disassemblable);
         assert!(studio.verdict().is_some());
     }

@@ -71,6 +71,7 @@ try {
   // 2. Design K = 3, L = 3.
   await page.fill('#k', '3');
   await page.fill('#target', '3');
+  await page.check('#rotation-safe');
   await page.click('#run-design');
   await page.waitForFunction(() => window.studio.jobs.state.events.some(([k]) => k === 'done' || k === 'failed'), null, { timeout: 120000 });
   const events = await page.evaluate(() => window.studio.jobs.state.events.map(([k]) => k));
@@ -80,6 +81,8 @@ try {
   const designed = await page.evaluate(() => window.studio.verdict);
   check(designed.level >= 3 && designed.interlocking, `the designed puzzle has level ${designed.level} ≥ 3 and interlocks`);
   check((await page.textContent('dd[data-key=level]')).trim() === String(designed.level), 'the verdict shows the level');
+  check(designed.rotations_decided && designed.level_with_rotations >= 3, `rotation-safe: level ${designed.level_with_rotations} with turns`);
+  check((await page.textContent('dd[data-key=printed]')).includes('gap 0.02'), 'the verdict says what turns do to the printed puzzle');
   check((await page.textContent('#progress')).includes('level'), `progress says how it ended: ${await page.textContent('#progress')}`);
   await shot('3-designed');
 
