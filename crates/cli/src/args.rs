@@ -248,6 +248,47 @@ pub struct ViewArgs {
     /// Most configurations the analysis may create.
     #[arg(long, value_name = "N", default_value_t = interlock_solver::SolverOptions::default().max_configs)]
     pub max_configs: usize,
+    /// --rotations, --tolerance, --bevel: step through the plan with turns instead (to the first
+    /// removal), each turn animated about its line.
+    #[command(flatten)]
+    pub turns: TurnFlags,
+}
+
+/// The search with quarter turns of printed pieces (`analyze`, `view`).
+#[derive(clap::Args, Debug, Clone)]
+pub struct TurnFlags {
+    /// Also find the level when a group may turn a quarter turn about a line parallel to x, y
+    /// or z (through cell corners or centres), as printed pieces can: the turn counts only if
+    /// at every angle from 0 to 90° the group's printed pieces (cells less --tolerance, chamfered
+    /// by --bevel) meet no other piece, decided exactly, never by sampling angles (not with
+    /// --cluster).
+    #[arg(long)]
+    pub rotations: bool,
+    /// The printed gap --rotations tests turns with, as `export --tolerance` (a fraction of the
+    /// voxel; 0 ≤ T < 0.5).
+    #[arg(long, value_name = "T", default_value_t = interlock_mesh::DEFAULT_TOLERANCE, requires = "rotations", allow_negative_numbers = true)]
+    pub tolerance: f64,
+    /// The bevel --rotations tests turns with, as `export --bevel` (0 for none; at most 0.25,
+    /// and under half a voxel with the gap).
+    #[arg(long, value_name = "R", default_value_t = 0.0, requires = "rotations", allow_negative_numbers = true)]
+    pub bevel: f64,
+}
+
+impl TurnFlags {
+    /// The search these flags ask for, within `max_configs` and `deadline`.
+    pub fn options(
+        &self,
+        max_configs: u64,
+        deadline: Option<std::time::Instant>,
+    ) -> interlock_rotation::RotationOptions {
+        interlock_rotation::RotationOptions {
+            gap: self.tolerance,
+            bevel: self.bevel,
+            turns: true,
+            max_configs: usize::try_from(max_configs).unwrap_or(usize::MAX),
+            deadline,
+        }
+    }
 }
 
 /// Flags of `interlock analyze`.
@@ -288,21 +329,9 @@ pub struct AnalyzeArgs {
     /// a high-level puzzle whose kernel graph is huge then takes the time its level takes.
     #[arg(long, value_name = "N|max", default_value = "200000", value_parser = parse_kernel_budget)]
     pub kernel_budget: KernelBudget,
-    /// Also find the level when a group may turn a quarter turn about a line parallel to x, y
-    /// or z (through cell corners or centres), as printed pieces can: the turn counts only if
-    /// at every angle from 0 to 90° the group's printed pieces (cells less --tolerance, chamfered
-    /// by --bevel) meet no other piece, decided exactly, never by sampling angles. The table gets
-    /// a line per file, --plan the turns, --json `level_with_rotations` and `rotations`.
-    #[arg(long, conflicts_with = "hostfile")]
-    pub rotations: bool,
-    /// The printed gap --rotations tests turns with, as `export --tolerance` (a fraction of the
-    /// voxel; 0 ≤ T < 0.5).
-    #[arg(long, value_name = "T", default_value_t = interlock_mesh::DEFAULT_TOLERANCE, requires = "rotations", allow_negative_numbers = true)]
-    pub tolerance: f64,
-    /// The bevel --rotations tests turns with, as `export --bevel` (0 for none; at most 0.25,
-    /// and under half a voxel with the gap).
-    #[arg(long, value_name = "R", default_value_t = 0.0, requires = "rotations", allow_negative_numbers = true)]
-    pub bevel: f64,
+    /// --rotations, --tolerance, --bevel: the level with quarter turns of the printed pieces.
+    #[command(flatten)]
+    pub turns: TurnFlags,
     /// --cluster HOSTFILE, --process, --workers, --connect-timeout: count the kernel graph over
     /// every process listed in the hostfile, each holding its share of the configurations; one
     /// FILE. Process 0 prints the report.

@@ -6,7 +6,8 @@ use serde_json::Value;
 use crate::util::{arg, file, interlock};
 
 fn shelf() -> String {
-    let row = interlock_testkit::expected_rows().into_iter().find(|r| r.name().starts_with("Shelf")).expect("the Shelf");
+    let row =
+        interlock_testkit::expected_rows().into_iter().find(|r| r.name().starts_with("Shelf")).expect("the Shelf");
     arg(&row.path())
 }
 
@@ -81,7 +82,11 @@ fn the_gap_decides_whether_the_key_turns_out() {
     assert_eq!(v["rotations"]["plan"][0]["text"], "piece 1 turns +90° about z through (3.5, 3.5)");
     assert_eq!(v["rotations"]["plan"][0]["through"], serde_json::json!([3.5, 3.5]));
     let run = interlock(dir.path(), &["analyze", "--rotations", "--tolerance", "0.04", "--bevel", "0.25", &lock]);
-    assert!(run.stdout.contains("with turns (gap 0.04, bevel 0.25): level 2: only turns get a piece out"), "{}", run.stdout);
+    assert!(
+        run.stdout.contains("with turns (gap 0.04, bevel 0.25): level 2: only turns get a piece out"),
+        "{}",
+        run.stdout
+    );
 }
 
 #[test]
@@ -109,13 +114,35 @@ fn a_rotation_safe_design_reports_its_level_with_turns_as_analyze_finds_it() {
     let dir = tempfile::tempdir().expect("tempdir");
     let d = dir.path();
     let cube = arg(&interlock_testkit::reference_dir().join("volumes/tbl_2_cubes_compare/Cube_5x5x5_E1.vol"));
-    let args = ["design", &cube, "--pieces", "4", "--level", "10", "--rotation-safe", "--bevel", "0.06", "--quiet", "--out", "o"];
+    let args = [
+        "design",
+        &cube,
+        "--pieces",
+        "4",
+        "--level",
+        "10",
+        "--rotation-safe",
+        "--bevel",
+        "0.06",
+        "--quiet",
+        "--out",
+        "o",
+    ];
     let run = interlock(d, &args);
     assert_eq!(run.code, 0, "{}", run.stderr);
-    assert!(run.stderr.contains("with turns (gap 0.02, bevel 0.06)") && run.stderr.contains("rotation-safe"), "{}", run.stderr);
-    let report: Value = serde_json::from_str(&std::fs::read_to_string(d.join("o/report.json")).expect("report")).expect("JSON");
+    assert!(
+        run.stderr.contains("with turns (gap 0.02, bevel 0.06)") && run.stderr.contains("rotation-safe"),
+        "{}",
+        run.stderr
+    );
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("o/report.json")).expect("report")).expect("JSON");
     let r = &report["rotations"];
-    assert_eq!((r["gap"].as_f64(), r["bevel"].as_f64(), r["safe"].as_bool()), (Some(0.02), Some(0.06), Some(true)), "{r}");
+    assert_eq!(
+        (r["gap"].as_f64(), r["bevel"].as_f64(), r["safe"].as_bool()),
+        (Some(0.02), Some(0.06), Some(true)),
+        "{r}"
+    );
     let turns = r["level_with_rotations"].as_u64().expect("a level");
     assert!(turns >= 10, "{r}");
     let puz = arg(&d.join("o/puzzle.puz"));

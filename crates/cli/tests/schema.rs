@@ -164,15 +164,16 @@ fn every_document_validates_against_its_schema() {
     assert!(run.code <= 1, "{}", run.stderr);
     checker.check("print-check.schema.json", &read_json(&d.join("e/check.json")));
 
-    // The viewer, on a reference folder with smooth pieces.
+    // The viewer, on a reference folder with smooth pieces, with the plan with turns.
     let folder = arg(&reference.join("puzzles/fig_1_teaser/Cow_4x7x8_E1_K4_L6"));
-    let (mut child, url) = serve(d, &["view", &folder, "--no-open", "--port", "0"], &[]);
+    let (mut child, url) = serve(d, &["view", &folder, "--no-open", "--port", "0", "--rotations"], &[]);
     let host = host_of(&url);
     for (target, schema) in [
         ("/api/puzzle", "viewer-puzzle.schema.json"),
         ("/api/plan", "viewer-plan.schema.json"),
         ("/api/graph", "viewer-graph.schema.json"),
         ("/api/smooth", "viewer-smooth.schema.json"),
+        ("/api/rotation-plan", "viewer-rotation-plan.schema.json"),
     ] {
         let (status, body) = call(&host, "GET", target, "application/json", b"");
         assert_eq!(status, 200, "{target}: {body}");

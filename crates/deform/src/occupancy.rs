@@ -46,20 +46,17 @@ impl InsideLattice {
         // 2^12 of them take tens of milliseconds), whatever the load beside it.
         const BLOCK: usize = 1 << 12;
         let mut inside = vec![false; layer * nz];
-        inside
-            .par_chunks_mut(BLOCK)
-            .enumerate()
-            .try_for_each(|(b, block)| {
-                if past(deadline) {
-                    return None;
-                }
-                for (k, out) in block.iter_mut().enumerate() {
-                    let i = b * BLOCK + k;
-                    let c = [i % nx, (i / nx) % ny, i / layer];
-                    *out = fwn.evaluate([0, 1, 2].map(|a| first[a] + c[a] as f64 * spacing)) > 0.5;
-                }
-                Some(())
-            })?;
+        inside.par_chunks_mut(BLOCK).enumerate().try_for_each(|(b, block)| {
+            if past(deadline) {
+                return None;
+            }
+            for (k, out) in block.iter_mut().enumerate() {
+                let i = b * BLOCK + k;
+                let c = [i % nx, (i / nx) % ny, i / layer];
+                *out = fwn.evaluate([0, 1, 2].map(|a| first[a] + c[a] as f64 * spacing)) > 0.5;
+            }
+            Some(())
+        })?;
         let (px, py) = (nx + 1, ny + 1);
         let mut prefix = vec![0u32; px * py * (nz + 1)];
         for z in 0..nz {

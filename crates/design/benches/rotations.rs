@@ -14,7 +14,8 @@ use interlock_design::{DesignOptions, NoProgress, RotationSafety, design};
 use interlock_model::{Puzzle, read_puzzle, read_volume};
 use interlock_testkit::{expected_rows, reference_dir};
 
-const PRINTS: [RotationSafety; 2] = [RotationSafety { gap: 0.02, bevel: 0.0 }, RotationSafety { gap: 0.02, bevel: 0.06 }];
+const PRINTS: [RotationSafety; 2] =
+    [RotationSafety { gap: 0.02, bevel: 0.0 }, RotationSafety { gap: 0.02, bevel: 0.06 }];
 
 /// The figure models of the paper: volume, K, the paper's level (as the grid bench).
 const FIGURES: [(&str, usize, usize); 13] = [
@@ -91,7 +92,9 @@ fn main() {
         let volumes = reference_dir().join("volumes");
         let mut cases = vec![("tbl_3_cubes_performance/Cube_5x5x5_E1.vol", 4usize, 12usize)];
         cases.extend(FIGURES);
-        println!("\n| shape | K | L | plain: level (s) | with turns 0.02 | 0.02 + bevel 0.06 | rotation-safe at 0.02: level with turns (s) |");
+        println!(
+            "\n| shape | K | L | plain: level (s) | with turns 0.02 | 0.02 + bevel 0.06 | rotation-safe at 0.02: level with turns (s) |"
+        );
         println!("|---|---|---|---|---|---|---|");
         let mut rows = Vec::new();
         for (path, k, l) in cases {

@@ -350,7 +350,7 @@ impl Job {
         Ok((checked, report))
     }
 
-/// `best` written as text, read back and verified against `shape`; its record with the
+    /// `best` written as text, read back and verified against `shape`; its record with the
     /// uniqueness decided by the run's deadline (at least [`UNIQUENESS_GRACE`] from now).
     fn check(
         &self,

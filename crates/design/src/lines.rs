@@ -289,7 +289,8 @@ impl SearchLine {
             return;
         }
         let o = &cx.options;
-        let score = crate::turns::safe_score(o.rotation_safe, o.target_level, &puzzle, score, o.budget, cx.stop.deadline());
+        let score =
+            crate::turns::safe_score(o.rotation_safe, o.target_level, &puzzle, score, o.budget, cx.stop.deadline());
         if self.best.as_ref().is_some_and(|b| b.score(cx.goal()) >= score) {
             return;
         }

@@ -24,7 +24,13 @@ pub struct RotationSafety {
 impl RotationSafety {
     /// The search with turns at this print, within `budget` configurations and `deadline`.
     pub fn options(&self, budget: usize, deadline: Option<Instant>) -> interlock_rotation::RotationOptions {
-        interlock_rotation::RotationOptions { gap: self.gap, bevel: self.bevel, turns: true, max_configs: budget, deadline }
+        interlock_rotation::RotationOptions {
+            gap: self.gap,
+            bevel: self.bevel,
+            turns: true,
+            max_configs: budget,
+            deadline,
+        }
     }
 
     /// The level of `puzzle` when its printed pieces may also turn; `None` when the search did
@@ -62,16 +68,24 @@ mod tests {
 
     #[test]
     fn a_puzzle_that_turns_apart_scores_its_level_with_turns() {
-        let row = interlock_testkit::expected_rows().into_iter().find(|r| r.name().starts_with("Shelf")).expect("Shelf");
+        let row =
+            interlock_testkit::expected_rows().into_iter().find(|r| r.name().starts_with("Shelf")).expect("Shelf");
         let shelf = interlock_model::read_puzzle(&row.path()).expect("reads");
         let score = Score::floor(15);
         let safety = RotationSafety { gap: 0.02, bevel: 0.0 };
-        assert_eq!(safe_score(Some(safety), 15, &shelf, score, 100_000, None), Score::floor(11), "a turn takes 4 moves off");
+        assert_eq!(
+            safe_score(Some(safety), 15, &shelf, score, 100_000, None),
+            Score::floor(11),
+            "a turn takes 4 moves off"
+        );
         assert_eq!(safe_score(Some(safety), 16, &shelf, score, 100_000, None), score, "below the target: not checked");
         assert_eq!(safe_score(None, 15, &shelf, score, 100_000, None), score, "not asked: unchanged");
         assert_eq!(safe_score(Some(safety), 15, &shelf, score, 5, None), Score::floor(0), "unknown counts as nothing");
         // A puzzle whose turns change nothing keeps its score.
-        let cube = interlock_testkit::expected_rows().into_iter().find(|r| r.name() == "Cube_4x4x4_E1_K3_L8.puz").expect("cube");
+        let cube = interlock_testkit::expected_rows()
+            .into_iter()
+            .find(|r| r.name() == "Cube_4x4x4_E1_K3_L8.puz")
+            .expect("cube");
         let cube = interlock_model::read_puzzle(&cube.path()).expect("reads");
         assert_eq!(safe_score(Some(safety), 8, &cube, Score::floor(8), 100_000, None), Score::floor(8));
     }

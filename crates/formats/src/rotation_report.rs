@@ -96,7 +96,11 @@ impl RotationStepReport {
             Step::Slide { group, direction, distance } => RotationStepReport {
                 direction: Some(direction.to_string()),
                 distance: Some(*distance),
-                ..blank("slide", group, format!("{} {} by {distance}", said(&names(group)), slide_word(group, *direction)))
+                ..blank(
+                    "slide",
+                    group,
+                    format!("{} {} by {distance}", said(&names(group)), slide_word(group, *direction)),
+                )
             },
             Step::Turn { group, turn } => {
                 let verb = if group.len() == 1 { "turns" } else { "turn" };

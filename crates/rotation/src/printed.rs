@@ -326,7 +326,9 @@ mod tests {
         // corner left.
         assert_eq!(p.vertices.len(), 32, "{:?}", p.vertices);
         assert!(p.vertices.iter().any(|v| v.iter().all(|x| (x - 0.1).abs() < 1e-12)));
-        assert!(p.vertices.iter().all(|v| v.iter().filter(|&&x| x.abs() < 1e-12 || (x - 1.0).abs() < 1e-12).count() < 3));
+        assert!(
+            p.vertices.iter().all(|v| v.iter().filter(|&&x| x.abs() < 1e-12 || (x - 1.0).abs() < 1e-12).count() < 3)
+        );
         assert_eq!(p.normals.count_ones(), 9, "3 axes and 6 chamfer normals");
         assert!(p.edges & 0b1_1110_0000_0000 != 0, "body-diagonal edges where chamfers meet");
     }

@@ -17,10 +17,10 @@ use std::time::Instant;
 use interlock_model::{Axis, Cell, Direction, Puzzle, ROTATIONS};
 use rustc_hash::FxHashMap;
 
+use crate::RotationError;
 use crate::pose::{Pose, Turn};
 use crate::printed::{Part, printed_parts};
 use crate::sweep::{Frame, Verdict, sweep};
-use crate::RotationError;
 
 /// At most this many pieces: groups are bit masks over the K − 1 movable ones.
 pub const MAX_ROTATION_PIECES: usize = 16;
@@ -54,7 +54,10 @@ impl RotationOptions {
             )));
         }
         if !(0.0..=0.25).contains(&self.bevel) {
-            return Err(RotationError::BadPrint(format!("bevel {}: give a fraction of the voxel size from 0 to 0.25", self.bevel)));
+            return Err(RotationError::BadPrint(format!(
+                "bevel {}: give a fraction of the voxel size from 0 to 0.25",
+                self.bevel
+            )));
         }
         if self.bevel > 0.0 && self.gap + self.bevel >= 0.5 {
             return Err(RotationError::BadPrint(format!(
@@ -170,7 +173,10 @@ impl Layout {
             .enumerate()
             .map(|(p, pose)| {
                 let s = pose.shift.map(i32::from);
-                shapes.cells[p][pose.rotation as usize].iter().map(|c| [c[0] + s[0], c[1] + s[1], c[2] + s[2]]).collect()
+                shapes.cells[p][pose.rotation as usize]
+                    .iter()
+                    .map(|c| [c[0] + s[0], c[1] + s[1], c[2] + s[2]])
+                    .collect()
             })
             .collect();
         let mut lo = [i32::MAX; 3];
@@ -286,8 +292,14 @@ pub fn level_with_rotations(puzzle: &Puzzle, options: &RotationOptions) -> Resul
         return Err(RotationError::NotCubic(v));
     }
     let shapes = Shapes::new(puzzle, options.gap, options.bevel);
-    let mut result =
-        RotationLevel { level: None, plan: Vec::new(), configurations: 1, turns_tested: 0, turns_free: 0, turns_undecided: 0 };
+    let mut result = RotationLevel {
+        level: None,
+        plan: Vec::new(),
+        configurations: 1,
+        turns_tested: 0,
+        turns_free: 0,
+        turns_undecided: 0,
+    };
     if k < 2 {
         return Ok(result);
     }
@@ -372,7 +384,11 @@ pub fn level_with_rotations(puzzle: &Puzzle, options: &RotationOptions) -> Resul
                     let pose = poses[i];
                     placed[i]
                         .get_or_init(|| {
-                            shapes.parts(i, pose.rotation).iter().map(|p| p.shifted(pose.shift.map(i32::from))).collect()
+                            shapes
+                                .parts(i, pose.rotation)
+                                .iter()
+                                .map(|p| p.shifted(pose.shift.map(i32::from)))
+                                .collect()
                         })
                         .len()
                 };
@@ -380,11 +396,13 @@ pub fn level_with_rotations(puzzle: &Puzzle, options: &RotationOptions) -> Resul
                     parts_of(i, &mut placed);
                 }
                 let moving: Vec<&Part> = inside.iter().flat_map(|&i| placed[i].get().into_iter().flatten()).collect();
-                let still: Vec<&Part> = (0..k)
-                    .filter(|i| g & (1 << i) == 0)
-                    .flat_map(|i| placed[i].get().into_iter().flatten())
-                    .collect();
-                let frame = Frame { axis: turn.axis.index(), point: turn.point(), sense: if turn.positive { 1.0 } else { -1.0 } };
+                let still: Vec<&Part> =
+                    (0..k).filter(|i| g & (1 << i) == 0).flat_map(|i| placed[i].get().into_iter().flatten()).collect();
+                let frame = Frame {
+                    axis: turn.axis.index(),
+                    point: turn.point(),
+                    sense: if turn.positive { 1.0 } else { -1.0 },
+                };
                 match sweep(&frame, &moving, &still) {
                     Verdict::Free => {}
                     Verdict::Blocked => continue,

@@ -121,8 +121,9 @@ fn symmetric_copies(puzzle: &Puzzle) -> Vec<Puzzle> {
                 let c = if mirror { [-c[0], c[1], c[2]] } else { c };
                 interlock_model::rotate(t, c)
             };
-            let corners: Vec<[i32; 3]> =
-                (0..8).map(|k| f([(k & 1) * (d[0] - 1), ((k >> 1) & 1) * (d[1] - 1), ((k >> 2) & 1) * (d[2] - 1)])).collect();
+            let corners: Vec<[i32; 3]> = (0..8)
+                .map(|k| f([(k & 1) * (d[0] - 1), ((k >> 1) & 1) * (d[1] - 1), ((k >> 2) & 1) * (d[2] - 1)]))
+                .collect();
             let lo = [0, 1, 2].map(|a| corners.iter().map(|c| c[a]).min().expect("corners"));
             let hi = [0, 1, 2].map(|a| corners.iter().map(|c| c[a]).max().expect("corners"));
             let dims = [0, 1, 2].map(|a| (hi[a] - lo[a] + 1) as usize);
@@ -168,7 +169,14 @@ fn slides_alone_give_the_solvers_level_and_turns_never_raise_it_on_the_published
 /// `steps` angles evenly over the quarter turn, lies inside a box of `still` by more than
 /// `margin`: an independent check of the sweep by sampling (it can miss thin overlaps; it can
 /// never invent one).
-fn sampled_collision(turn: &Turn, moving: &[[i32; 3]], still: &[[i32; 3]], gap: f64, steps: usize, margin: f64) -> bool {
+fn sampled_collision(
+    turn: &Turn,
+    moving: &[[i32; 3]],
+    still: &[[i32; 3]],
+    gap: f64,
+    steps: usize,
+    margin: f64,
+) -> bool {
     use interlock_rotation::{Frame, printed_parts};
     let m = printed_parts(moving, gap, 0.0);
     let s = printed_parts(still, gap, 0.0);
@@ -236,7 +244,8 @@ fn sampling_agrees_with_the_sweep_on_the_locks_and_on_every_turn_of_the_publishe
 
 #[test]
 fn the_budget_and_the_deadline_stop_the_search_with_a_count() {
-    let row = interlock_testkit::expected_rows().into_iter().find(|r| r.name().starts_with("Shelf")).expect("the Shelf");
+    let row =
+        interlock_testkit::expected_rows().into_iter().find(|r| r.name().starts_with("Shelf")).expect("the Shelf");
     let shelf = read_puzzle(&row.path()).expect("reads");
     let tight = RotationOptions { max_configs: 10, ..RotationOptions::default() };
     assert!(matches!(

@@ -299,7 +299,8 @@ fn start_design(studio: &Arc<Studio>, request: DesignRequest) -> Result<u64, Ref
         asked.options.graph = g.parse().map_err(Refusal::unprocessable)?;
     }
     asked.options.graph_nodes = request.graph_nodes;
-    asked.options.rotation_safe = request.rotation_safe.then_some(interlock_design::RotationSafety { gap: 0.02, bevel: 0.0 });
+    asked.options.rotation_safe =
+        request.rotation_safe.then_some(interlock_design::RotationSafety { gap: 0.02, bevel: 0.0 });
     interlock_design::check_goal(&asked.options).map_err(|e| Refusal::unprocessable(e.to_string()))?;
     let pieces = asked.options.pieces;
     let studio = studio.clone();

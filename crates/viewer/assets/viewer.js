@@ -22,7 +22,9 @@ if (puzzle.smooth) {
   $('smooth').addEventListener('change', (e) => view.showSmooth(e.target.checked));
 }
 
-const steps = plan.steps;
+// With `view --rotations`, the timeline steps through the plan with turns instead.
+const turns = puzzle.rotation_plan ? (await api('/api/rotation-plan')).body : null;
+const steps = turns ? turns.steps : plan.steps;
 const home = puzzle.pieces.map(() => [0, 0, 0]);
 const timeline = createTimeline(steps, home, view);
 // The graph's pick restarts a game from that configuration; `play` exists by the first pick.
@@ -43,7 +45,8 @@ window.addEventListener('keydown', (e) => {
 timeline.stepTo(0, { instant: true });
 view.run(play.tick);
 window.interlock = {
-  get step() { return timeline.step; }, steps: steps.length, stepTo: timeline.stepTo, chooseNode: graphView.choose,
+  get step() { return timeline.step; }, steps: steps.length, withTurns: turns !== null, stepTo: timeline.stepTo,
+  chooseNode: graphView.choose, pieceQuaternion: (p) => view.pieces[p].group.quaternion.toArray(),
   select: play.select, move: play.move, screenAxes: view.screenAxes,
   get chosenNode() { return graphView.chosen; }, get play() { return play.state; }, ready: true,
 };

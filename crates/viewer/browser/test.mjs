@@ -204,5 +204,39 @@ try {
   await browser.close();
   server.kill('SIGINT');
 }
+// `view --rotations`: the Shelf's plan with turns, the turn animated about its line.
+const shelf = path.resolve(root, 'data/reference/puzzles/fig_13_results_voxelized/Shelf_9x9x4_K3_L15');
+const turning = await startServer(binary, ['view', shelf, '--rotations', '--no-open']);
+const browser2 = await launchBrowser();
+try {
+  const page = await browser2.newPage({ viewport: { width: 1024, height: 700 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(turning.url);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
+  const info = await page.evaluate(() => ({ withTurns: window.interlock.withTurns, steps: window.interlock.steps }));
+  check(info.withTurns && info.steps === 11, `the timeline steps through the plan with turns (${info.steps} steps, the level with turns)`);
+  await page.evaluate(() => window.interlock.stepTo(9, { instant: true }));
+  await page.waitForTimeout(500);
+  await page.evaluate(() => window.interlock.stepTo(10));
+  check((await page.textContent('#step-label')).includes('turns -90° about x'), `the step says the turn: ${await page.textContent('#step-label')}`);
+  // During the animation the piece is turned part of the way, at the end a quarter turn.
+  const angle = (q) => 2 * Math.acos(Math.min(1, Math.abs(q[3]))) * 180 / Math.PI;
+  const seen = [];
+  for (let i = 0; i < 40; i++) {
+    seen.push(angle(await page.evaluate(() => window.interlock.pieceQuaternion(0))));
+    await page.waitForTimeout(30);
+  }
+  check(seen.some((a) => a > 10 && a < 80), `mid-animation the piece is turned part of the way (${seen.map((a) => a.toFixed(0)).join(' ')})`);
+  await page.waitForTimeout(500);
+  const end = await page.evaluate(() => window.interlock.pieceQuaternion(0));
+  check(Math.abs(angle(end) - 90) < 0.5 && Math.abs(Math.abs(end[0]) - Math.SQRT1_2) < 1e-3, `then a quarter turn about x (${end.map((x) => x.toFixed(3))})`);
+  check(errors.length === 0, `no page errors with turns${errors.length ? `: ${errors.join('; ')}` : ''}`);
+} catch (e) {
+  check(false, `unexpected with turns: ${e.stack ?? e}`);
+} finally {
+  await browser2.close();
+  turning.server.kill('SIGINT');
+}
 console.log(failures ? `${failures} browser check(s) failed` : 'all browser checks passed');
 process.exit(failures ? 1 : 0);

@@ -64,6 +64,8 @@ pub struct PuzzleInfo {
     pub complete: Option<CompleteInfo>,
     /// Whether `GET /api/smooth` has smooth pieces.
     pub smooth: bool,
+    /// Whether `GET /api/rotation-plan` has the plan with turns (`view --rotations`).
+    pub rotation_plan: bool,
 }
 
 impl PuzzleInfo {
@@ -86,6 +88,7 @@ impl PuzzleInfo {
             kernel: KernelInfo { nodes: k.nodes, edges: k.edges, targets: k.targets },
             complete: analysis.complete_stats().map(|c| CompleteInfo { nodes: c.nodes, edges: c.edges }),
             smooth,
+            rotation_plan: false,
         }
     }
 }
@@ -360,4 +363,89 @@ pub struct ErrorAnswer {
     /// `false` for an illegal move.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub legal: Option<bool>,
+}
+
+/// Where a piece is in the plan with turns: cell points `x` go to `matrix · x + translation`
+/// (grid units; the matrix row-major, one of the 24 grid rotations).
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct PoseInfo {
+    /// Row-major 3×3 rotation.
+    pub matrix: [f64; 9],
+    /// Translation, in cells.
+    pub translation: [f64; 3],
+}
+
+impl PoseInfo {
+    /// The pose as an affine map of points: a cell's centre `c + ½` goes to `R c + s + ½`, so
+    /// `x ↦ R x + (s + ½ − R ½)`.
+    fn of(pose: interlock_rotation::Pose) -> PoseInfo {
+        let r = interlock_model::ROTATIONS[pose.rotation as usize];
+        let matrix = r.map(f64::from);
+        let half = [0, 1, 2].map(|i| 0.5 * (r[3 * i] + r[3 * i + 1] + r[3 * i + 2]) as f64);
+        let translation = [0, 1, 2].map(|a| f64::from(pose.shift[a]) + 0.5 - half[a]);
+        PoseInfo { matrix, translation }
+    }
+}
+
+/// One step of the plan with turns and every piece's pose after it.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct RotationPlanStep {
+    /// The step, as `analyze --rotations --json` reports it (pieces from 1).
+    #[serde(flatten)]
+    pub step: interlock_formats::RotationStepReport,
+    /// Every piece's pose after the step (a removal's pieces are moved a grid's length away).
+    pub poses: Vec<PoseInfo>,
+}
+
+/// `GET /api/rotation-plan` (`view --rotations`): the shortest plan to the first removal when
+/// printed pieces may also turn.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct RotationPlanInfo {
+    /// The printed gap the turns were tested with.
+    pub gap: f64,
+    /// The printed bevel.
+    pub bevel: f64,
+    /// The level with turns (`null`: nothing comes out).
+    pub level_with_rotations: Option<usize>,
+    /// The steps, in order.
+    pub steps: Vec<RotationPlanStep>,
+}
+
+impl RotationPlanInfo {
+    /// The plan of `found` for `puzzle`, the poses replayed step by step.
+    pub fn of(puzzle: &Puzzle, found: &interlock_rotation::RotationLevel, gap: f64, bevel: f64) -> RotationPlanInfo {
+        use interlock_rotation::{Pose, Step};
+        let mut poses = vec![Pose::ASSEMBLED; puzzle.num_pieces()];
+        let away = puzzle.dims().as_array().into_iter().max().unwrap_or(1) as i32;
+        let slide = |poses: &mut Vec<Pose>, group: &[usize], d: interlock_model::Direction, k: i32| {
+            let u = d.unit();
+            for &i in group {
+                for (s, &step) in poses[i].shift.iter_mut().zip(&u) {
+                    *s += (step * k) as i16;
+                }
+            }
+        };
+        let steps = found
+            .plan
+            .iter()
+            .map(|step| {
+                match step {
+                    Step::Slide { group, direction, distance } => {
+                        slide(&mut poses, group, *direction, *distance as i32)
+                    }
+                    Step::Turn { group, turn } => {
+                        for &i in group {
+                            poses[i] = turn.pose(poses[i]);
+                        }
+                    }
+                    Step::Remove { group, direction } => slide(&mut poses, group, *direction, away),
+                }
+                RotationPlanStep {
+                    step: interlock_formats::RotationStepReport::of(step),
+                    poses: poses.iter().map(|&p| PoseInfo::of(p)).collect(),
+                }
+            })
+            .collect();
+        RotationPlanInfo { gap, bevel, level_with_rotations: found.level, steps }
+    }
 }

@@ -37,6 +37,9 @@ pub enum ViewError {
     /// The solver cannot analyse it (too many pieces, grid too large, over the budget).
     #[error("cannot analyse the puzzle: {0}")]
     Solver(#[from] interlock_solver::SolveError),
+    /// The search with turns failed (a bad gap or bevel, over its budget).
+    #[error("--rotations: {0}")]
+    Rotations(#[from] interlock_rotation::RotationError),
     /// The server could not start (port taken, …).
     #[error("cannot serve the page: {0}")]
     Io(#[from] std::io::Error),

@@ -8,6 +8,7 @@
 //! | `GET /api/plan` | the disassembly plan with every piece's offset after each step |
 //! | `GET /api/graph` | the kernel graph laid out, with each node's configuration and distance to removal |
 //! | `GET /api/smooth` | the smooth pieces in grid units (404 when there are none) |
+//! | `GET /api/rotation-plan` | with `view --rotations`: the plan with turns, every piece's pose after each step (404 otherwise) |
 //! | `POST /api/move` | a [`MoveRequest`](crate::MoveRequest) checked by the solver: 200 with the result, 422 with the reason, 400 for bad JSON |
 //!
 //! Assets are looked up by name in the embedded table, never on disk, so no path can reach
@@ -240,6 +241,12 @@ pub fn view_api<S: ViewSource>() -> Router<S> {
             "/api/smooth",
             get(|State(s): State<S>| async move {
                 with_view(&s, |v| v.smooth_json.clone().map_or_else(not_found, |j| json_text(StatusCode::OK, j)))
+            }),
+        )
+        .route(
+            "/api/rotation-plan",
+            get(|State(s): State<S>| async move {
+                with_view(&s, |v| v.rotation_plan_json.clone().map_or_else(not_found, |j| json_text(StatusCode::OK, j)))
             }),
         )
         .route("/api/move", post(move_piece::<S>))

@@ -12,7 +12,7 @@ use interlock_model::{Direction, Puzzle, read_puzzle};
 use interlock_solver::{IllegalMove, KernelGraph, LockState, MoveOutcome, Solver, SolverOptions};
 
 use crate::ViewError;
-use crate::api::{GraphInfo, MoveAnswer, PlanInfo, PuzzleInfo, SmoothInfo};
+use crate::api::{GraphInfo, MoveAnswer, PlanInfo, PuzzleInfo, RotationPlanInfo, SmoothInfo};
 use interlock_output::json_line;
 
 /// Limits of a viewer session.
@@ -22,11 +22,13 @@ pub struct ViewOptions {
     pub max_configs: usize,
     /// Largest kernel graph drawn on the page (play mode works for any size).
     pub max_graph_nodes: usize,
+    /// `view --rotations`: also the plan with quarter turns of the printed pieces.
+    pub rotations: Option<interlock_rotation::RotationOptions>,
 }
 
 impl Default for ViewOptions {
     fn default() -> Self {
-        ViewOptions { max_configs: SolverOptions::default().max_configs, max_graph_nodes: 4000 }
+        ViewOptions { max_configs: SolverOptions::default().max_configs, max_graph_nodes: 4000, rotations: None }
     }
 }
 
@@ -45,6 +47,8 @@ pub struct PuzzleView {
     pub(crate) graph_json: String,
     /// `GET /api/smooth`, when there are smooth pieces.
     pub(crate) smooth_json: Option<String>,
+    /// `GET /api/rotation-plan`, with `view --rotations`.
+    pub(crate) rotation_plan_json: Option<String>,
     /// Every kernel configuration → its node.
     nodes: HashMap<Vec<[i16; 3]>, u32>,
     /// Fewest moves from each node to a first removal, the removal included.
@@ -126,9 +130,18 @@ impl PuzzleView {
         let g = analysis.kernel.graph();
         let nodes: HashMap<Vec<[i16; 3]>, u32> = (0..g.len() as u32).map(|v| (g.offsets(v).to_vec(), v)).collect();
         let to_removal = distances_to_removal(&analysis.kernel);
-        let info = PuzzleInfo::of(name, puzzle, &analysis, smooth.is_some());
+        let mut info = PuzzleInfo::of(name, puzzle, &analysis, smooth.is_some());
+        info.rotation_plan = options.rotations.is_some();
         let plan = PlanInfo::of(puzzle, &analysis);
+        let rotation_plan = match &options.rotations {
+            Some(o) => {
+                let found = interlock_rotation::level_with_rotations(puzzle, o)?;
+                Some(json_line(&RotationPlanInfo::of(puzzle, &found, o.gap, o.bevel)))
+            }
+            None => None,
+        };
         Ok(PuzzleView {
+            rotation_plan_json: rotation_plan,
             puzzle_json: json_line(&info),
             plan_json: json_line(&plan),
             puzzle: info,

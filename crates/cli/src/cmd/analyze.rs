@@ -12,7 +12,6 @@ use anyhow::Context;
 use interlock_formats::{
     FileReport, RotationReport, RotationStatus, State, complete_graph_dot, kernel_graph_dot, motion_xml,
 };
-use interlock_rotation::RotationOptions;
 use interlock_output::write_atomic;
 use interlock_solver::{Solver, SolverOptions};
 use rayon::prelude::*;
@@ -77,13 +76,14 @@ struct Outputs {
 
 pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
     if args.cluster.hostfile.is_some() {
+        anyhow::ensure!(!args.turns.rotations, "--rotations runs on one machine: leave out --cluster");
         return super::cluster::analyze(&args);
     }
     for dir in [&args.dot, &args.motion].into_iter().flatten() {
         std::fs::create_dir_all(dir).map_err(|e| interlock_output::OutputError::write(dir, e))?;
     }
-    if args.rotations {
-        rotation_options(&args, None).check()?;
+    if args.turns.rotations {
+        args.turns.options(args.max_configs, None).check()?;
     }
     let names = output_names(&args.files);
     let progress = Arc::new(AtomicUsize::new(0));
@@ -197,26 +197,14 @@ fn analyze_file(file: &Path, name: &str, args: &AnalyzeArgs, mut options: Solver
     if let Some(interlock_solver::Completion::TooLarge(e)) = analysis.disassembly.as_ref().map(|d| &d.completion) {
         report.error = report.error.map(|m| crate::hint::with(m, crate::hint::solver(e)));
     }
-    if args.rotations
-        && let Err(e) = report.add_rotations(&puzzle, &rotation_options(args, deadline))
+    if args.turns.rotations
+        && let Err(e) = report.add_rotations(&puzzle, &args.turns.options(args.max_configs, deadline))
     {
         report.state = Some(State::Error);
         report.error = Some(format!("{}: --rotations: {e}", report.file));
     }
     Outputs { report, files }
 }
-
-/// The search with turns that `args` ask for.
-fn rotation_options(args: &AnalyzeArgs, deadline: Option<Instant>) -> RotationOptions {
-    RotationOptions {
-        gap: args.tolerance,
-        bevel: args.bevel,
-        turns: true,
-        max_configs: usize::try_from(args.max_configs).unwrap_or(usize::MAX),
-        deadline,
-    }
-}
-
 
 /// File stems, made unique by a `_2`, `_3`, … suffix where several inputs share one.
 fn output_names(files: &[PathBuf]) -> Vec<String> {
@@ -325,7 +313,8 @@ fn write_rotations(
     turns: Option<usize>,
     plan: bool,
 ) -> std::io::Result<()> {
-    let print = if rot.bevel > 0.0 { format!("gap {}, bevel {}", rot.gap, rot.bevel) } else { format!("gap {}", rot.gap) };
+    let print =
+        if rot.bevel > 0.0 { format!("gap {}, bevel {}", rot.gap, rot.bevel) } else { format!("gap {}", rot.gap) };
     let verdict = match (rot.status, turns, slides) {
         (RotationStatus::Done, Some(t), Some(s)) if t < s => format!("level {t}: turns take {} moves off", s - t),
         (RotationStatus::Done, Some(t), Some(_)) => format!("level {t}: turns do not shorten it"),

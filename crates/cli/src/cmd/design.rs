@@ -375,7 +375,8 @@ impl<'a> Writer<'a> {
             self.search.out.display()
         );
         if let Some(r) = &written.rotations {
-            let turns = r.level_with_rotations.map_or("unknown (the search did not end)".to_string(), |l| l.to_string());
+            let turns =
+                r.level_with_rotations.map_or("unknown (the search did not end)".to_string(), |l| l.to_string());
             say!(
                 "interlock: with turns (gap {}, bevel {}): level {turns}{}",
                 r.gap,

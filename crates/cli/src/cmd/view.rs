@@ -8,7 +8,11 @@ use crate::Outcome;
 use crate::args::ViewArgs;
 
 pub fn run(args: ViewArgs) -> anyhow::Result<Outcome> {
-    let options = ViewOptions { max_configs: args.max_configs, ..ViewOptions::default() };
+    let rotations = args.turns.rotations.then(|| args.turns.options(args.max_configs as u64, None));
+    if let Some(r) = &rotations {
+        r.check()?;
+    }
+    let options = ViewOptions { max_configs: args.max_configs, rotations, ..ViewOptions::default() };
     let view = if interlock_xmpuzzle::is_xmpuzzle(&args.path) {
         let puzzle = interlock_xmpuzzle::load_puzzle(&args.path, args.problem)?;
         PuzzleView::for_file(&args.path, &puzzle, options)?

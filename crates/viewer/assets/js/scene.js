@@ -1,10 +1,13 @@
 // The puzzle in 3D (three.js): one group per piece, voxel faces with outlines (and smooth
-// meshes when the folder has them), moved to the offsets of a configuration with a short
-// animation. Units are grid cells; z is up.
+// meshes when the folder has them), moved to the offsets of a configuration (or, in a plan with
+// turns, to each piece's pose, a turn animated about its line) with a short animation. Units are
+// grid cells; z is up.
 
 import * as THREE from '../vendor/three-bundle.min.js';
 
 const ANIM_MS = 380;
+/// A quarter turn takes longer, so that the eye can follow it.
+const TURN_MS = 900;
 
 /// Exposed faces of a piece's cells as one geometry, and the outlines of those faces.
 function voxelGeometry(cells) {
@@ -76,26 +79,57 @@ export function createView(puzzle, canvas) {
     return {
       index: p.index, group, voxelPart, voxels, material, smoothPart: null, away,
       shown: [0, 0, 0], from: [0, 0, 0], to: [0, 0, 0], present: true, visible: true,
+      shownQ: new THREE.Quaternion(), fromQ: new THREE.Quaternion(), toQ: new THREE.Quaternion(), turning: null,
     };
   });
 
-  const motion = { explode: 0, start: 0 };
+  const motion = { explode: 0, start: 0, length: ANIM_MS };
   /// Moves every piece to `offsets` (null = taken away), animated.
   function showOffsets(offsets, { instant = false } = {}) {
+    showPoses(offsets.map((o) => (o == null ? null : { matrix: [1, 0, 0, 0, 1, 0, 0, 0, 1], translation: o })), null, { instant });
+  }
+  /// Moves every piece to its pose (`{matrix, translation}`: a point x goes to M x + t; null =
+  /// taken away), animated: the pieces of `turn` (a plan step with its 1-based `pieces`, `axis`,
+  /// `angle` and `through`) turn about its line, the others slide.
+  function showPoses(poses, turn = null, { instant = false } = {}) {
     for (const p of pieces) {
-      const o = offsets[p.index];
+      const o = poses[p.index];
       p.from = p.shown.slice();
+      p.fromQ = p.shownQ.clone();
       p.present = o !== null && o !== undefined;
-      if (p.present) p.to = o.slice();
+      p.turning = turn && turn.pieces.includes(p.index + 1) ? turn : null;
+      if (p.present) {
+        const m = o.matrix;
+        p.to = o.translation.slice();
+        p.toQ = new THREE.Quaternion().setFromRotationMatrix(
+          new THREE.Matrix4().set(m[0], m[1], m[2], 0, m[3], m[4], m[5], 0, m[6], m[7], m[8], 0, 0, 0, 0, 1));
+      }
     }
     motion.start = instant ? -Infinity : performance.now();
+    motion.length = turn ? TURN_MS : ANIM_MS;
+  }
+  /// The quarter turn `turn` at fraction `e`: its rotation and the point of its line.
+  function turnAt(turn, e) {
+    const a = 'xyz'.indexOf(turn.axis);
+    const axis = new THREE.Vector3().setComponent(a, 1);
+    const across = [0, 1, 2].filter((k) => k !== a);
+    const point = new THREE.Vector3().setComponent(across[0], turn.through[0]).setComponent(across[1], turn.through[1]);
+    return [new THREE.Quaternion().setFromAxisAngle(axis, (turn.angle * Math.PI / 180) * e), point];
   }
   function place(now) {
-    const t = Math.min(1, (now - motion.start) / ANIM_MS);
+    const t = Math.min(1, (now - motion.start) / motion.length);
     const e = t < 0.5 ? 2 * t * t : 1 - (-2 * t + 2) ** 2 / 2;
     for (const p of pieces) {
-      p.shown = p.from.map((f, a) => f + (p.to[a] - f) * e);
+      if (p.turning && t < 1) {
+        const [q, point] = turnAt(p.turning, e);
+        p.shownQ = q.clone().multiply(p.fromQ);
+        p.shown = new THREE.Vector3(...p.from).sub(point).applyQuaternion(q).add(point).toArray();
+      } else {
+        p.shown = p.from.map((f, a) => f + (p.to[a] - f) * e);
+        p.shownQ = p.fromQ.clone().slerp(p.toQ, e);
+      }
       const push = p.away.clone().multiplyScalar(motion.explode * size * 0.9);
+      p.group.quaternion.copy(p.shownQ);
       p.group.position.set(p.shown[0] + push.x, p.shown[1] + push.y, p.shown[2] + push.z);
       p.group.visible = p.visible && (p.present || t < 1);
     }
@@ -171,7 +205,7 @@ export function createView(puzzle, canvas) {
   }
 
   return {
-    pieces, size, controls, showOffsets, highlight, run, addSmooth, showSmooth, piecesAt, screenAxes,
+    pieces, size, controls, showOffsets, showPoses, highlight, run, addSmooth, showSmooth, piecesAt, screenAxes,
     setExplode(v) { motion.explode = v; },
   };
 }

@@ -1,21 +1,32 @@
-// The disassembly plan as a timeline: step through, scrub, play. Plan steps number pieces from 1,
+// The disassembly plan (or the plan with turns) as a timeline: step through, scrub, play. Plan steps number pieces from 1,
 // as `interlock analyze --json` does.
 
 import { $ } from './api.js';
 
 /// The timeline of `steps` driving `view`; `home` is the assembled state's offsets.
 export function createTimeline(steps, home, view) {
-  const state = { step: 0, playing: null };
+  const state = { step: 0, shown: 0, playing: null };
   $('scrub').max = steps.length;
   const describe = (i) => {
     if (i === 0) return `assembled · ${steps.length} steps in the plan`;
     const s = steps[i - 1];
+    if (s.text) return `step ${i} / ${steps.length}: ${s.text}`;
     const how = s.removed ? `${s.direction}, removed` : `${s.direction} by ${s.distance}`;
     return `step ${i} / ${steps.length}: piece${s.pieces.length > 1 ? 's' : ''} ${s.pieces.join(', ')} ${how}`;
   };
+  // A plan with turns (`view --rotations`) gives poses; a step forward onto a turn animates it.
+  const withTurns = steps.length > 0 && steps[0].poses !== undefined;
+  function show(i, opts) {
+    if (!withTurns) { view.showOffsets(i === 0 ? home : steps[i - 1].offsets, opts); return; }
+    const identity = { matrix: [1, 0, 0, 0, 1, 0, 0, 0, 1] };
+    const poses = i === 0 ? home.map((o) => ({ ...identity, translation: o })) : steps[i - 1].poses;
+    const turn = i === state.shown + 1 && steps[i - 1].kind === 'turn' ? steps[i - 1] : null;
+    view.showPoses(poses, turn, opts);
+  }
   function stepTo(i, opts) {
     state.step = Math.max(0, Math.min(steps.length, i));
-    view.showOffsets(state.step === 0 ? home : steps[state.step - 1].offsets, opts);
+    show(state.step, opts);
+    state.shown = state.step;
     view.highlight(state.step === 0 ? [] : steps[state.step - 1].pieces.map((p) => p - 1));
     $('scrub').value = state.step;
     $('step-label').textContent = describe(state.step);
