@@ -9,7 +9,12 @@ use interlock_solver::{Solver, SolverOptions};
 /// (piece 2, pinned) everywhere else, with a slot through the top layer. The key leaves only
 /// upward, through the slot, so only in the slot's shape.
 fn keyhole(key: &[(i32, i32)], room: &[(i32, i32)], slot: &[(i32, i32)]) -> Puzzle {
-    let (w, h) = (7usize, 7usize);
+    lock(7, key, room, slot)
+}
+
+/// [`keyhole`] in an `n × n × 3` frame.
+fn lock(n: usize, key: &[(i32, i32)], room: &[(i32, i32)], slot: &[(i32, i32)]) -> Puzzle {
+    let (w, h) = (n, n);
     let mut labels = vec![2u8; w * h * 3];
     let at = |x: i32, y: i32, z: usize| x as usize + w * (y as usize + h * z);
     for &(x, y) in room {
@@ -69,6 +74,35 @@ fn a_key_turned_in_its_room_leaves_through_the_slot() {
         vec![Step::Turn { group: vec![0], turn }, Step::Remove { group: vec![0], direction: Direction::from_index(5) }]
     );
     assert_eq!(turn.describe(), "+90° about z through (3.5, 3.5)");
+}
+
+#[test]
+fn a_key_hinged_about_its_own_edge_lands_in_the_slot() {
+    // The L key (3, 4), (4, 4), (4, 5) in a 9×9×3 frame, its room every cell within 2.3 of the
+    // corner line (5, 4) (its farthest corner is √5 = 2.24 away); the slot is where +90° about
+    // that line puts it: (4, 2), (4, 3), (3, 3), another orientation of the L than any slide
+    // gives. So no slide takes it out, and the hinge then the removal do.
+    let key = [(3, 4), (4, 4), (4, 5)];
+    let hinge = Turn::new(Axis::Z, true, [10, 8]).expect("a corner line");
+    let slot: Vec<(i32, i32)> = key
+        .iter()
+        .map(|&(x, y)| {
+            let c = hinge.cell([x, y, 1]);
+            (c[0], c[1])
+        })
+        .collect();
+    assert_eq!(slot, vec![(4, 2), (4, 3), (3, 3)]);
+    let near = |x: i32, y: i32| {
+        let d = |lo: i32, p: f64| (f64::from(lo) - p).max(0.0).max(p - f64::from(lo + 1));
+        d(x, 5.0).hypot(d(y, 4.0)) < 2.3
+    };
+    let room: Vec<(i32, i32)> = (1..8).flat_map(|x| (1..8).map(move |y| (x, y))).filter(|&(x, y)| near(x, y)).collect();
+    let puzzle = lock(9, &key, &room, &slot);
+    assert_eq!(level(&puzzle, &slides_only()), None);
+    let r = level_with_rotations(&puzzle, &RotationOptions::default()).expect("small");
+    assert_eq!(r.level, Some(2));
+    assert_eq!(r.plan[0], Step::Turn { group: vec![0], turn: hinge }, "about the edge line, not a spin");
+    assert_eq!(hinge.describe(), "+90° about z through (5, 4)");
 }
 
 #[test]

@@ -316,7 +316,9 @@ fn write_rotations(
     let print =
         if rot.bevel > 0.0 { format!("gap {}, bevel {}", rot.gap, rot.bevel) } else { format!("gap {}", rot.gap) };
     let verdict = match (rot.status, turns, slides) {
-        (RotationStatus::Done, Some(t), Some(s)) if t < s => format!("level {t}: turns take {} moves off", s - t),
+        (RotationStatus::Done, Some(t), Some(s)) if t < s => {
+            format!("level {t}: turns take {} move{} off", s - t, if s - t == 1 { "" } else { "s" })
+        }
         (RotationStatus::Done, Some(t), Some(_)) => format!("level {t}: turns do not shorten it"),
         (RotationStatus::Done, Some(t), None) => format!("level {t}: only turns get a piece out"),
         (RotationStatus::Done, None, _) => "nothing comes out, with turns either".to_string(),
