@@ -284,9 +284,12 @@ fn design_processes_started_differently_refuse_and_write_nothing() {
     };
     let mut graph = seed("1");
     graph.extend(["--graph", "big"].map(String::from));
+    let mut safe = seed("1");
+    safe.extend(["--rotation-safe"].map(String::from));
     for out in both_processes(dir.path(), [seed("1"), seed("2")])
         .into_iter()
         .chain(both_processes(dir.path(), [seed("1"), graph]))
+        .chain(both_processes(dir.path(), [seed("1"), safe]))
     {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{stderr}");

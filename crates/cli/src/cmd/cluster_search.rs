@@ -48,8 +48,9 @@ fn search(search: &SearchArgs, job: Job) -> anyhow::Result<Outcome> {
     let text = puzzle_to_string(cx.shape());
     let (request, opts) = (job.request(), &job.request().options);
     let graph = [opts.graph as u64, opts.graph_nodes.map_or(u64::MAX, |n| n as u64)];
+    let turns = opts.rotation_safe.map_or([u64::MAX; 2], |r| [r.gap.to_bits(), r.bevel.to_bits()]);
     let numbers = [opts.pieces as u64, opts.target_level as u64, opts.seed, search.lines, u64::from(opts.unique)];
-    let numbers = numbers.iter().chain(&graph);
+    let numbers = numbers.iter().chain(&graph).chain(&turns);
     let numbers: Vec<u8> = numbers.chain(&[request.time_limit.to_bits()]).flat_map(|n| n.to_le_bytes()).collect();
     let settings = settings_hash(&[request.command.name().as_bytes(), text.as_bytes(), &numbers]);
     // Only process 0 writes, and it checks --out before any work, like a run on one machine.

@@ -57,7 +57,11 @@ pub fn documents() -> Vec<Document> {
         ),
         doc("viewer-puzzle.schema.json", "GET /api/puzzle", of::<viewer::PuzzleInfo>),
         doc("viewer-plan.schema.json", "GET /api/plan", of::<viewer::PlanInfo>),
-        doc("viewer-rotation-plan.schema.json", "GET /api/rotation-plan (view --rotations)", of::<viewer::RotationPlanInfo>),
+        doc(
+            "viewer-rotation-plan.schema.json",
+            "GET /api/rotation-plan (view --rotations)",
+            of::<viewer::RotationPlanInfo>,
+        ),
         doc("viewer-graph.schema.json", "GET /api/graph", of::<viewer::GraphInfo>),
         doc("viewer-smooth.schema.json", "GET /api/smooth", of::<viewer::SmoothInfo>),
         doc("viewer-move.schema.json", "POST /api/move", of::<viewer::MoveAnswer>),
