@@ -101,6 +101,47 @@ fn burrtools_ranges_mirror_rule_and_latin1_are_read_as_burrtools_means_them() {
     );
 }
 
+/// BurrTools writes a `<pair>`'s colours from 0 (colour c as c − 1), voxels from 1. A 2×1×1
+/// result coloured 1 then 2, and two unit cubes coloured 1 and 2: with the pairs (1 → 2) and
+/// (2 → 1), written `0 1` and `1 0`, each cube goes only into the other colour's cell, one
+/// assembly with cube 2 first. Read from 1, as Interlock read them before, the `0` was refused
+/// and a file whose pairs are all ≥ 1 was misread silently.
+#[test]
+fn pair_colours_count_from_zero_as_burrtools_writes_them() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    let xml = |pairs: &str| {
+        format!(
+            "<?xml version=\"1.0\"?><puzzle version=\"2\"><gridType type=\"0\"/><colors><color red=\"255\" green=\"0\" blue=\"0\"/><color red=\"0\" green=\"0\" blue=\"255\"/></colors><shapes>\
+<voxel x=\"2\" y=\"1\" z=\"1\" type=\"0\">#1#2</voxel><voxel x=\"1\" y=\"1\" z=\"1\" type=\"0\">#1</voxel><voxel x=\"1\" y=\"1\" z=\"1\" type=\"0\">#2</voxel>\
+</shapes><problems><problem><shapes><shape id=\"1\" count=\"1\"/><shape id=\"2\" count=\"1\"/></shapes><result id=\"0\"/><bitmap>{pairs}</bitmap></problem></problems></puzzle>"
+        )
+    };
+    file(d, "swap.xmpuzzle", xml("<pair piece=\"0\" result=\"1\"/><pair piece=\"1\" result=\"0\"/>").as_bytes());
+    let run = interlock(d, &["assemble", "--json", "swap.xmpuzzle"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let r: Value = serde_json::from_str(run.stdout.trim()).expect("JSON");
+    assert_eq!(r["assemblies"], 1, "{r}");
+    // The same colours into the same colours (`0 0`, `1 1`): one assembly too, cube 1 first; and
+    // with no pair at all no custom colour may go anywhere custom: none.
+    file(d, "same.xmpuzzle", xml("<pair piece=\"0\" result=\"0\"/><pair piece=\"1\" result=\"1\"/>").as_bytes());
+    let r: Value = serde_json::from_str(interlock(d, &["assemble", "--json", "same.xmpuzzle"]).stdout.trim()).expect("JSON");
+    assert_eq!(r["assemblies"], 1, "{r}");
+    file(d, "none.xmpuzzle", xml("").as_bytes());
+    let r: Value = serde_json::from_str(interlock(d, &["assemble", "--json", "none.xmpuzzle"]).stdout.trim()).expect("JSON");
+    assert_eq!(r["assemblies"], 0, "{r}");
+    // Which cube lands where: converted, the first cell holds the cube coloured 2 in the swap.
+    let run = interlock(d, &["convert", "swap.xmpuzzle", "swap.puz"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let text = std::fs::read_to_string(d.join("swap.puz")).expect("puz");
+    assert_eq!(text.split_whitespace().skip(6).collect::<Vec<_>>(), ["2", "1"], "{text}");
+    // Past the 63 colours BurrTools has: refused, with the numbering said.
+    file(d, "bad.xmpuzzle", xml("<pair piece=\"63\" result=\"0\"/>").as_bytes());
+    let run = interlock(d, &["assemble", "bad.xmpuzzle"]);
+    assert_eq!(run.code, 2, "{}", run.stderr);
+    assert!(run.stderr.contains("from 0 to 62"), "{}", run.stderr);
+}
+
 /// Piece groups: a cube caught in a cage, and a domino on top. With the cage and the cube in
 /// one group (a `group` attribute, or a nested `<group>`) the assembly is a solution; without,
 /// it is not (the cube never comes out).

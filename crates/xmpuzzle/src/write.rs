@@ -70,8 +70,9 @@ pub fn xml_text(xm: &XmPuzzle) -> String {
             }
         }
         let _ = write!(s, "</shapes>\n<result id=\"{}\"/>\n<bitmap>", p.result);
+        // BurrTools' pairs number colours from 0: colour c (from 1, as voxels have it) is c − 1.
         for (piece, result) in &p.colour_pairs {
-            let _ = write!(s, "<pair piece=\"{piece}\" result=\"{result}\"/>");
+            let _ = write!(s, "<pair piece=\"{}\" result=\"{}\"/>", piece.saturating_sub(1), result.saturating_sub(1));
         }
         s.push_str("</bitmap>\n");
         if solved {

@@ -34,7 +34,7 @@ const BURRTOOLS: &str = r##"<?xml version="1.0"?>
 </shapes>
 <problems>
 <problem name="first" state="2" assemblies="1" solutions="1" time="3"><shapes><shape id="1" count="1"/><shape id="2" count="1"/></shapes>
-<result id="0"/><bitmap><pair piece="1" result="1"/></bitmap>
+<result id="0"/><bitmap><pair piece="0" result="0"/></bitmap>
 <solutions><solution asmNum="0" solNum="0"><assembly>1 0 0 16 0 0 0 0</assembly><separationInfo>2 1 0 0</separationInfo></solution></solutions>
 </problem>
 <problem name="second" state="0"><shapes><shape id="3" min="0" max="1"/><shape id="2" count="2"/></shapes><result id="0"/></problem>
@@ -148,18 +148,19 @@ fn colours_and_colour_constraints_read_and_round_trip() {
     let xml = r#"<?xml version="1.0"?><puzzle version="2"><gridType type="0"/><shapes>
 <voxel x="4" y="1" z="1" type="0">#12###</voxel><voxel x="2" y="1" z="1" type="0">#1#</voxel><voxel x="2" y="1" z="1" type="0">##</voxel>
 </shapes><problems><problem><shapes><shape id="1" count="1"/><shape id="2" count="1"/></shapes><result id="0"/>
-<bitmap><pair piece="1" result="12"/></bitmap></problem></problems></puzzle>"#;
+<bitmap><pair piece="0" result="11"/></bitmap></problem></problems></puzzle>"#;
     let xm = read_xmpuzzle(xml.as_bytes()).expect("reads");
     assert_eq!(xm.shapes[0].colours, [12, 0, 0, 0]);
     assert_eq!(xm.shapes[1].colours, [1, 0]);
     assert!(xm.shapes[2].colours.is_empty());
-    assert_eq!(xm.problems[0].colour_pairs, [(1, 12)]);
+    assert_eq!(xm.problems[0].colour_pairs, [(1, 12)], "BurrTools writes colour c as c - 1");
     let problem = xm.assembly_problem(0).expect("a problem");
     let colours = problem.colours.as_ref().expect("coloured");
     assert_eq!((colours.required.as_slice(), colours.allowed.as_slice()), (&[12, 0, 0, 0][..], &[(1, 12)][..]));
     assert_eq!(colours.pieces, [vec![1, 0], vec![0, 0]]);
     let again = read_xmpuzzle(&write_xmpuzzle(&xm)).expect("reads back");
     assert_eq!(again.shapes, xm.shapes);
+    // (Read as c + 1, so a writer that kept c would read back one higher.)
     assert_eq!(again.problems[0].colour_pairs, xm.problems[0].colour_pairs);
     // A colour beyond 63 is refused.
     let bad = xml.replace("#12###", "#64###");
