@@ -35,12 +35,32 @@ pub(crate) struct CountedSearch {
     /// `try_next_item` refused a cover that leaves a class short: the next
     /// `select_option_or_undo_item` backtracks without an item to undo.
     short: bool,
+    /// Whether covers short of a class are found anyway, for copies in optional cells to fill
+    /// them (`extras.rs`).
+    keep_short: bool,
 }
 
 impl CountedSearch {
     pub(crate) fn new(dlx: Dlx, first_tag: usize, tag_class: Vec<u32>, classes: Vec<CountedClass>) -> CountedSearch {
         let used = vec![0; classes.len()];
-        CountedSearch { dlx, cursor: None, first_tag, tag_class, classes, used, chosen: Vec::new(), short: false }
+        let chosen = Vec::new();
+        CountedSearch {
+            dlx,
+            cursor: None,
+            first_tag,
+            tag_class,
+            classes,
+            used,
+            chosen,
+            short: false,
+            keep_short: false,
+        }
+    }
+
+    /// Finds covers short of a class too (they are extended into assemblies afterwards).
+    pub(crate) fn keeping_short(mut self, keep: bool) -> CountedSearch {
+        self.keep_short = keep;
+        self
     }
 
     /// The counted class of `option`, if it has one.
@@ -66,7 +86,7 @@ impl ExactCoverProblem for CountedSearch {
                 true
             }
             None => {
-                let short = self.classes.iter().zip(&self.used).any(|(c, &u)| u < c.min);
+                let short = !self.keep_short && self.classes.iter().zip(&self.used).any(|(c, &u)| u < c.min);
                 self.short = short;
                 short
             }

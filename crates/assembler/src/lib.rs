@@ -18,6 +18,7 @@
 
 mod canonical;
 mod counted;
+mod extras;
 mod placements;
 mod reduce;
 mod report;
@@ -335,13 +336,15 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
     for (items, _) in table.options.iter().zip(&alive).filter(|(_, alive)| **alive) {
         builder.add_option(items);
     }
+    let extras = extras::Extras::new(&table, &alive);
     let mut search = TimedSearch {
         search: counted::CountedSearch::new(
             builder.build(),
             table.first_tag,
             table.tag_class.clone(),
             table.counted.clone(),
-        ),
+        )
+        .keeping_short(!extras.is_empty()),
         deadline: options.deadline,
         steps: 0,
         stopped: false,
@@ -360,18 +363,8 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
         pruned: alive.iter().filter(|&&a| !a).count(),
     };
     let cells = problem.dims.iter().product::<usize>();
-    while search.search() {
-        out.covers += 1;
-        // A cover of a big target costs a canonical form over all its cells: look at the clock
-        // at every one, not only every 4096 steps of the search.
-        if past_deadline() {
-            search.stopped = true;
-            break;
-        }
-        let (labels, colours) = search
-            .search
-            .solution()
-            .map_or_else(|| (vec![0u8; cells], Vec::new()), |cover| table.labels(&cover, cells));
+    // Keeps one assembly once (up to the rules above); says whether to go on.
+    let mut keep = |labels: Vec<u8>, colours: Vec<u8>| -> Flow {
         let holes = || {
             let [w, h, _] = problem.dims.map(|v| v as i32);
             let inside = |c: &Cell| (0..3).all(|a| c[a] >= 0 && (c[a] as usize) < problem.dims[a]);
@@ -379,7 +372,7 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
             problem.optional.iter().filter(|c| inside(c) && labels[at(c)] == 0).count()
         };
         if problem.max_holes.is_some_and(|m| holes() > m) {
-            continue;
+            return Flow::Go;
         }
         let key = match rule {
             RotationRule::Kept => {
@@ -393,27 +386,67 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
             .map(|k| canonical::fingerprint(&k)),
             _ => canonical.key(&labels, &colours, &classes, mirrors, &past_deadline),
         };
-        let Some(key) = key else {
-            search.stopped = true;
-            break;
-        };
+        let Some(key) = key else { return Flow::Stopped };
         if seen.insert(key) {
             kept_bytes += labels.len() + colours.len();
             if kept_bytes > options.max_kept_bytes {
                 out.stopped = Some(Stopped::MemoryBudget);
-                break;
+                return Flow::Done;
             }
             out.assemblies.push(Assembly { labels, colours });
             if options.max.is_some_and(|m| out.assemblies.len() >= m) {
                 out.stopped = Some(Stopped::AtMax);
+                return Flow::Done;
+            }
+        }
+        Flow::Go
+    };
+    // With no primary item at all (only variable cells, every piece counted) the search finds
+    // nothing to branch on: its one cover is the empty one.
+    let mut empty_cover = table.primary == 0;
+    loop {
+        if !std::mem::take(&mut empty_cover) && !search.search() {
+            break;
+        }
+        out.covers += 1;
+        // A cover of a big target costs a canonical form over all its cells: look at the clock
+        // at every one, not only every 4096 steps of the search.
+        if past_deadline() {
+            search.stopped = true;
+            break;
+        }
+        let cover = search.search.solution().unwrap_or_default();
+        // Each assembly the cover extends to (itself alone, without copies in optional cells).
+        let mut flow = Flow::Go;
+        extras.each(&cover, &mut |full| {
+            let (labels, colours) = table.labels(full, cells);
+            flow = keep(labels, colours);
+            flow == Flow::Go
+        });
+        match flow {
+            Flow::Go => {}
+            Flow::Stopped => {
+                search.stopped = true;
                 break;
             }
+            Flow::Done => break,
         }
     }
     if search.stopped && out.stopped.is_none() {
         out.stopped = Some(Stopped::TimeLimit);
     }
     Ok(out)
+}
+
+/// What the assembly loop does after an assembly.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Flow {
+    /// Go on.
+    Go,
+    /// The time limit came (while taking a canonical form).
+    Stopped,
+    /// A budget or `max` was reached (`Assemblies::stopped` says which).
+    Done,
 }
 
 /// Whether an assembly comes apart.

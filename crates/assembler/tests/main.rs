@@ -567,3 +567,54 @@ fn burrtools_rotation_settings_give_its_counts() {
     assert_eq!(n, 7);
     assert_eq!(rules.map(|r| count(&chiral, r)), [n, n, n]);
 }
+
+/// Unit cubes in a 1×n line whose cells are fixed (`#`, must be filled) or variable (`+`, may
+/// stay empty), `fixed_copies` of them that must all be placed and `optional_copies` more that
+/// may be left out (BurrTools' range): counted by the assembler and by brute force over the
+/// subsets of variable cells, up to the line's turn end for end when the pattern allows it.
+fn cubes_in_a_line(pattern: &str, fixed_copies: usize, optional_copies: usize) -> (usize, usize) {
+    let cells: Vec<char> = pattern.chars().collect();
+    let n = cells.len();
+    let at = |x: usize| [x as i32, 0, 0];
+    let problem = AssemblyProblem {
+        dims: [n, 1, 1],
+        required: (0..n).filter(|&x| cells[x] == '#').map(at).collect(),
+        optional: (0..n).filter(|&x| cells[x] == '+').map(at).collect(),
+        pieces: vec![vec![[0, 0, 0]]; fixed_copies + optional_copies],
+        skippable: (0..fixed_copies + optional_copies).map(|i| i >= fixed_copies).collect(),
+        ..AssemblyProblem::default()
+    };
+    let found = assemble(&problem, &AssembleOptions::default()).expect("ok").assemblies.len();
+    // Brute force: the variable cells a set of cubes fills, each set once up to the turn.
+    let fixed = cells.iter().filter(|&&c| c == '#').count();
+    let variable: Vec<usize> = (0..n).filter(|&x| cells[x] == '+').collect();
+    let symmetric = cells.iter().eq(cells.iter().rev());
+    let mut orbits = std::collections::BTreeSet::new();
+    for mask in 0u32..1 << variable.len() {
+        let placed = fixed + mask.count_ones() as usize;
+        if placed < fixed_copies || placed > fixed_copies + optional_copies {
+            continue;
+        }
+        let filled: Vec<usize> =
+            variable.iter().enumerate().filter(|(i, _)| mask & (1 << i) != 0).map(|(_, &x)| x).collect();
+        let turned: Vec<usize> = filled.iter().map(|&x| n - 1 - x).rev().collect();
+        orbits.insert(if symmetric { filled.clone().min(turned) } else { filled });
+    }
+    (found, orbits.len())
+}
+
+#[test]
+fn counted_copies_that_sit_wholly_in_variable_cells_count_as_burrtools_counts_them() {
+    // The smallest case: two fixed and two variable cells, three cubes: BurrTools 2.
+    assert_eq!(cubes_in_a_line("##++", 3, 0), (2, 2));
+    // A pattern that turns onto itself: the two choices are one assembly turned.
+    assert_eq!(cubes_in_a_line("#++#", 3, 0), (1, 1));
+    // Ranges: one cube for the fixed cell and up to two more anywhere in the three variable ones.
+    assert_eq!(cubes_in_a_line("#+++", 1, 2), (7, 7));
+    // More patterns, nothing fixed among them.
+    for (pattern, fixed, optional) in [("++++", 2, 1), ("+#+#+", 2, 2), ("##+##+", 4, 2), ("+++", 1, 1), ("#+#", 2, 1)]
+    {
+        let (found, brute) = cubes_in_a_line(pattern, fixed, optional);
+        assert_eq!(found, brute, "{pattern} with {fixed} + {optional} copies");
+    }
+}

@@ -125,10 +125,12 @@ fn pair_colours_count_from_zero_as_burrtools_writes_them() {
     // The same colours into the same colours (`0 0`, `1 1`): one assembly too, cube 1 first; and
     // with no pair at all no custom colour may go anywhere custom: none.
     file(d, "same.xmpuzzle", xml("<pair piece=\"0\" result=\"0\"/><pair piece=\"1\" result=\"1\"/>").as_bytes());
-    let r: Value = serde_json::from_str(interlock(d, &["assemble", "--json", "same.xmpuzzle"]).stdout.trim()).expect("JSON");
+    let r: Value =
+        serde_json::from_str(interlock(d, &["assemble", "--json", "same.xmpuzzle"]).stdout.trim()).expect("JSON");
     assert_eq!(r["assemblies"], 1, "{r}");
     file(d, "none.xmpuzzle", xml("").as_bytes());
-    let r: Value = serde_json::from_str(interlock(d, &["assemble", "--json", "none.xmpuzzle"]).stdout.trim()).expect("JSON");
+    let r: Value =
+        serde_json::from_str(interlock(d, &["assemble", "--json", "none.xmpuzzle"]).stdout.trim()).expect("JSON");
     assert_eq!(r["assemblies"], 0, "{r}");
     // Which cube lands where: converted, the first cell holds the cube coloured 2 in the swap.
     let run = interlock(d, &["convert", "swap.xmpuzzle", "swap.puz"]);

@@ -257,15 +257,12 @@ impl Parser {
                 // voxels call #1), where voxels number them from 1 (0 there is the default
                 // colour, which needs no pair): colour c is written c − 1.
                 let colour = |key: &str| -> Result<u8, XmError> {
-                    number::<u8>(attrs, key, name)?
-                        .filter(|&c| c < MAX_COLOUR)
-                        .map(|c| c + 1)
-                        .ok_or_else(|| {
-                            bad(format!(
-                                "<pair> needs a {key} colour from 0 to {} (BurrTools writes colour c as c − 1)",
-                                MAX_COLOUR - 1
-                            ))
-                        })
+                    number::<u8>(attrs, key, name)?.filter(|&c| c < MAX_COLOUR).map(|c| c + 1).ok_or_else(|| {
+                        bad(format!(
+                            "<pair> needs a {key} colour from 0 to {} (BurrTools writes colour c as c − 1)",
+                            MAX_COLOUR - 1
+                        ))
+                    })
                 };
                 let pair = (colour("piece")?, colour("result")?);
                 if let Some(p) = self.problem.as_mut()
