@@ -56,6 +56,11 @@ pub struct AssemblyProblem {
     pub groups: Vec<u32>,
     /// BurrTools' colour constraints, if the problem has custom colours.
     pub colours: Option<Colours>,
+    /// Per piece, the entry of the file's shape list it is a copy of. BurrTools counts pieces
+    /// from different entries as different pieces even when their solids are the same (so
+    /// assemblies that swap them are distinct); empty: pieces with the same solid are
+    /// interchangeable, whatever they came from (a `.puz`, whose pieces are all listed apart).
+    pub shape_entries: Vec<u32>,
     /// BurrTools' `maxHoles`: at most this many optional cells stay empty.
     pub max_holes: Option<usize>,
 }
@@ -262,6 +267,7 @@ impl AssemblyProblem {
             skippable: Vec::new(),
             groups: Vec::new(),
             colours: None,
+            shape_entries: Vec::new(),
             max_holes: None,
         }
     }

@@ -52,17 +52,31 @@ pub(crate) fn shape_classes(problem: &AssemblyProblem) -> Vec<u8> {
 /// [`shape_classes`], or `None` when `stop` says so between two pieces (a piece of many cells
 /// takes its 24 orientations sorted).
 pub(crate) fn shape_classes_until(problem: &AssemblyProblem, stop: &dyn Fn() -> bool) -> Option<Vec<u8>> {
-    let mut ids: FxHashMap<Vec<Voxel>, u8> = FxHashMap::default();
+    // The same solid from two entries of a BurrTools shape list is two classes (its rule).
+    let mut ids: FxHashMap<(u32, Vec<Voxel>), u8> = FxHashMap::default();
     (0..problem.pieces.len())
         .map(|p| {
             if stop() {
                 return None;
             }
             let key = orientations(&voxels(problem, p)).into_iter().min().unwrap_or_default();
+            let entry = problem.shape_entries.get(p).copied().unwrap_or(0);
             let next = ids.len() as u8 + 1;
-            Some(*ids.entry(key).or_insert(next))
+            Some(*ids.entry((entry, key)).or_insert(next))
         })
         .collect()
+}
+
+/// Whether pieces of different shape entries have the same solid ([`AssemblyProblem::shape_entries`]):
+/// then BurrTools' count and the count with them interchangeable differ.
+pub(crate) fn shapes_share_solids(problem: &AssemblyProblem) -> bool {
+    if problem.shape_entries.is_empty() {
+        return false;
+    }
+    let distinct = |p: &AssemblyProblem| {
+        shape_classes_until(p, &|| false).map(|c| c.into_iter().collect::<rustc_hash::FxHashSet<u8>>().len())
+    };
+    distinct(problem) != distinct(&AssemblyProblem { shape_entries: Vec::new(), ..problem.clone() })
 }
 
 /// The exact-cover options (see [`crate::counted`]): items `1..=S` the pieces that occur once

@@ -69,6 +69,13 @@ pub struct AssembleReport {
     /// BurrTools' rule for rotated copies: `merged` (one assembly per orbit under the target's
     /// rotations, its default), `kept`, `complete`.
     pub rotation_rule: String,
+    /// How pieces with the same solid were counted: `separate` (BurrTools' rule for a file that
+    /// lists the same solid as several shapes: those pieces are different, and assemblies that
+    /// swap them count apart) or `merged` (copies of one shape, or any `.puz`: interchangeable).
+    pub identical_rule: &'static str,
+    /// Under `separate`, when several shapes share a solid: the count with all pieces of one solid
+    /// interchangeable, Interlock's own rule (`null` otherwise, or when that count did not end).
+    pub assemblies_identical_merged: Option<usize>,
     /// Placements (options of the exact cover) built.
     pub placements: usize,
     /// Placements no assembly can use, dropped before the search.
@@ -118,7 +125,17 @@ pub fn count_assemblies(
     } else {
         MirrorRule::None
     };
+    // Several shapes with the same solid: also the count with them interchangeable.
+    let shares = crate::placements::shapes_share_solids(problem);
+    let merged = if shares {
+        let plain = AssemblyProblem { shape_entries: Vec::new(), ..problem.clone() };
+        crate::assemble(&plain, options).ok().filter(|f| f.is_complete()).map(|f| f.assemblies.len())
+    } else {
+        None
+    };
     Ok(AssembleReport {
+        identical_rule: if shares { "separate" } else { "merged" },
+        assemblies_identical_merged: merged,
         file: file.to_string(),
         assemblies: found.assemblies.len(),
         unique: found.is_unique(),

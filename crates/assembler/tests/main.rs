@@ -47,6 +47,7 @@ fn line(pieces: Vec<Vec<[i32; 3]>>, length: i32) -> AssemblyProblem {
         skippable: Vec::new(),
         groups: Vec::new(),
         colours: None,
+        shape_entries: Vec::new(),
         max_holes: None,
     }
 }
@@ -82,6 +83,7 @@ fn small_cases_have_the_counts_worked_out_by_hand() {
         skippable: Vec::new(),
         groups: Vec::new(),
         colours: None,
+        shape_entries: Vec::new(),
         max_holes: None,
     };
     assert_eq!(

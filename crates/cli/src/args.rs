@@ -83,8 +83,11 @@ pub enum Command {
     /// represented.
     Convert(ConvertArgs),
     /// Count the assemblies of each puzzle's pieces into its shape: pieces rotated (24
-    /// orientations) and moved, up to the rotations of the whole shape, identical pieces
-    /// interchangeable; and say which of them come apart (BurrTools' "solutions").
+    /// orientations) and moved, up to the rotations of the whole shape, copies of one shape
+    /// interchangeable; and say which of them come apart (BurrTools' "solutions"). As BurrTools
+    /// counts, a file that lists the same solid as several shapes has different pieces (the JSON
+    /// says `"identical_rule": "separate"` and gives `assemblies_identical_merged`, the count with
+    /// them interchangeable); a `.puz`'s identical pieces are interchangeable (`merged`).
     ///
     /// Exit status: 0 every file counted, 1 a count stopped at a budget, 2 a file could not be
     /// read.

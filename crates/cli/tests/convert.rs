@@ -144,6 +144,40 @@ fn pair_colours_count_from_zero_as_burrtools_writes_them() {
     assert!(run.stderr.contains("from 0 to 62"), "{}", run.stderr);
 }
 
+/// The same solid listed as two shapes: BurrTools counts them as different pieces. A domino and
+/// two unit cubes in a line of four: with the cubes interchangeable the domino sits at an end
+/// or in the middle, 2 assemblies; with two different cubes each of those has the cubes either
+/// way, but the line turned end for end maps one end's two onto the other's: 3.
+#[test]
+fn the_same_solid_as_two_shapes_is_two_pieces_as_burrtools_counts() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    let xml = |parts: &str| {
+        format!(
+            "<?xml version=\"1.0\"?><puzzle version=\"2\"><gridType type=\"0\"/><shapes>\
+<voxel x=\"4\" y=\"1\" z=\"1\" type=\"0\">####</voxel><voxel x=\"2\" y=\"1\" z=\"1\" type=\"0\">##</voxel>\
+<voxel x=\"1\" y=\"1\" z=\"1\" type=\"0\">#</voxel><voxel x=\"1\" y=\"1\" z=\"1\" type=\"0\">#</voxel>\
+</shapes><problems><problem><shapes>{parts}</shapes><result id=\"0\"/></problem></problems></puzzle>"
+        )
+    };
+    file(
+        d,
+        "two.xmpuzzle",
+        xml("<shape id=\"1\" count=\"1\"/><shape id=\"2\" count=\"1\"/><shape id=\"3\" count=\"1\"/>").as_bytes(),
+    );
+    let run = interlock(d, &["assemble", "--json", "two.xmpuzzle"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let r: Value = serde_json::from_str(run.stdout.trim()).expect("JSON");
+    assert_eq!((r["assemblies"].as_u64(), r["identical_rule"].as_str()), (Some(3), Some("separate")), "{r}");
+    assert_eq!(r["assemblies_identical_merged"], 2, "{r}");
+    // One shape with two copies: interchangeable, as BurrTools has them too.
+    file(d, "one.xmpuzzle", xml("<shape id=\"1\" count=\"1\"/><shape id=\"2\" count=\"2\"/>").as_bytes());
+    let r: Value =
+        serde_json::from_str(interlock(d, &["assemble", "--json", "one.xmpuzzle"]).stdout.trim()).expect("JSON");
+    assert_eq!((r["assemblies"].as_u64(), r["identical_rule"].as_str()), (Some(2), Some("merged")), "{r}");
+    assert_eq!(r["assemblies_identical_merged"], Value::Null);
+}
+
 /// Piece groups: a cube caught in a cage, and a domino on top. With the cage and the cube in
 /// one group (a `group` attribute, or a nested `<group>`) the assembly is a solution; without,
 /// it is not (the cube never comes out).

@@ -153,6 +153,8 @@ impl XmPuzzle {
             skippable: problem.parts.iter().flat_map(|p| (0..p.max).map(move |i| i >= p.min)).collect(),
             groups: problem.parts.iter().flat_map(Part::copy_groups).collect(),
             colours: self.colours(problem),
+            // Copies of one entry are interchangeable; entries are different pieces (BurrTools).
+            shape_entries: problem.parts.iter().flat_map(|p| std::iter::repeat_n(p.shape as u32, p.max)).collect(),
             max_holes: problem.max_holes,
         })
     }
