@@ -86,22 +86,9 @@ struct Case {
     seed: u64,
 }
 
-/// The figure models of the paper: volume, K, the paper's level.
-const FIGURES: [(&str, usize, usize); 13] = [
-    ("fig_13_results_smooth/AngryBird/AngryBird_7x8x6_E1.vol", 5, 10),
-    ("fig_13_results_smooth/Moai/Moai_8x6x9_E1.vol", 3, 7),
-    ("fig_13_results_smooth/Owl/Owl_5x5x5_E1.vol", 3, 7),
-    ("fig_13_results_smooth/Pumpkin/Pumpkin_9x9x9_E1.vol", 5, 9),
-    ("fig_13_results_smooth/Squirrel/Squirrel_6x9x8_E1.vol", 3, 10),
-    ("fig_13_results_voxelized/Bunny/Bunny_11x10x8.vol", 5, 7),
-    ("fig_13_results_voxelized/CubeWeird/CubeWeird_6x6x6.vol", 3, 9),
-    ("fig_13_results_voxelized/Mario/Mario_12x16x4.vol", 4, 8),
-    ("fig_13_results_voxelized/Shelf/Shelf_9x9x4.vol", 3, 15),
-    ("fig_13_results_voxelized/Spider/Spider_12x13x6.vol", 4, 8),
-    ("fig_14_fabrication/Airplane/Airplane_14x6x17.vol", 5, 10),
-    ("fig_14_fabrication/Cow/Cow_4x7x8_E1.vol", 4, 6),
-    ("fig_14_fabrication/Sofa/Sofa_7x8x6.vol", 4, 8),
-];
+#[path = "figures.rs"]
+mod figures;
+use figures::FIGURES;
 
 /// The paper's Table 2 "Our" levels: cube size and the levels for K = 3..6.
 const TABLE2: [(usize, [usize; 4]); 3] = [(4, [8, 6, 8, 5]), (5, [11, 16, 14, 13]), (6, [15, 20, 27, 17])];

@@ -18,6 +18,7 @@
 //! This crate depends on no other Interlock crate.
 
 pub mod bounded;
+mod contact;
 mod direction;
 mod error;
 mod folder;
@@ -27,6 +28,7 @@ mod rotation;
 mod symmetry;
 mod vol;
 
+pub use contact::group_is_connected;
 pub use direction::{Axis, Direction, DirectionSet};
 pub use error::{FileError, FileErrorKind, ParseError};
 pub use folder::{FolderError, puzzle_in};

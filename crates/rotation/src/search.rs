@@ -238,20 +238,7 @@ impl Layout {
     }
 
     fn connected(&self, group: u32) -> bool {
-        let mut reached = group & group.wrapping_neg();
-        loop {
-            let mut next = reached;
-            let mut bits = reached;
-            while bits != 0 {
-                next |= self.adjacent[bits.trailing_zeros() as usize];
-                bits &= bits - 1;
-            }
-            next &= group;
-            if next == reached {
-                return reached == group;
-            }
-            reached = next;
-        }
+        interlock_model::group_is_connected(group, &self.adjacent)
     }
 
     /// Free steps of `group` along `d` (FREE: it leaves to infinity).
@@ -369,7 +356,8 @@ pub fn level_with_rotations(puzzle: &Puzzle, options: &RotationOptions) -> Resul
         if !options.turns {
             continue;
         }
-        let mut placed: Vec<OnceCell<Vec<Part>>> = (0..k).map(|_| OnceCell::new()).collect();
+        // Every piece's printed parts where it is now, made at the first turn that needs them.
+        let placed: OnceCell<Vec<Vec<Part>>> = OnceCell::new();
         for &g in &groups {
             for turn in candidate_turns(&layout, g) {
                 let inside = members(g, k);
@@ -380,29 +368,18 @@ pub fn level_with_rotations(puzzle: &Puzzle, options: &RotationOptions) -> Resul
                     continue;
                 }
                 result.turns_tested += 1;
-                let parts_of = |i: usize, placed: &mut Vec<OnceCell<Vec<Part>>>| {
-                    let pose = poses[i];
-                    placed[i]
-                        .get_or_init(|| {
-                            shapes
-                                .parts(i, pose.rotation)
-                                .iter()
-                                .map(|p| p.shifted(pose.shift.map(i32::from)))
-                                .collect()
+                let placed = placed.get_or_init(|| {
+                    (0..k)
+                        .map(|i| {
+                            let pose = poses[i];
+                            let shift = pose.shift.map(i32::from);
+                            shapes.parts(i, pose.rotation).iter().map(|p| p.shifted(shift)).collect()
                         })
-                        .len()
-                };
-                for i in 0..k {
-                    parts_of(i, &mut placed);
-                }
-                let moving: Vec<&Part> = inside.iter().flat_map(|&i| placed[i].get().into_iter().flatten()).collect();
-                let still: Vec<&Part> =
-                    (0..k).filter(|i| g & (1 << i) == 0).flat_map(|i| placed[i].get().into_iter().flatten()).collect();
-                let frame = Frame {
-                    axis: turn.axis.index(),
-                    point: turn.point(),
-                    sense: if turn.positive { 1.0 } else { -1.0 },
-                };
+                        .collect()
+                });
+                let moving: Vec<&Part> = inside.iter().flat_map(|&i| &placed[i]).collect();
+                let still: Vec<&Part> = (0..k).filter(|i| g & (1 << i) == 0).flat_map(|i| &placed[i]).collect();
+                let frame = Frame::of(&turn);
                 match sweep(&frame, &moving, &still) {
                     Verdict::Free => {}
                     Verdict::Blocked => continue,
@@ -419,7 +396,6 @@ pub fn level_with_rotations(puzzle: &Puzzle, options: &RotationOptions) -> Resul
                 push(next, Step::Turn { group: inside, turn }, &mut configs)?;
             }
         }
-        placed.clear();
     }
     result.configurations = configs.len();
     Ok(result)
@@ -438,7 +414,7 @@ fn core_radius(gap: f64, bevel: f64) -> f64 {
 /// there overlap and the parts penetrate by more than EPS. (Turns that pass go to the exact
 /// sweep; this only spares it the obvious cases.)
 fn centres_collide(layout: &Layout, group: u32, turn: &Turn, core: f64) -> bool {
-    let frame = Frame { axis: turn.axis.index(), point: turn.point(), sense: if turn.positive { 1.0 } else { -1.0 } };
+    let frame = Frame::of(turn);
     let quarter = std::f64::consts::FRAC_PI_2;
     let reach = 2.0 * core - 2.0 * crate::sweep::EPS;
     for angle in [0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875] {

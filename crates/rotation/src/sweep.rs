@@ -51,6 +51,11 @@ pub struct Frame {
 }
 
 impl Frame {
+    /// The frame of `turn`.
+    pub fn of(turn: &crate::Turn) -> Frame {
+        Frame { axis: turn.axis.index(), point: turn.point(), sense: if turn.positive { 1.0 } else { -1.0 } }
+    }
+
     fn uv(&self) -> (usize, usize) {
         ((self.axis + 1) % 3, (self.axis + 2) % 3)
     }

@@ -214,7 +214,7 @@ fn sampled_collision(
     use interlock_rotation::{Frame, printed_parts};
     let m = printed_parts(moving, gap, 0.0);
     let s = printed_parts(still, gap, 0.0);
-    let frame = Frame { axis: turn.axis.index(), point: turn.point(), sense: if turn.positive { 1.0 } else { -1.0 } };
+    let frame = Frame::of(turn);
     let n = 7;
     for k in 0..=steps {
         let theta = frame.sense * std::f64::consts::FRAC_PI_2 * k as f64 / steps as f64;

@@ -142,20 +142,7 @@ impl Workspace {
     /// Whether `group` is connected by face contact.
     #[inline]
     pub(crate) fn is_connected(&self, group: u32) -> bool {
-        let mut reached = group & group.wrapping_neg();
-        loop {
-            let mut next = reached;
-            let mut bits = reached;
-            while bits != 0 {
-                next |= self.adjacent[bits.trailing_zeros() as usize];
-                bits &= bits - 1;
-            }
-            next &= group;
-            if next == reached {
-                return reached == group;
-            }
-            reached = next;
-        }
+        interlock_model::group_is_connected(group, &self.adjacent)
     }
 
     /// Free steps of `group` along `d` before it touches a non-member of the `n` listed pieces.
