@@ -171,6 +171,11 @@ pub struct Assemblies {
     /// image, [`AssembleOptions::keep_mirrors`] is off, and every piece's mirror image is a
     /// piece of the problem, as often: then every assembly's mirror image is one too).
     pub mirrors_merged: bool,
+    /// Mirror images merged per assembly: the problem has ranges of copies and some piece has
+    /// no mirror partner, so an assembly merges with its mirror image exactly when every piece
+    /// it uses has one (BurrTools decides per assembly; without ranges every assembly uses
+    /// every piece, so the whole problem's rule is the same thing).
+    pub mirrors_per_assembly: bool,
     /// Placements of the pieces in the target (after the symmetry breaking).
     pub placements: usize,
     /// Of those, the ones dropped before the exact cover because no assembly can use them
@@ -300,6 +305,7 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
         covers: 0,
         symmetries,
         mirrors_merged: false,
+        mirrors_per_assembly: false,
         placements: 0,
         pruned: 0,
     };
@@ -324,11 +330,15 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
     let (Some(table), Some(mirrored)) = (table, placements::mirror_classes(problem, &classes, &past_deadline)) else {
         return Ok(stopped_in_setup(symmetry.len()));
     };
-    // Keeping rotated copies skips BurrTools' whole check, the mirror one with it.
-    let merge_mirrors = !options.keep_mirrors
-        && rule != RotationRule::Kept
-        && symmetry.is_mirror_symmetric()
-        && mirrored[1..].iter().all(|&m| m != 0);
+    // Keeping rotated copies skips BurrTools' whole check, the mirror one with it. The
+    // canonical forms merge an assembly with its mirror image only when every piece it uses
+    // has a mirror partner; without ranges every assembly uses every piece, so that asks every
+    // piece to have one; with ranges an unused chiral piece stops nothing.
+    let ranged = problem.skippable.iter().any(|&s| s);
+    let partnered = &mirrored[1..];
+    let mirror_check = !options.keep_mirrors && rule != RotationRule::Kept && symmetry.is_mirror_symmetric();
+    let every_partner = partnered.iter().all(|&m| m != 0);
+    let merge_mirrors = mirror_check && (every_partner || ranged && partnered.iter().any(|&m| m != 0));
     // BurrTools checks nothing when the target has no symmetry at all.
     let complete = rule == RotationRule::Complete && (symmetry.len() > 1 || symmetry.is_mirror_symmetric());
     let mirrors = merge_mirrors.then_some(mirrored.as_slice());
@@ -365,6 +375,7 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
         covers: 0,
         symmetries: symmetry.len(),
         mirrors_merged: merge_mirrors,
+        mirrors_per_assembly: merge_mirrors && !every_partner,
         placements: table.options.len(),
         pruned: alive.iter().filter(|&&a| !a).count(),
     };

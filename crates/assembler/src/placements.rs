@@ -344,17 +344,21 @@ pub(crate) fn image(voxels: &[Voxel], t: usize, flip: bool, shift: Cell) -> Vec<
 }
 
 /// For every shape class (1-based ids of [`shape_classes`]), the class of its mirror image, or
-/// 0 when that image is not among the pieces with the same number of copies (so the mirror
-/// image of an assembly is no assembly of the problem).
+/// 0 when that image is not among the pieces with the same range of copies (the same number,
+/// as many of them skippable; so the mirror image of an assembly using it is no assembly of
+/// the problem).
 /// `None` when `stop` says so between two pieces.
 pub(crate) fn mirror_classes(problem: &AssemblyProblem, classes: &[u8], stop: &dyn Fn() -> bool) -> Option<Vec<u8>> {
     let key = |v: &[Voxel]| orientations(v).into_iter().min().unwrap_or_default();
     let mut of_key: FxHashMap<Vec<Voxel>, u8> = FxHashMap::default();
-    let mut count: FxHashMap<u8, usize> = FxHashMap::default();
+    // Per class: copies, and how many of them an assembly may leave out.
+    let mut count: FxHashMap<u8, (usize, usize)> = FxHashMap::default();
     // One piece of each class stands for it (the others have the same key).
     let mut first_of: FxHashMap<u8, usize> = FxHashMap::default();
     for (p, &c) in classes.iter().enumerate() {
-        *count.entry(c).or_default() += 1;
+        let n = count.entry(c).or_default();
+        n.0 += 1;
+        n.1 += usize::from(problem.skippable.get(p).copied().unwrap_or(false));
         first_of.entry(c).or_insert(p);
     }
     let mut standing: Vec<(u8, usize)> = first_of.into_iter().collect();

@@ -41,6 +41,10 @@ pub enum MirrorRule {
     Kept,
     /// No assembly's mirror image is one of the problem.
     None,
+    /// Merged per assembly (a problem with ranges of copies where some piece has no mirror
+    /// partner): an assembly and its mirror image count once when every piece it uses has
+    /// its mirror image among the pieces, as BurrTools decides.
+    PerAssembly,
 }
 
 /// The count of one problem.
@@ -118,7 +122,9 @@ pub fn count_assemblies(
     let checks: Vec<Disassembly> =
         found.assemblies.par_iter().map(|a| crate::check_disassembly(problem, a, solver)).collect();
     let timed_out = found.stopped == Some(Stopped::TimeLimit) || options.deadline.is_some_and(|d| Instant::now() >= d);
-    let mirror_rule = if found.mirrors_merged {
+    let mirror_rule = if found.mirrors_per_assembly {
+        MirrorRule::PerAssembly
+    } else if found.mirrors_merged {
         MirrorRule::Merged
     } else if options.keep_mirrors || options.rotations == RotationRule::Kept {
         MirrorRule::Kept

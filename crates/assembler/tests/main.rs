@@ -5,6 +5,8 @@ use interlock_assembler::{AssembleOptions, AssemblyProblem, Disassembly, assembl
 use interlock_model::read_puzzle;
 use interlock_testkit::expected_rows;
 
+mod mirrors;
+
 #[test]
 fn every_published_puzzle_has_exactly_one_assembly_and_it_comes_apart() {
     for row in expected_rows() {
@@ -338,74 +340,6 @@ fn the_counted_search_agrees_with_a_plain_fill_on_random_problems() {
     // dropped placements in some.
     assert!(solvable >= 12 && total >= 200, "{solvable} solvable, {total} covers");
     assert!(pruned > 0, "nothing pruned");
-}
-
-/// Mirror images: by default an assembly and its mirror image are one (BurrTools' default),
-/// where every piece's mirror image is a piece of the problem; `keep_mirrors` counts both.
-/// The counts are checked against orbits computed here by brute force over the 24 rotations
-/// and the 24 rotations after a mirroring of the box.
-#[test]
-fn mirror_images_are_one_assembly_unless_kept() {
-    use interlock_model::rotate;
-    use std::collections::BTreeSet;
-    let right = vec![[0, 0, 0], [1, 0, 0], [1, 1, 0], [1, 1, 1]];
-    let left: Vec<[i32; 3]> = right.iter().map(|c| [-c[0], c[1], c[2]]).collect();
-    let cube = vec![[0, 0, 0]];
-    let dims = [2, 2, 3];
-    let cells: Vec<[i32; 3]> = (0..12).map(|i| [i % 2, (i / 2) % 2, i / 4]).collect();
-    let problem = AssemblyProblem {
-        dims: [2, 2, 3],
-        required: cells.clone(),
-        pieces: vec![right.clone(), left.clone(), cube.clone(), cube.clone(), cube.clone(), cube.clone()],
-        ..AssemblyProblem::default()
-    };
-    let keep = assemble(&problem, &AssembleOptions { keep_mirrors: true, ..AssembleOptions::default() }).expect("ok");
-    let merged = assemble(&problem, &AssembleOptions::default()).expect("ok");
-    assert!(!keep.mirrors_merged && merged.mirrors_merged);
-    // Brute force: an assembly as (kind, cells) sets, kind 0 right, 1 left, 2 cube; its images
-    // under the box's isometries (a mirroring swaps right and left).
-    let kind = |labels: &[u8], i: usize| match labels[i] {
-        1 => 0u8,
-        2 => 1,
-        _ => 2,
-    };
-    let image = |labels: &[u8], t: usize, flip: bool| -> Option<BTreeSet<([i32; 3], u8)>> {
-        let moved: Vec<([i32; 3], u8)> = (0..12)
-            .map(|i| {
-                let c = cells[i];
-                let c = if flip { [-c[0], c[1], c[2]] } else { c };
-                let k = kind(labels, i);
-                (rotate(t, c), if flip && k < 2 { 1 - k } else { k })
-            })
-            .collect();
-        let lo = [0, 1, 2].map(|a| moved.iter().map(|(c, _)| c[a]).min().unwrap_or(0));
-        let shifted: BTreeSet<([i32; 3], u8)> =
-            moved.iter().map(|&(c, k)| ([0, 1, 2].map(|a| c[a] - lo[a]), k)).collect();
-        shifted.iter().all(|(c, _)| (0..3).all(|a| c[a] < dims[a])).then_some(shifted)
-    };
-    let orbits = |flips: &[bool]| -> usize {
-        let forms: BTreeSet<BTreeSet<([i32; 3], u8)>> = keep
-            .assemblies
-            .iter()
-            .map(|a| {
-                flips.iter().flat_map(|&f| (0..24).filter_map(move |t| image(&a.labels, t, f))).min().expect("identity")
-            })
-            .collect();
-        forms.len()
-    };
-    assert_eq!(keep.assemblies.len(), orbits(&[false]), "rotations only");
-    assert_eq!(merged.assemblies.len(), orbits(&[false, true]), "with mirror images");
-    assert!(merged.assemblies.len() < keep.assemblies.len(), "{} / {}", merged.assemblies.len(), keep.assemblies.len());
-    // Two right-handed pieces: their mirror images (left-handed) are not in the problem, so
-    // nothing is merged.
-    let chiral = AssemblyProblem {
-        pieces: vec![right.clone(), right, cube.clone(), cube.clone(), cube.clone(), cube],
-        ..problem
-    };
-    let a = assemble(&chiral, &AssembleOptions::default()).expect("ok");
-    let b = assemble(&chiral, &AssembleOptions { keep_mirrors: true, ..AssembleOptions::default() }).expect("ok");
-    assert!(!a.mirrors_merged);
-    assert_eq!(a.assemblies.len(), b.assemblies.len());
 }
 
 /// A cube caught in a closed cage, and a domino on top: the domino comes off in one move, the

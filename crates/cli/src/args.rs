@@ -76,8 +76,10 @@ pub enum Command {
     View(ViewArgs),
     /// Convert between the authors' `.puz`/`.vol` and BurrTools' `.xmpuzzle`, by the extensions.
     ///
-    /// A puzzle becomes one shape per piece, the whole as the result shape, one problem and its
-    /// assembly (the voxel size rides in the comment); back again gives the identical labels,
+    /// A puzzle becomes one shape per distinct piece, with a count where pieces are identical
+    /// (in any rotation: BurrTools then counts them as interchangeable, as the .puz is counted),
+    /// the whole as the result shape, one problem and its assembly (the voxel size and the
+    /// pieces' labels ride in the comment); back again gives the identical labels,
     /// dims and voxel size. From a BurrTools file, --problem picks the problem; without a saved
     /// assembly the first one the assembler finds is used. Exit 2 for what cannot be
     /// represented.
@@ -218,7 +220,8 @@ pub struct AssembleArgs {
     pub time_limit: f64,
     /// Count an assembly and its mirror image as two (BurrTools' "keep mirror solutions").
     /// By default they are one, as BurrTools counts, whenever every piece's mirror image is a
-    /// piece of the problem; the JSON's `mirror_rule` says which rule applied.
+    /// piece of the problem; with ranges of copies, per assembly: when every piece it uses has
+    /// its mirror image among the pieces. The JSON's `mirror_rule` says which rule applied.
     #[arg(long)]
     pub keep_mirrors: bool,
     /// Count an assembly and its rotated copies apart (BurrTools' "keep rotated solutions":

@@ -176,6 +176,30 @@ fn the_same_solid_as_two_shapes_is_two_pieces_as_burrtools_counts() {
         serde_json::from_str(interlock(d, &["assemble", "--json", "one.xmpuzzle"]).stdout.trim()).expect("JSON");
     assert_eq!((r["assemblies"].as_u64(), r["identical_rule"].as_str()), (Some(2), Some("merged")), "{r}");
     assert_eq!(r["assemblies_identical_merged"], Value::Null);
+    // `convert` writes identical pieces as one shape with a count, so BurrTools (and the count
+    // here) take them as interchangeable, as the `.puz` is counted: three dominoes in a 2×3
+    // box (one along x at an end, two along y) give 2 assemblies either way (three along x, or
+    // one along x at an end: a half turn takes one end to the other). As three shapes they
+    // were 6: the three along x in 3 orders up to the half turns, the other tiling in 3.
+    let puz = interlock_model::Puzzle::new(interlock_model::Dims::new(2, 3, 1), [1.0; 3], vec![1, 1, 2, 3, 2, 3])
+        .expect("a puzzle");
+    file(d, "dominoes.puz", interlock_model::puzzle_to_string(&puz).as_bytes());
+    assert_eq!(interlock(d, &["convert", "dominoes.puz", "dominoes.xmpuzzle"]).code, 0);
+    let counts: Vec<Value> = ["dominoes.puz", "dominoes.xmpuzzle"]
+        .iter()
+        .map(|f| serde_json::from_str(interlock(d, &["assemble", "--json", f]).stdout.trim()).expect("JSON"))
+        .collect();
+    for r in &counts {
+        assert_eq!((r["assemblies"].as_u64(), r["identical_rule"].as_str()), (Some(2), Some("merged")), "{r}");
+    }
+    let xm = interlock_xmpuzzle::read_xmpuzzle(&std::fs::read(d.join("dominoes.xmpuzzle")).expect("written"))
+        .expect("reads");
+    assert_eq!((xm.shapes.len(), xm.problems[0].parts[0].max), (2, 3), "the result and one domino, 3 copies");
+    assert_eq!(interlock(d, &["convert", "dominoes.xmpuzzle", "back.puz"]).code, 0);
+    assert_eq!(
+        std::fs::read(d.join("back.puz")).expect("written"),
+        std::fs::read(d.join("dominoes.puz")).expect("written")
+    );
 }
 
 /// Piece groups: a cube caught in a cage, and a domino on top. With the cage and the cube in

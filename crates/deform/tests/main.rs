@@ -136,7 +136,10 @@ fn voxel_meshes_of_generated_shapes_voxelise_back_to_their_shapes() {
         let hi = [0, 1, 2].map(|a| cells.iter().map(|c| c[a]).max().expect("cells"));
         let dims = [0, 1, 2].map(|a| (hi[a] - lo[a] + 1) as usize);
         let mesh = interlock_mesh::piece_mesh(&shape, 0, 0.0).expect("a valid gap");
-        let v = voxelize(&mesh, &VoxelizeOptions::new(GridSize::Dims(dims))).expect("voxelises");
+        // Five lattice points per voxel (ten by default): the mesh lies on the planes of the
+        // grid it was built on, which stays the best at a coarser lattice (seconds, not a minute).
+        let options = VoxelizeOptions { lattice_per_voxel: 5, ..VoxelizeOptions::new(GridSize::Dims(dims)) };
+        let v = voxelize(&mesh, &options).expect("voxelises");
         assert!(v.empty_outer_layers.is_empty(), "shape {i}: {:?}", v.empty_outer_layers);
         let mut expected = vec![0u8; dims.iter().product()];
         for c in &cells {

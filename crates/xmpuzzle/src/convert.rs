@@ -7,10 +7,35 @@ use crate::{CellState, Part, Placement, Problem, Shape, XmError, XmPuzzle};
 /// The comment line that carries the voxel size.
 const VOXEL_SIZE_TAG: &str = "interlock: voxel_size";
 
+/// The comment line that carries the `.puz` label of each placement of problem 1.
+const LABELS_TAG: &str = "interlock: piece labels";
+
+/// One distinct solid of a puzzle: its cells (from the origin of its box) and its copies as
+/// (`.puz` label, placement), in the order of their labels.
+struct Solid {
+    cells: Vec<[i32; 3]>,
+    copies: Vec<(usize, Placement)>,
+}
+
+/// The smallest coordinate along each axis.
+fn low_corner(cells: &[[i32; 3]]) -> [i32; 3] {
+    [0, 1, 2].map(|a| cells.iter().map(|c| c[a]).min().unwrap_or(0))
+}
+
+/// `cells` sorted, to compare solids.
+fn normalised(mut cells: Vec<[i32; 3]>) -> Vec<[i32; 3]> {
+    cells.sort_unstable();
+    cells
+}
+
 impl XmPuzzle {
-    /// One shape per piece (cropped to its box, named "Piece k"), the whole as the result shape
-    /// ("Result", the full grid so the dims survive), one problem with each piece once, and
-    /// the assembly that puts every piece where it is.
+    /// One shape per distinct solid (cropped to its box, named "Piece k" after its first
+    /// piece), with a count when several pieces are that solid (in any rotation), as BurrTools
+    /// lists identical pieces, so that its count treats them as interchangeable (the count of
+    /// the `.puz`); the whole as the result shape ("Result", the full grid so the dims survive),
+    /// one problem, and the assembly that puts every piece where it is. The placements are in
+    /// part order (copies of one shape together); the `.puz` label of each rides in the
+    /// comment, with the voxel size, so that a round trip gives the identical file.
     pub fn from_puzzle(puzzle: &Puzzle, name: &str) -> XmPuzzle {
         let dims = puzzle.dims().as_array();
         let labels = puzzle.labels();
@@ -21,39 +46,88 @@ impl XmPuzzle {
             cells: labels.iter().map(|&l| if l > 0 { CellState::Filled } else { CellState::Empty }).collect(),
             colours: Vec::new(),
         }];
-        let mut placements = Vec::new();
+        let mut solids: Vec<Solid> = Vec::new();
         for p in 0..puzzle.num_pieces() {
             let cells = puzzle.piece_cells(p);
-            let lo = [0, 1, 2].map(|a| cells.iter().map(|c| c[a]).min().unwrap_or(0));
-            let hi = [0, 1, 2].map(|a| cells.iter().map(|c| c[a]).max().unwrap_or(0));
-            let box_dims = [0, 1, 2].map(|a| (hi[a] - lo[a] + 1) as usize);
+            let lo = low_corner(&cells);
+            let here = normalised(cells.iter().map(|c| [0, 1, 2].map(|a| c[a] - lo[a])).collect());
+            let copy = solids.iter().enumerate().find_map(|(s, solid)| {
+                (0..24).find_map(|t| {
+                    let turned: Vec<[i32; 3]> = solid.cells.iter().map(|&c| rotate(t, c)).collect();
+                    let shift = low_corner(&turned);
+                    let moved = normalised(turned.iter().map(|c| [0, 1, 2].map(|a| c[a] - shift[a])).collect());
+                    (moved == here)
+                        .then(|| (s, Placement { position: [0, 1, 2].map(|a| lo[a] - shift[a]), transform: t as u8 }))
+                })
+            });
+            match copy {
+                Some((s, at)) => solids[s].copies.push((p + 1, at)),
+                None => {
+                    solids.push(Solid { cells: here, copies: vec![(p + 1, Placement { position: lo, transform: 0 })] })
+                }
+            }
+        }
+        let mut placements = Vec::new();
+        let mut order = Vec::new();
+        for Solid { cells: solid, copies } in &solids {
+            let hi = [0, 1, 2].map(|a| solid.iter().map(|c| c[a]).max().unwrap_or(0));
+            let box_dims = [0, 1, 2].map(|a| (hi[a] + 1) as usize);
             let mut box_cells = vec![CellState::Empty; box_dims.iter().product()];
-            for c in &cells {
-                let r = [0, 1, 2].map(|a| (c[a] - lo[a]) as usize);
-                box_cells[r[0] + box_dims[0] * (r[1] + box_dims[1] * r[2])] = CellState::Filled;
+            for c in solid {
+                box_cells[c[0] as usize + box_dims[0] * (c[1] as usize + box_dims[1] * c[2] as usize)] =
+                    CellState::Filled;
             }
             shapes.push(Shape {
-                name: Some(format!("Piece {}", p + 1)),
+                name: Some(format!("Piece {}", copies[0].0)),
                 dims: box_dims,
                 hotspot: [0; 3],
                 cells: box_cells,
                 colours: Vec::new(),
             });
-            placements.push(Some(Placement { position: lo, transform: 0 }));
+            for &(label, at) in copies {
+                order.push(label.to_string());
+                placements.push(Some(at));
+            }
         }
         let [a, b, c] = puzzle.voxel_size();
+        let parts = solids
+            .iter()
+            .enumerate()
+            .map(|(s, solid)| Part {
+                shape: s + 1,
+                min: solid.copies.len(),
+                max: solid.copies.len(),
+                groups: Vec::new(),
+            })
+            .collect();
         XmPuzzle {
             problems: vec![Problem {
                 name: Some(name.to_string()),
-                parts: (1..shapes.len()).map(|shape| Part { shape, min: 1, max: 1, groups: Vec::new() }).collect(),
+                parts,
                 result: 0,
                 assemblies: vec![placements],
                 colour_pairs: Vec::new(),
                 max_holes: None,
             }],
             shapes,
-            comment: Some(format!("{VOXEL_SIZE_TAG} {a} {b} {c}\nwritten by interlock")),
+            comment: Some(format!(
+                "{VOXEL_SIZE_TAG} {a} {b} {c}\n{LABELS_TAG} {}\nwritten by interlock",
+                order.join(" ")
+            )),
         }
+    }
+
+    /// The `.puz` labels the comment gives the placements of problem 1 (see
+    /// [`XmPuzzle::from_puzzle`]), when it gives each of 1..=`placed` once.
+    fn labels_in_comment(&self, placed: usize) -> Option<Vec<u8>> {
+        let line = self.comment.as_deref()?.lines().find_map(|l| l.trim().strip_prefix(LABELS_TAG))?;
+        let labels: Vec<u8> = line.split_whitespace().map(str::parse).collect::<Result<_, _>>().ok()?;
+        let mut seen = vec![false; placed + 1];
+        let permutation = labels.len() == placed
+            && labels.iter().all(|&l| {
+                (1..=placed).contains(&usize::from(l)) && !std::mem::replace(&mut seen[usize::from(l)], true)
+            });
+        permutation.then_some(labels)
     }
 
     /// The voxel size the comment carries, if it does.
@@ -121,12 +195,18 @@ impl XmPuzzle {
         if placed > usize::from(u8::MAX) {
             return Err(XmError::Unsupported(format!("{placed} pieces (a .puz holds at most 255)")));
         }
+        // The labels a file written by `from_puzzle` keeps for its own assembly; otherwise the
+        // pieces in part order.
+        let kept = (index == 0 && problem.assemblies.first().is_some_and(|a| a.as_slice() == assembly))
+            .then(|| self.labels_in_comment(placed))
+            .flatten();
         let dims = result.dims;
         let mut labels = vec![0u8; result.cells.len()];
-        let mut label = 0u8;
+        let mut placed_so_far = 0usize;
         for (cells, at) in pieces.iter().zip(assembly) {
             let Some(at) = at else { continue };
-            label += 1;
+            placed_so_far += 1;
+            let label = kept.as_ref().map_or(placed_so_far as u8, |k| k[placed_so_far - 1]);
             for c in cells {
                 let r = rotate(at.transform as usize, *c);
                 let p = [0, 1, 2].map(|a| i64::from(r[a]) + i64::from(at.position[a]));

@@ -4,9 +4,11 @@
 //! [`read_xmpuzzle`] takes what BurrTools writes for cube grids: several problems, variable
 //! (`+`) cells, colours and colour constraints, hotspots, piece counts, saved solutions; other grids and piece
 //! ranges without a saved assembly are refused with a reason. [`XmPuzzle::from_puzzle`] and
-//! [`XmPuzzle::to_puzzle`] convert to and from the authors' `.puz`: one shape per piece, the
+//! [`XmPuzzle::to_puzzle`] convert to and from the authors' `.puz`: one shape per distinct
+//! solid with a count for identical pieces (so BurrTools takes them as interchangeable), the
 //! whole as the result, one problem and its assembly; the voxel size, which BurrTools has no
-//! field for, rides in the comment so that a round trip gives the identical file.
+//! field for, and each placement's `.puz` label ride in the comment so that a round trip gives
+//! the identical file.
 
 mod convert;
 mod load;

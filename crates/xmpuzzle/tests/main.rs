@@ -22,6 +22,35 @@ fn every_published_puzzle_round_trips() {
     }
 }
 
+/// Identical pieces are one shape with a count, as BurrTools lists them (so its count takes
+/// them as interchangeable): in a 2×2×2 cube of two L trominoes (labels 1 and 3, the second
+/// turned) and a domino (label 2), the file has the result, the L with count 2 and the domino;
+/// the placements go in part order (1, 3, 2), and the labels ride in the comment, so the round
+/// trip gives the same `.puz`.
+#[test]
+fn identical_pieces_are_one_shape_with_a_count() {
+    let labels = vec![1, 1, 1, 3, 2, 2, 3, 3];
+    let puzzle =
+        interlock_model::Puzzle::new(interlock_model::Dims::new(2, 2, 2), [1.0; 3], labels.clone()).expect("a puzzle");
+    let xm = XmPuzzle::from_puzzle(&puzzle, "ls");
+    assert_eq!(xm.shapes.len(), 3, "the result, the L, the domino");
+    let counts: Vec<(usize, usize, usize)> = xm.problems[0].parts.iter().map(|p| (p.shape, p.min, p.max)).collect();
+    assert_eq!(counts, [(1, 2, 2), (2, 1, 1)]);
+    assert_eq!(xm.shapes[1].cells_in(CellState::Filled).len(), 3);
+    let placed = &xm.problems[0].assemblies[0];
+    assert_eq!(placed.len(), 3);
+    assert!(placed[1].is_some_and(|p| p.transform != 0), "the second L is a turned copy: {placed:?}");
+    let back = read_xmpuzzle(&write_xmpuzzle(&xm)).expect("reads back");
+    assert_eq!(back, xm);
+    assert_eq!(back.to_puzzle(0, None).expect("converts").labels(), labels);
+    // Without the labels in the comment (a file edited elsewhere) the pieces are numbered in
+    // part order; a comment whose labels are not a permutation is ignored the same way.
+    for comment in [None, Some("interlock: piece labels 1 1 2".to_string())] {
+        let plain = XmPuzzle { comment, ..xm.clone() };
+        assert_eq!(plain.to_puzzle(0, None).expect("converts").labels(), [1, 1, 1, 2, 3, 3, 2, 2]);
+    }
+}
+
 /// A file the way BurrTools writes one: plain XML, a colour list, two problems, a piece with a
 /// hotspot placed rotated, a result with a variable cell and colour numbers.
 const BURRTOOLS: &str = r##"<?xml version="1.0"?>
