@@ -331,9 +331,13 @@ pub struct AnalyzeArgs {
     /// Build the kernel graph (its sizes, the complete graph's, and --dot files) only while it
     /// has at most N configurations; `max` always builds it whole (within --max-configs). Past N
     /// the level and the plan come from a breadth-first search that stops at the first removal,
-    /// which is all they need, and the report says `"kernel_graph_status": "over_kernel_budget"`:
-    /// a high-level puzzle whose kernel graph is huge then takes the time its level takes.
-    #[arg(long, value_name = "N|max", default_value = "200000", value_parser = parse_kernel_budget)]
+    /// which is all they need, and the report says `"kernel_graph_status": "over_kernel_budget"`.
+    /// `auto` (the default) is 200000, and decides as the graph is built: once the level is
+    /// known, a graph that grows past 4 times the configurations the level needed (and past
+    /// 10000) is not built (`"beyond_level"`), so a high-level puzzle whose kernel graph is huge
+    /// takes about the time its level takes. With --dot, or a number, the graph is asked for:
+    /// only the budget counts.
+    #[arg(long, value_name = "N|max|auto", default_value = "auto", value_parser = parse_kernel_budget)]
     pub kernel_budget: KernelBudget,
     /// --rotations, --tolerance, --bevel: the level with quarter turns of the printed pieces.
     #[command(flatten)]
@@ -364,18 +368,41 @@ pub struct ClusterFlags {
     pub connect_timeout: f64,
 }
 
-/// `--kernel-budget`: a number of configurations, or none (`max`).
+/// `--kernel-budget`: a number of configurations, none (`max`), or `auto`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct KernelBudget(pub Option<usize>);
+pub enum KernelBudget {
+    /// At most this many configurations (`None`: the whole graph).
+    Limit(Option<usize>),
+    /// [`AUTO_KERNEL_BUDGET`], and the graph dropped when it grows far beyond its level.
+    Auto,
+}
+
+/// The kernel budget of `--kernel-budget auto`.
+pub const AUTO_KERNEL_BUDGET: usize = 200_000;
+
+impl KernelBudget {
+    /// The solver's kernel budget and growth factor; `asked` when the graph itself is wanted
+    /// (graph files), so that only the budget counts.
+    pub fn solver(self, asked: bool) -> (Option<usize>, Option<interlock_solver::KernelGrowth>) {
+        match self {
+            KernelBudget::Limit(limit) => (limit, None),
+            KernelBudget::Auto if asked => (Some(AUTO_KERNEL_BUDGET), None),
+            KernelBudget::Auto => (Some(AUTO_KERNEL_BUDGET), Some(interlock_solver::KernelGrowth::DEFAULT)),
+        }
+    }
+}
 
 fn parse_kernel_budget(s: &str) -> Result<KernelBudget, String> {
     if s.eq_ignore_ascii_case("max") {
-        return Ok(KernelBudget(None));
+        return Ok(KernelBudget::Limit(None));
+    }
+    if s.eq_ignore_ascii_case("auto") {
+        return Ok(KernelBudget::Auto);
     }
     s.trim()
         .parse::<usize>()
-        .map(|n| KernelBudget(Some(n)))
-        .map_err(|_| format!("{s:?}: give a number of configurations, or max to build the kernel graph whole"))
+        .map(|n| KernelBudget::Limit(Some(n)))
+        .map_err(|_| format!("{s:?}: give a number of configurations, max to build the kernel graph whole, or auto"))
 }
 
 /// Flags shared by `design` and `modify`.

@@ -213,7 +213,7 @@ fn a_kernel_graph_over_its_budget_is_skipped_and_said_so() {
     assert_eq!(v["plan"].as_array().map(Vec::len), Some(9), "three moves per cube, {v}");
     assert!(run.stderr.contains("raise --kernel-budget"), "{}", run.stderr);
     assert!(!dir.path().join("g/box_kernel_graph.dot").exists());
-    let table = interlock(dir.path(), &["analyze", &arg(&path)]);
+    let table = interlock(dir.path(), &["analyze", "--kernel-budget", "200000", &arg(&path)]);
     assert!(table.stdout.contains("not built"), "{}", table.stdout);
     let whole =
         interlock(dir.path(), &["analyze", "--json", "--kernel-budget", "max", "--max-configs", "100000", &arg(&path)]);
@@ -228,6 +228,45 @@ fn a_kernel_graph_over_its_budget_is_skipped_and_said_so() {
     assert!(v.get("kernel_graph_status").is_none());
     let bad = interlock(dir.path(), &["analyze", "--kernel-budget", "lots", &arg(&row.path())]);
     assert_eq!(bad.code, 2);
+}
+
+/// By default (`--kernel-budget auto`) `analyze` decides as it builds whether the kernel graph
+/// is worth it: two slider locks side by side, a quick one (level 33) beside a long maze, have a
+/// kernel graph of 72,797 configurations, 4 times past what the level needs, so it is dropped
+/// (`beyond_level`, "beyond level" in the table) with the level and plan kept; a number, `max`
+/// or --dot asks for the graph, which is then built whole.
+#[test]
+fn a_kernel_graph_far_beyond_its_level_is_built_only_when_asked() {
+    use interlock_testkit::PlateMaze;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let twin = interlock_testkit::twin_slider_locks(&PlateMaze::square_wave(2, 9), &PlateMaze::random(7, 30, 30));
+    let path = file(dir.path(), "twin.puz", interlock_model::puzzle_to_string(&twin).as_bytes());
+    let json = |extra: &[&str]| -> Value {
+        let mut a = vec!["analyze", "--json"];
+        a.extend_from_slice(extra);
+        let p = arg(&path);
+        a.push(&p);
+        let run = interlock(dir.path(), &a);
+        assert_eq!(run.code, 0, "{extra:?}: {}", run.stderr);
+        serde_json::from_str(run.stdout.trim()).expect("JSON")
+    };
+    let auto = json(&[]);
+    assert_eq!(
+        (auto["level"].as_u64(), auto["kernel_graph_status"].as_str()),
+        (Some(33), Some("beyond_level")),
+        "{auto}"
+    );
+    assert_eq!(auto["kernel_graph"], Value::Null);
+    assert_eq!(auto["plan"].as_array().map(Vec::len).map(|n| n > 33), Some(true));
+    for asked in [&["--kernel-budget", "max"][..], &["--kernel-budget", "200000"], &["--dot", "g"]] {
+        let whole = json(asked);
+        assert_eq!(whole["kernel_graph"]["nodes"], 72_797, "{asked:?}");
+        assert!(whole.get("kernel_graph_status").is_none(), "{asked:?}");
+        assert_eq!(whole["plan"], auto["plan"], "{asked:?}: the same plan");
+    }
+    assert!(dir.path().join("g/twin_kernel_graph.dot").exists());
+    let table = interlock(dir.path(), &["analyze", &arg(&path)]);
+    assert!(table.stdout.contains("beyond level"), "{}", table.stdout);
 }
 
 /// The shipped locks (`examples/puzzles`) are the testkit's, and `analyze` and `assemble` give

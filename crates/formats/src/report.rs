@@ -66,6 +66,11 @@ pub enum KernelGraphStatus {
     /// ([`interlock_solver::SolverOptions::kernel_budget`]); the level and the plan come from
     /// the breadth-first search up to the first removal.
     OverKernelBudget,
+    /// Once the level was known, the kernel graph grew past
+    /// [`interlock_solver::SolverOptions::kernel_growth`] times the configurations the level
+    /// needed, within its budget: not worth building unless asked for; the level and the
+    /// plan are those of the whole graph.
+    BeyondLevel,
 }
 
 /// Complete graph sizes.
@@ -218,7 +223,9 @@ impl FileReport {
         r.level = analysis.level;
         r.kernel_graph = KernelSizes::of(analysis);
         r.kernel_maze = KernelMaze::of(analysis);
-        if !analysis.kernel.is_complete() {
+        if analysis.kernel.is_truncated_beyond_level() {
+            r.kernel_graph_status = Some(KernelGraphStatus::BeyondLevel);
+        } else if !analysis.kernel.is_complete() {
             r.kernel_graph_status = Some(KernelGraphStatus::OverKernelBudget);
         }
         r.complete_graph = CompleteSizes::of(analysis);

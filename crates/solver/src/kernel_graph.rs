@@ -65,6 +65,12 @@ impl KernelGraph {
         !self.graph.is_truncated()
     }
 
+    /// Whether it is not the whole kernel graph because that grew past
+    /// [`crate::SolverOptions::kernel_growth`] times the part its level needed.
+    pub fn is_truncated_beyond_level(&self) -> bool {
+        self.graph.is_truncated_beyond_level()
+    }
+
     /// Node and edge counts in the paper's convention (of the graph built: see
     /// [`KernelGraph::is_complete`]).
     pub fn stats(&self) -> KernelStats {

@@ -62,6 +62,29 @@ pub use level::LevelSearch;
 pub use plan::{Plan, PlanStep};
 pub use play::{IllegalMove, MAX_DISTANCE, MoveOutcome};
 pub use search::{NodeId, SearchGraph};
+
+/// When a kernel graph is not worth building ([`SolverOptions::kernel_growth`]): once the first
+/// removal is met with n configurations created, the graph may grow to max(`factor`·n,
+/// `floor`) configurations, no further.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct KernelGrowth {
+    /// How many times the configurations the level needed.
+    pub factor: usize,
+    /// The fewest configurations allowed whatever the level needed: below this a kernel graph
+    /// costs milliseconds.
+    pub floor: usize,
+}
+
+impl KernelGrowth {
+    /// What `analyze` uses unless the graph is asked for: 4 times what the level needed, at
+    /// least 10000 configurations.
+    pub const DEFAULT: KernelGrowth = KernelGrowth { factor: 4, floor: 10_000 };
+
+    /// The most configurations a graph whose first removal came with `at_level` may have.
+    pub(crate) fn limit(self, at_level: usize) -> usize {
+        at_level.saturating_mul(self.factor).max(self.floor)
+    }
+}
 pub use shapes::MAX_SOLVER_DIM;
 
 use std::sync::Arc;
@@ -97,6 +120,14 @@ pub struct SolverOptions {
     /// (BurrTools' high-level burrs) is then analysed in the time its level takes, and one whose
     /// level itself lies deep in memory a graph could not fit.
     pub kernel_budget: Option<usize>,
+    /// With a kernel budget, whether the kernel graph is worth building is decided as it is
+    /// built: once the first removal is met (the level is then known), [`Solver::analyze`]
+    /// goes on only within [`KernelGrowth::limit`], and reports the graph as not computed
+    /// otherwise ([`KernelGraph::is_truncated_beyond_level`]). A puzzle whose kernel graph is
+    /// huge beyond what its level needs (BurrTools' high-level burrs: loose pieces that wander
+    /// after the lock opens) costs then about what its level costs, not the whole budget.
+    /// `None`: the kernel budget alone decides.
+    pub kernel_growth: Option<KernelGrowth>,
     /// BurrTools' piece groups: per piece (0-based), its group, 0 for none (empty: no groups).
     /// A part that cannot be taken apart is accepted when all its pieces share a group (a cage
     /// that may stay together); it is listed in [`Disassembly::kept_together`].
@@ -117,6 +148,7 @@ impl SolverOptions {
             cancel: None,
             progress: None,
             kernel_budget: None,
+            kernel_growth: None,
             groups: Vec::new(),
         }
     }
@@ -403,7 +435,11 @@ impl Solver {
         // Past the kernel budget the graph is dropped and the level and plan come from the
         // lean search to the first removal (the same target and path), unless the graph
         // already holds them.
-        let mode = self.options.kernel_budget.map_or(SearchMode::Exhaustive, SearchMode::ExhaustiveUpTo);
+        let growth = self.options.kernel_growth;
+        let mode = self
+            .options
+            .kernel_budget
+            .map_or(SearchMode::Exhaustive, |limit| SearchMode::ExhaustiveUpTo { limit, growth });
         let kernel = self.kernel_with(&mut budget, mode)?;
         if kernel.graph().is_truncated() && kernel.nearest_target().is_none() {
             return self.path_analysis(lock_state);

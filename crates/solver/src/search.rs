@@ -45,12 +45,13 @@ pub(crate) enum SearchMode {
     /// configurations in the same order up to the first removal, so the level and the chosen
     /// target are those of the whole kernel graph.
     ExhaustiveWithin(usize),
-    /// [`SearchMode::Exhaustive`] while the graph has at most this many configurations; past
+    /// [`SearchMode::Exhaustive`] while the graph has at most `limit` configurations; past
     /// that, stop at once, marked [`SearchGraph::is_truncated`] (with the first removal if it
     /// was already popped): for [`crate::Solver::analyze`], which then takes the level and the
     /// plan from the search of [`crate::Solver::analyze_path`], holding 8 bytes a
-    /// configuration instead of the graph.
-    ExhaustiveUpTo(usize),
+    /// configuration instead of the graph. With `growth`, the first removal lowers the limit to
+    /// [`crate::KernelGrowth::limit`] of the configurations created so far.
+    ExhaustiveUpTo { limit: usize, growth: Option<crate::KernelGrowth> },
     /// [`SearchMode::Exhaustive`] unless the first removal comes at a level (depth + 1) below
     /// this one: then stop at once, marked [`SearchGraph::is_truncated`]. Breadth-first order
     /// pops the nearest target first, so the stop decides "level below the bound" exactly and a
@@ -75,6 +76,7 @@ pub struct SearchGraph {
     expanded: Vec<bool>,
     first_removal: Option<NodeId>,
     truncated: bool,
+    truncated_beyond_level: bool,
 }
 
 impl SearchGraph {
@@ -83,6 +85,13 @@ impl SearchGraph {
     /// (the level, the target and the path to it are right; the sizes are not the kernel's).
     pub fn is_truncated(&self) -> bool {
         self.truncated
+    }
+
+    /// Whether it was truncated by [`crate::SolverOptions::kernel_growth`]: the graph grew past
+    /// that many times what it held at the first removal (and past the floor), within the
+    /// kernel budget.
+    pub fn is_truncated_beyond_level(&self) -> bool {
+        self.truncated_beyond_level
     }
 
     /// Global indices (0-based) of the pieces of this (sub)assembly, ascending; the last one is
@@ -219,6 +228,7 @@ impl SearchGraph {
             expanded: vec![true; len],
             first_removal: removal.is_some().then(|| len as NodeId - 1),
             truncated: true,
+            truncated_beyond_level: false,
         }
     }
 }
@@ -338,8 +348,11 @@ fn search_with(
         expanded: Vec::new(),
         first_removal: None,
         truncated: false,
+        truncated_beyond_level: false,
     };
     let mut mode = mode;
+    // Whether the first removal lowered the limit of `ExhaustiveUpTo`.
+    let mut lowered = false;
     s.table.clear();
     s.marks.clear();
     s.from_removal_nodes.clear();
@@ -407,10 +420,11 @@ fn search_with(
         }
         let mut first = 0;
         for &(c, removal, end) in &s.batch {
-            if let SearchMode::ExhaustiveUpTo(limit) = mode
+            if let SearchMode::ExhaustiveUpTo { limit, .. } = mode
                 && g.len() > limit
             {
                 g.truncated = true;
+                g.truncated_beyond_level = lowered;
                 break 'search;
             }
             if let SearchMode::ExhaustiveWithin(limit) = mode
@@ -478,6 +492,11 @@ fn search_with(
                     {
                         g.truncated = true;
                         break 'search;
+                    }
+                    if let SearchMode::ExhaustiveUpTo { limit, growth: Some(growth) } = mode {
+                        let beyond = growth.limit(g.len());
+                        lowered = beyond < limit;
+                        mode = SearchMode::ExhaustiveUpTo { limit: limit.min(beyond), growth: None };
                     }
                 }
                 if mode == SearchMode::StopAtFirstRemoval {

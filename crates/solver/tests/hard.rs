@@ -202,3 +202,46 @@ fn dead_ends_are_the_configurations_on_no_shortest_path() {
     }
     assert!(some_dead, "some reference graph has dead ends");
 }
+
+/// Two slider locks side by side: a quick one (`a`) and a long random maze (`b`). The level is
+/// `a`'s, and the part of the kernel graph it needs is small, but the whole graph pairs every
+/// state of `b` with `a`'s: far beyond the level. With [`KernelGrowth`] the graph is dropped
+/// once it passes its factor times what the first removal needed (and the floor), and the
+/// level, target and plan are still those of the whole graph; without it, or with a factor the
+/// graph fits in, the whole graph is built.
+#[test]
+fn a_kernel_graph_far_beyond_its_level_is_dropped_with_the_level_kept() {
+    use interlock_solver::KernelGrowth;
+    let (a, b) = (PlateMaze::square_wave(2, 9), PlateMaze::random(7, 30, 30));
+    let p = interlock_testkit::twin_slider_locks(&a, &b);
+    assert_eq!(p.num_pieces(), 5);
+    assert!(p.disconnected_pieces().is_empty(), "{:?}", p.disconnected_pieces());
+    let budget =
+        |growth| SolverOptions { kernel_budget: Some(1_000_000), kernel_growth: growth, ..SolverOptions::default() };
+    let full = Solver::new(&p, budget(None)).expect("ok").analyze().expect("fits");
+    assert!(full.kernel.is_complete());
+    assert_eq!(full.level, Some(a.level().min(b.level())));
+    let nodes = full.kernel.graph().len();
+    assert!(nodes > 50_000, "{nodes} configurations: b wanders while a opens");
+    let dropped = Solver::new(&p, budget(Some(KernelGrowth::DEFAULT))).expect("ok").analyze().expect("fits");
+    assert!(dropped.kernel.is_truncated_beyond_level() && !dropped.kernel.is_complete());
+    assert!(dropped.kernel_stats().is_none() && dropped.complete_stats().is_none());
+    assert_eq!(dropped.level, full.level);
+    let target =
+        |x: &interlock_solver::Analysis| x.kernel.nearest_target().map(|t| x.kernel.graph().offsets(t).to_vec());
+    assert_eq!(target(&dropped), target(&full));
+    let plan = |x: &interlock_solver::Analysis| x.disassembly.as_ref().map(|d| d.plan.clone());
+    assert_eq!(plan(&dropped), plan(&full));
+    assert!(dropped.kernel.graph().len() * 4 < nodes, "{} of {nodes}", dropped.kernel.graph().len());
+    // A factor the graph fits in (or a floor above it) builds it whole, as without one.
+    for growth in [KernelGrowth { factor: 1_000_000, floor: 0 }, KernelGrowth { factor: 1, floor: nodes }] {
+        let whole = Solver::new(&p, budget(Some(growth))).expect("ok").analyze().expect("fits");
+        assert!(whole.kernel.is_complete() && !whole.kernel.is_truncated_beyond_level(), "{growth:?}");
+        assert_eq!(whole.kernel_stats(), full.kernel_stats());
+    }
+    // The kernel budget still comes first: under it the graph is over budget, not beyond level.
+    let tight = SolverOptions { kernel_budget: Some(100), ..budget(Some(KernelGrowth::DEFAULT)) };
+    let over = Solver::new(&p, tight).expect("ok").analyze().expect("fits");
+    assert!(!over.kernel.is_complete() && !over.kernel.is_truncated_beyond_level());
+    assert_eq!(over.level, full.level);
+}

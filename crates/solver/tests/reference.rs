@@ -156,6 +156,10 @@ fn link_distances_agree_with_the_search() {
 /// then said not to be complete and no graph counts are given.
 #[test]
 fn the_level_and_plan_need_only_the_search_to_the_first_removal() {
+    let target =
+        |a: &interlock_solver::Analysis| a.kernel.nearest_target().map(|t| a.kernel.graph().offsets(t).to_vec());
+    let plan = |a: &interlock_solver::Analysis| a.disassembly.as_ref().map(|d| d.plan.clone());
+    let mut dropped = 0;
     for row in expected_rows() {
         let puzzle = read_puzzle(&row.path()).expect("reads");
         let full = Solver::new(&puzzle, SolverOptions::default()).expect("ok").analyze().expect("fits");
@@ -164,11 +168,7 @@ fn the_level_and_plan_need_only_the_search_to_the_first_removal() {
             let quick = Solver::new(&puzzle, options).expect("ok").analyze().expect("fits");
             assert_eq!(quick.level, full.level, "{}", row.name());
             // The same target configuration (its node id differs when only the path is kept).
-            let target = |a: &interlock_solver::Analysis| {
-                a.kernel.nearest_target().map(|t| a.kernel.graph().offsets(t).to_vec())
-            };
             assert_eq!(target(&quick), target(&full), "{}", row.name());
-            let plan = |a: &interlock_solver::Analysis| a.disassembly.as_ref().map(|d| d.plan.clone());
             assert_eq!(plan(&quick), plan(&full), "{}", row.name());
             assert!(quick.kernel.graph().len() <= full.kernel.graph().len(), "{}", row.name());
             if budget == 0 {
@@ -186,7 +186,27 @@ fn the_level_and_plan_need_only_the_search_to_the_first_removal() {
         assert!(same.kernel.is_complete(), "{}", row.name());
         assert_eq!(same.kernel_stats(), full.kernel_stats());
         assert_eq!(same.complete_stats(), full.complete_stats());
+        // Growth beyond the level: `analyze`'s default keeps every published kernel graph
+        // (all are small), and the tightest rule (no more than the level needed) drops the graph
+        // but keeps the level, target and plan.
+        let growth =
+            |g| SolverOptions { kernel_budget: Some(200_000), kernel_growth: Some(g), ..SolverOptions::default() };
+        let kept = Solver::new(&puzzle, growth(interlock_solver::KernelGrowth::DEFAULT)).expect("ok").analyze();
+        let kept = kept.expect("fits");
+        assert!(kept.kernel.is_complete(), "{}", row.name());
+        assert_eq!(kept.kernel_stats(), full.kernel_stats());
+        let tightest = interlock_solver::KernelGrowth { factor: 1, floor: 0 };
+        let tight = Solver::new(&puzzle, growth(tightest)).expect("ok").analyze().expect("fits");
+        assert_eq!(
+            (tight.level, target(&tight), plan(&tight)),
+            (full.level, target(&full), plan(&full)),
+            "{}",
+            row.name()
+        );
+        assert!(tight.kernel.is_complete() || tight.kernel.is_truncated_beyond_level(), "{}", row.name());
+        dropped += usize::from(tight.kernel.is_truncated_beyond_level());
     }
+    assert!(dropped >= 10, "{dropped} of 52 kernel graphs grow past the first removal (23 when written)");
 }
 
 /// `analyze_path` (three fronts and a trail) against `analyze` (the kernel graph): the same

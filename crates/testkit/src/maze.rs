@@ -238,6 +238,40 @@ pub fn slider_lock(maze: &PlateMaze) -> Puzzle {
     Puzzle::new(dims, [1.0; 3], labels).expect("invariant: a valid grid")
 }
 
+/// Two [`slider_lock`]s stacked along z, `a` in layers 0–3 and `b` in 4–7, their frames one
+/// piece (a bridge of frame cells along y at x = 0 in layer 3 joins them): pieces 1 and 2 are
+/// `a`'s slider and plate, 3 and 4 `b`'s, 5 the frames. The locks never meet, so a
+/// configuration is a pair of theirs: the level is the lesser of their levels, and the kernel
+/// graph holds every pair of states in which no plate is out. With a quick `a` and a long `b`
+/// the kernel graph is far larger than the part of it the level needs (`b` goes on wandering
+/// while `a` is one move from open), the shape of BurrTools' high-level burrs whose kernel
+/// graphs dwarf their levels.
+pub fn twin_slider_locks(a: &PlateMaze, b: &PlateMaze) -> Puzzle {
+    let (la, lb) = (slider_lock(a), slider_lock(b));
+    let dims = Dims::new(la.dims().w.max(lb.dims().w), la.dims().h.max(lb.dims().h), 8);
+    let mut labels = vec![0u8; dims.cells()];
+    let index = |x: usize, y: usize, z: usize| x + dims.w * (y + dims.h * z);
+    for (lock, z0, [pin, plate]) in [(&la, 0, [1, 2]), (&lb, 4, [3, 4])] {
+        let d = lock.dims();
+        for (i, &l) in lock.labels().iter().enumerate() {
+            let (x, y, z) = (i % d.w, (i / d.w) % d.h, i / (d.w * d.h));
+            labels[index(x, y, z + z0)] = match l {
+                PIN => pin,
+                PLATE => plate,
+                FRAME => 5,
+                _ => 0,
+            };
+        }
+    }
+    // a's frame rows lie around its start row, b's around its own: the bridge runs between
+    // them under b's bottom layer.
+    let (ya, yb) = (a.start[1], b.start[1]);
+    for y in ya.min(yb)..=ya.max(yb) {
+        labels[index(0, y, 3)] = 5;
+    }
+    Puzzle::new(dims, [1.0; 3], labels).expect("invariant: a valid grid")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,7 +10,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use interlock_formats::{
-    FileReport, RotationReport, RotationStatus, State, complete_graph_dot, kernel_graph_dot, motion_xml,
+    FileReport, KernelGraphStatus, RotationReport, RotationStatus, State, complete_graph_dot, kernel_graph_dot,
+    motion_xml,
 };
 use interlock_output::write_atomic;
 use interlock_solver::{Solver, SolverOptions};
@@ -87,9 +88,11 @@ pub fn run(args: AnalyzeArgs) -> anyhow::Result<Outcome> {
     }
     let names = output_names(&args.files);
     let progress = Arc::new(AtomicUsize::new(0));
+    let (kernel_budget, kernel_growth) = args.kernel_budget.solver(args.dot.is_some());
     let options = SolverOptions {
         progress: Some(progress.clone()),
-        kernel_budget: args.kernel_budget.0,
+        kernel_budget,
+        kernel_growth,
         ..SolverOptions::with_budget(usize::try_from(args.max_configs).unwrap_or(usize::MAX))
     };
     let bar = ProgressBar::new(&progress, args.files.len());
@@ -183,7 +186,7 @@ fn analyze_file(file: &Path, name: &str, args: &AnalyzeArgs, mut options: Solver
     if args.dot.is_some() && !analysis.kernel.is_complete() {
         report.warnings.push(format!(
             "no graph files: the kernel graph has more than {} configurations (raise --kernel-budget)",
-            args.kernel_budget.0.unwrap_or(0)
+            args.kernel_budget.solver(true).0.unwrap_or(0)
         ));
     } else if let Some(dir) = &args.dot {
         files.push((dir.join(format!("{name}_kernel_graph.dot")), kernel_graph_dot(&analysis)));
@@ -268,6 +271,7 @@ pub(super) fn write_row(out: &mut impl Write, name: &str, r: &FileReport, plan: 
     let level = r.level.map(|l| l.to_string()).unwrap_or_else(|| "-".into());
     let kernel = match (r.kernel_graph, r.kernel_graph_status) {
         (Some(k), _) => format!("{}/{}/{}", k.nodes, k.edges, k.targets),
+        (None, Some(KernelGraphStatus::BeyondLevel)) => "beyond level".into(),
         (None, Some(_)) => "not built".into(),
         (None, None) => "-".into(),
     };
