@@ -1,4 +1,8 @@
-//! Assembly on a corpus built here (`interlock_testkit`, no other project's files): boxes of
+//! Assembly on a corpus built here (`interlock_testkit`, no other project's files): the small
+//! problems of every BurrTools category (`tests/brute.rs`: variable cells, ranges, identical
+//! pieces, separate shapes of one solid, mirror pairs and the mirror rule with ranges), each
+//! with the count of a brute force written apart from the assembler; the twelve pentominoes in
+//! boxes with their classic counts; boxes of
 //! identical unit cubes and dominoes (where ordering the copies used to cost n!), random
 //! six-piece burrs with and without holes (every assembly checked for its level with the
 //! search to the first removal), a caged cube, slider locks of level 97 to 187, a chained lock of level 107, and the 52
@@ -7,7 +11,12 @@
 //! `cargo bench -p interlock-assembler --bench corpus` prints the README's table: per case the
 //! placements and how many of them pruning dropped before the search, the seconds to count
 //! (best of three, one run when over a second; and without pruning), the covers visited, the
-//! distinct assemblies, and the seconds to check them all.
+//! distinct assemblies, the count they must be (brute force or classic; a mismatch panics), and
+//! the seconds to check them all.
+
+#[path = "../tests/brute.rs"]
+#[allow(dead_code)]
+mod brute;
 
 use std::time::Instant;
 
@@ -53,14 +62,31 @@ fn best<T>(mut f: impl FnMut() -> T) -> (f64, T) {
 fn main() {
     let cube = [[0, 0, 0]];
     let domino = [[0, 0, 0], [1, 0, 0]];
-    let mut cases: Vec<(String, Vec<AssemblyProblem>)> = vec![
-        ("10 unit cubes, 2×5×1".into(), vec![filled_with([2, 5, 1], &cube)]),
-        ("27 unit cubes, 3×3×3".into(), vec![filled_with([3, 3, 3], &cube)]),
-        ("64 unit cubes, 4×4×4".into(), vec![filled_with([4, 4, 4], &cube)]),
-        ("8 dominoes, 2×2×4".into(), vec![filled_with([2, 2, 4], &domino)]),
-        ("12 dominoes, 2×3×4".into(), vec![filled_with([2, 3, 4], &domino)]),
-        ("18 dominoes, 3×3×4".into(), vec![filled_with([3, 3, 4], &domino)]),
-    ];
+    // (name, problems, the total count they must give when known).
+    let mut cases: Vec<(String, Vec<AssemblyProblem>, Option<usize>)> = brute::categories()
+        .into_iter()
+        .map(|(name, case)| (name.to_string(), vec![case.problem()], Some(case.count())))
+        .collect();
+    for (dims, count) in [([3, 20, 1], 2), ([2, 3, 10], 12), ([2, 5, 6], 264), ([6, 10, 1], 2339), ([3, 4, 5], 3940)] {
+        let problem = AssemblyProblem {
+            dims,
+            required: box_cells(dims),
+            pieces: interlock_testkit::pentomino_pieces(),
+            ..AssemblyProblem::default()
+        };
+        let [x, y, z] = dims;
+        cases.push((format!("12 pentominoes, {x}×{y}×{z}"), vec![problem], Some(count)));
+    }
+    for (name, problem, count) in [
+        ("10 unit cubes, 2×5×1", filled_with([2, 5, 1], &cube), Some(1)),
+        ("27 unit cubes, 3×3×3", filled_with([3, 3, 3], &cube), Some(1)),
+        ("64 unit cubes, 4×4×4", filled_with([4, 4, 4], &cube), Some(1)),
+        ("8 dominoes, 2×2×4", filled_with([2, 2, 4], &domino), None),
+        ("12 dominoes, 2×3×4", filled_with([2, 3, 4], &domino), None),
+        ("18 dominoes, 3×3×4", filled_with([3, 3, 4], &domino), None),
+    ] {
+        cases.push((name.into(), vec![problem], count));
+    }
     let burrs = |holes: usize| -> Vec<AssemblyProblem> {
         (0..200).filter_map(|s| six_piece_burr(s, holes)).take(20).map(|p| AssemblyProblem::from_puzzle(&p)).collect()
     };
@@ -70,29 +96,35 @@ fn main() {
         pieces: soma_pieces(),
         ..AssemblyProblem::default()
     };
-    cases.push(("Soma cube (7 pieces, 3×3×3)".into(), vec![soma]));
-    cases.push(("20 six-piece burrs".into(), burrs(0)));
-    cases.push(("20 holey six-piece burrs (4 holes)".into(), burrs(4)));
-    cases.push(("cage of 4 dominoes and a lid, no groups".into(), vec![caged_dominoes(false)]));
-    cases.push(("cage of 4 dominoes and a lid, grouped".into(), vec![caged_dominoes(true)]));
+    cases.push(("Soma cube (7 pieces, 3×3×3)".into(), vec![soma], Some(240)));
+    cases.push(("20 six-piece burrs".into(), burrs(0), None));
+    cases.push(("20 holey six-piece burrs (4 holes)".into(), burrs(4), None));
+    cases.push(("cage of 4 dominoes and a lid, no groups".into(), vec![caged_dominoes(false)], None));
+    cases.push(("cage of 4 dominoes and a lid, grouped".into(), vec![caged_dominoes(true)], None));
     cases.push((
         "slider locks (square wave 6 × 9, random mazes 12 × 12 and 30 × 30)".into(),
         [PlateMaze::square_wave(6, 9), PlateMaze::random(2, 12, 12), PlateMaze::random(7, 30, 30)]
             .iter()
             .map(|m| AssemblyProblem::from_puzzle(&slider_lock(m)))
             .collect(),
+        Some(3),
     ));
     let chained = ChainedLock::new(PlateMaze::square_wave(6, 9), PlateMaze::staircase(6, 10)).expect("fits");
-    cases.push(("chained lock (4 pieces, level 107)".into(), vec![AssemblyProblem::from_puzzle(&chained.puzzle())]));
+    cases.push((
+        "chained lock (4 pieces, level 107)".into(),
+        vec![AssemblyProblem::from_puzzle(&chained.puzzle())],
+        Some(1),
+    ));
     cases.push((
         "52 published puzzles".into(),
         expected_rows().iter().map(|r| AssemblyProblem::from_puzzle(&read_puzzle(&r.path()).expect("reads"))).collect(),
+        Some(52),
     ));
     println!(
-        "| case | problems | placements | pruned | count s | without pruning s | covers | assemblies | check s | come apart | levels |"
+        "| case | problems | placements | pruned | count s | without pruning s | covers | assemblies | must be | check s | come apart | levels |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
-    for (name, problems) in cases {
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    for (name, problems, must_be) in cases {
         let count = |options: &AssembleOptions| {
             problems.iter().map(|p| assemble(p, options).expect("fits")).collect::<Vec<_>>()
         };
@@ -118,12 +150,16 @@ fn main() {
             })
             .collect();
         let apart = levels.len();
+        if let Some(want) = must_be {
+            assert_eq!(assemblies, want, "{name}: the count it must be");
+        }
+        let must_be = must_be.map_or("–".to_string(), |n| n.to_string());
         let shown = match (levels.iter().min(), levels.iter().max()) {
             (Some(lo), Some(hi)) => format!("{lo}–{hi}"),
             _ => "-".into(),
         };
         println!(
-            "| {name} | {} | {placements} | {pruned} | {count_s:.4} | {unpruned_s:.4} | {covers} | {assemblies} | {check_s:.4} | {apart} | {shown} |",
+            "| {name} | {} | {placements} | {pruned} | {count_s:.4} | {unpruned_s:.4} | {covers} | {assemblies} | {must_be} | {check_s:.4} | {apart} | {shown} |",
             problems.len()
         );
     }

@@ -313,21 +313,7 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
         return Ok(stopped_in_setup(symmetry.len()));
     };
     let rule = options.rotations;
-    let breaking = match rule {
-        RotationRule::Kept => rotations::burrtools_breaker(problem, &classes, &symmetry)
-            .map_or(placements::Breaking::Off, |p| placements::Breaking::Orientations(p, &symmetry)),
-        _ if options.break_symmetry => placements::Breaking::Placements(&symmetry),
-        _ => placements::Breaking::Off,
-    };
-    let table = placements::Table::new(
-        problem,
-        &classes,
-        options.max_placements,
-        options.max_placement_cells,
-        breaking,
-        &past_deadline,
-    )?;
-    let (Some(table), Some(mirrored)) = (table, placements::mirror_classes(problem, &classes, &past_deadline)) else {
+    let Some(mirrored) = placements::mirror_classes(problem, &classes, &past_deadline) else {
         return Ok(stopped_in_setup(symmetry.len()));
     };
     // Keeping rotated copies skips BurrTools' whole check, the mirror one with it. The
@@ -339,6 +325,26 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
     let mirror_check = !options.keep_mirrors && rule != RotationRule::Kept && symmetry.is_mirror_symmetric();
     let every_partner = partnered.iter().all(|&m| m != 0);
     let merge_mirrors = mirror_check && (every_partner || ranged && partnered.iter().any(|&m| m != 0));
+    // Where every assembly merges with its mirror image, the symmetry breaking may use the
+    // target's reflections too.
+    let whole_mirrors = (merge_mirrors && every_partner).then_some(mirrored.as_slice());
+    let breaking = match rule {
+        RotationRule::Kept => rotations::burrtools_breaker(problem, &classes, &symmetry)
+            .map_or(placements::Breaking::Off, |p| placements::Breaking::Orientations(p, &symmetry)),
+        _ if options.break_symmetry => placements::Breaking::Placements(&symmetry, whole_mirrors),
+        _ => placements::Breaking::Off,
+    };
+    let table = placements::Table::new(
+        problem,
+        &classes,
+        options.max_placements,
+        options.max_placement_cells,
+        breaking,
+        &past_deadline,
+    )?;
+    let Some(table) = table else {
+        return Ok(stopped_in_setup(symmetry.len()));
+    };
     // BurrTools checks nothing when the target has no symmetry at all.
     let complete = rule == RotationRule::Complete && (symmetry.len() > 1 || symmetry.is_mirror_symmetric());
     let mirrors = merge_mirrors.then_some(mirrored.as_slice());

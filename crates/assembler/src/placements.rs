@@ -114,8 +114,13 @@ pub(crate) enum Breaking<'a> {
     /// placements that are the smallest of their images under the target's rotations, so each
     /// assembly is found about once per orbit instead of once per rotation of the whole (every
     /// assembly has an image with the anchor there); without a single piece, the option that
-    /// covers the cell most rotations fix keeps only its smallest images under those.
-    Placements(&'a Symmetry),
+    /// covers the cell most rotations fix keeps only its smallest images under those. With
+    /// `.1`, the mirror classes of a problem whose assemblies all merge with their mirror
+    /// images: an anchor that is its own mirror image (preferred) is also kept only where it is
+    /// the smallest of its images under the target's reflections (every assembly's mirror
+    /// image is one of the problem, so every orbit still has a cover with the anchor there),
+    /// which halves the covers of a mirror-symmetric target.
+    Placements(&'a Symmetry, Option<&'a [u8]>),
     /// BurrTools' (for its "keep rotated solutions"): piece `.0` keeps one orientation of each
     /// orbit under the target's rotations, in every position ([`crate::rotations`]).
     Orientations(usize, &'a Symmetry),
@@ -133,10 +138,11 @@ impl Table {
         breaking: Breaking<'_>,
         stop: &dyn Fn() -> bool,
     ) -> Result<Option<Table>, AssembleError> {
-        let symmetry = match breaking {
-            Breaking::Placements(s) => Some(s),
-            _ => None,
+        let (symmetry, mirrored) = match breaking {
+            Breaking::Placements(s, m) => (Some(s), m),
+            _ => (None, None),
         };
+        let self_mirror = |p: usize| mirrored.is_some_and(|m| m.get(usize::from(classes[p])) == Some(&classes[p]));
         let k = problem.pieces.len();
         let skippable = |p: usize| problem.skippable.get(p).copied().unwrap_or(false);
         // A class of one piece that must be used is an item; any other class is counted.
@@ -202,8 +208,9 @@ impl Table {
             single_piece
                 .iter()
                 .copied()
-                .max_by_key(|&p| (orientations(&voxels(problem, p)).len(), problem.pieces[p].len()))
+                .max_by_key(|&p| (self_mirror(p), orientations(&voxels(problem, p)).len(), problem.pieces[p].len()))
         });
+        let reflecting = anchor.is_some_and(self_mirror);
         // Without such a piece (every piece repeated), the required cell with the most
         // rotations fixing it: the option that covers it keeps only the placements that are the
         // smallest of their images under those rotations (every assembly has such an image).
@@ -237,7 +244,11 @@ impl Table {
                             let placed = || -> Vec<Voxel> {
                                 o.iter().map(|&(c, k)| ([c[0] + x, c[1] + y, c[2] + z], k)).collect()
                             };
-                            let breaks = |s: &Symmetry| !s.is_smallest_image(&placed(), s.rotations());
+                            let breaks = |s: &Symmetry| {
+                                let here = placed();
+                                !s.is_smallest_image(&here, s.rotations())
+                                    || reflecting && !s.is_smallest_mirror_image(&here)
+                            };
                             if fits && anchor == Some(p) && symmetry.is_some_and(breaks) {
                                 continue;
                             }
@@ -350,7 +361,6 @@ pub(crate) fn image(voxels: &[Voxel], t: usize, flip: bool, shift: Cell) -> Vec<
 /// `None` when `stop` says so between two pieces.
 pub(crate) fn mirror_classes(problem: &AssemblyProblem, classes: &[u8], stop: &dyn Fn() -> bool) -> Option<Vec<u8>> {
     let key = |v: &[Voxel]| orientations(v).into_iter().min().unwrap_or_default();
-    let mut of_key: FxHashMap<Vec<Voxel>, u8> = FxHashMap::default();
     // Per class: copies, and how many of them an assembly may leave out.
     let mut count: FxHashMap<u8, (usize, usize)> = FxHashMap::default();
     // One piece of each class stands for it (the others have the same key).
@@ -363,20 +373,29 @@ pub(crate) fn mirror_classes(problem: &AssemblyProblem, classes: &[u8], stop: &d
     }
     let mut standing: Vec<(u8, usize)> = first_of.into_iter().collect();
     standing.sort_unstable();
+    // Several classes may share a solid (separate shapes of a BurrTools file): each key lists
+    // its classes in order, and the k-th class of a solid pairs with the k-th of its image, so
+    // an achiral class is its own image and the pairing is one to one.
+    let mut of_key: FxHashMap<Vec<Voxel>, Vec<u8>> = FxHashMap::default();
+    let mut keys = Vec::with_capacity(standing.len());
     for &(c, p) in &standing {
         if stop() {
             return None;
         }
-        of_key.insert(key(&voxels(problem, p)), c);
+        let k = key(&voxels(problem, p));
+        of_key.entry(k.clone()).or_default().push(c);
+        keys.push(k);
     }
     let top = classes.iter().copied().max().unwrap_or(0) as usize;
     let mut out = vec![0u8; top + 1];
-    for &(c, p) in &standing {
+    for (&(c, p), own) in standing.iter().zip(&keys) {
         if stop() {
             return None;
         }
         let image = key(&voxels(problem, p).into_iter().map(|(v, k)| (mirror(v), k)).collect::<Vec<_>>());
-        out[c as usize] = of_key.get(&image).copied().filter(|m| count.get(m) == count.get(&c)).unwrap_or(0);
+        let rank = of_key[own].iter().position(|&x| x == c);
+        let partner = of_key.get(&image).zip(rank).and_then(|(list, r)| list.get(r)).copied();
+        out[c as usize] = partner.filter(|m| count.get(m) == count.get(&c)).unwrap_or(0);
     }
     Some(out)
 }
@@ -484,6 +503,12 @@ impl Symmetry {
     pub(crate) fn is_smallest_image(&self, placed: &[Voxel], rotations: &[(usize, Cell)]) -> bool {
         let own = image(placed, 0, false, [0; 3]);
         rotations.iter().all(|&(t, shift)| own <= image(placed, t, false, shift))
+    }
+
+    /// Whether `placed` is no larger than any of its images under the target's reflections.
+    pub(crate) fn is_smallest_mirror_image(&self, placed: &[Voxel]) -> bool {
+        let own = image(placed, 0, false, [0; 3]);
+        self.reflections.iter().all(|&(t, shift)| own <= image(placed, t, true, shift))
     }
 
     /// Whether the target is its own mirror image (up to a rotation).

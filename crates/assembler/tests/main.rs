@@ -5,6 +5,7 @@ use interlock_assembler::{AssembleOptions, AssemblyProblem, Disassembly, assembl
 use interlock_model::read_puzzle;
 use interlock_testkit::expected_rows;
 
+mod brute;
 mod mirrors;
 
 #[test]
@@ -552,5 +553,36 @@ fn counted_copies_that_sit_wholly_in_variable_cells_count_as_burrtools_counts_th
     {
         let (found, brute) = cubes_in_a_line(pattern, fixed, optional);
         assert_eq!(found, brute, "{pattern} with {fixed} + {optional} copies");
+    }
+}
+
+/// The twelve pentominoes give the classic counts (up to the box's symmetries, mirror images
+/// of the flat pieces being turns in space): 2 in 3 × 20, 12 in the box 2 × 3 × 10, 264 in
+/// 2 × 5 × 6.
+#[test]
+fn the_pentominoes_give_their_classic_counts() {
+    for (dims, count) in [([3, 20, 1], 2), ([2, 3, 10], 12), ([2, 5, 6], 264)] {
+        let problem = AssemblyProblem {
+            dims,
+            required: interlock_testkit::box_cells(dims),
+            pieces: interlock_testkit::pentomino_pieces(),
+            ..AssemblyProblem::default()
+        };
+        let found = assemble(&problem, &AssembleOptions::default()).expect("fits");
+        assert!(found.is_complete());
+        assert_eq!(found.assemblies.len(), count, "{dims:?}");
+    }
+}
+
+/// Every category of the corpus (variable cells, ranges, identical pieces, separate shapes of one
+/// solid, mirror pairs and the mirror rule with ranges) counted as the brute force counts it.
+#[test]
+fn the_corpus_categories_agree_with_a_brute_force() {
+    for (name, case) in brute::categories() {
+        let found = assemble(&case.problem(), &AssembleOptions::default()).expect("fits");
+        assert!(found.is_complete(), "{name}");
+        let want = case.count();
+        assert_eq!(found.assemblies.len(), want, "{name}");
+        assert!(want > 0, "{name}: a category with nothing to count");
     }
 }

@@ -127,6 +127,27 @@ pub fn soma_pieces() -> Vec<Vec<[i32; 3]>> {
     ]
 }
 
+/// The twelve pentominoes F, I, L, N, P, T, U, V, W, X, Y, Z, flat in the plane z = 0 (60
+/// cells). Classic counts, up to the symmetries of the box: 2 in 3 × 20, 368 in 4 × 15, 1,010 in
+/// 5 × 12, 2,339 in 6 × 10; 12 in the box 2 × 3 × 10, 264 in 2 × 5 × 6, 3,940 in 3 × 4 × 5.
+pub fn pentomino_pieces() -> Vec<Vec<[i32; 3]>> {
+    let flat = |cells: [[i32; 2]; 5]| cells.iter().map(|&[x, y]| [x, y, 0]).collect::<Vec<_>>();
+    vec![
+        flat([[1, 0], [2, 0], [0, 1], [1, 1], [1, 2]]),
+        flat([[0, 0], [1, 0], [2, 0], [3, 0], [4, 0]]),
+        flat([[0, 0], [0, 1], [0, 2], [0, 3], [1, 3]]),
+        flat([[0, 0], [1, 0], [1, 1], [2, 1], [3, 1]]),
+        flat([[0, 0], [1, 0], [0, 1], [1, 1], [0, 2]]),
+        flat([[0, 0], [1, 0], [2, 0], [1, 1], [1, 2]]),
+        flat([[0, 0], [2, 0], [0, 1], [1, 1], [2, 1]]),
+        flat([[0, 0], [0, 1], [0, 2], [1, 2], [2, 2]]),
+        flat([[0, 0], [0, 1], [1, 1], [1, 2], [2, 2]]),
+        flat([[1, 0], [0, 1], [1, 1], [2, 1], [1, 2]]),
+        flat([[0, 0], [1, 0], [2, 0], [3, 0], [1, 1]]),
+        flat([[0, 0], [1, 0], [1, 1], [1, 2], [2, 2]]),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

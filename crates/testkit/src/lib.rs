@@ -16,7 +16,7 @@ pub use agreement::best_agreement;
 pub use bombs::{gzip_repeated, zip_claiming, zip_deflated};
 pub use chain::{ChainedLock, shipped_locks};
 pub use expected::{ExpectedRow, expected_rows};
-pub use hard::{box_cells, open_box_with_cubes, serpentine_lock, six_piece_burr, soma_pieces};
+pub use hard::{box_cells, open_box_with_cubes, pentomino_pieces, serpentine_lock, six_piece_burr, soma_pieces};
 pub use maze::{PlateMaze, slider_lock, twin_slider_locks};
 pub use random::{perturb_puzzle, random_puzzle};
 pub use replay::{ReplayError, ReplayStep, replay_plan, replay_solver_plan};
