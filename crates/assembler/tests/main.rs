@@ -557,11 +557,11 @@ fn counted_copies_that_sit_wholly_in_variable_cells_count_as_burrtools_counts_th
 }
 
 /// The twelve pentominoes give the classic counts (up to the box's symmetries, mirror images
-/// of the flat pieces being turns in space): 2 in 3 × 20, 12 in the box 2 × 3 × 10, 264 in
-/// 2 × 5 × 6.
+/// of the flat pieces being turns in space): 2 in 3 × 20, 12 in the box 2 × 3 × 10 (the corpus
+/// bench has 264 in 2 × 5 × 6, 2,339 in 6 × 10 and 3,940 in 3 × 4 × 5).
 #[test]
 fn the_pentominoes_give_their_classic_counts() {
-    for (dims, count) in [([3, 20, 1], 2), ([2, 3, 10], 12), ([2, 5, 6], 264)] {
+    for (dims, count) in [([3, 20, 1], 2), ([2, 3, 10], 12)] {
         let problem = AssemblyProblem {
             dims,
             required: interlock_testkit::box_cells(dims),
