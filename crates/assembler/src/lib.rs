@@ -309,12 +309,20 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
         placements: 0,
         pruned: 0,
     };
-    let Some(classes) = placements::shape_classes_until(problem, &past_deadline) else {
+    let Some(shapes) = placements::shapes_until(problem, &past_deadline) else {
         return Ok(stopped_in_setup(symmetry.len()));
     };
+    let classes = shapes.classes.clone();
     let rule = options.rotations;
-    let Some(mirrored) = placements::mirror_classes(problem, &classes, &past_deadline) else {
-        return Ok(stopped_in_setup(symmetry.len()));
+    let mirror_check = !options.keep_mirrors && rule != RotationRule::Kept && symmetry.is_mirror_symmetric();
+    // Mirror classes only matter where mirror images may merge.
+    let mirrored = if mirror_check {
+        let Some(m) = placements::mirror_classes(problem, &shapes, &past_deadline) else {
+            return Ok(stopped_in_setup(symmetry.len()));
+        };
+        m
+    } else {
+        vec![0; usize::from(classes.iter().copied().max().unwrap_or(0)) + 1]
     };
     // Keeping rotated copies skips BurrTools' whole check, the mirror one with it. The
     // canonical forms merge an assembly with its mirror image only when every piece it uses
@@ -322,7 +330,6 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
     // piece to have one; with ranges an unused chiral piece stops nothing.
     let ranged = problem.skippable.iter().any(|&s| s);
     let partnered = &mirrored[1..];
-    let mirror_check = !options.keep_mirrors && rule != RotationRule::Kept && symmetry.is_mirror_symmetric();
     let every_partner = partnered.iter().all(|&m| m != 0);
     let merge_mirrors = mirror_check && (every_partner || ranged && partnered.iter().any(|&m| m != 0));
     // Where every assembly merges with its mirror image, the symmetry breaking may use the
@@ -336,7 +343,7 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
     };
     let table = placements::Table::new(
         problem,
-        &classes,
+        &shapes,
         options.max_placements,
         options.max_placement_cells,
         breaking,

@@ -2,7 +2,7 @@
 //! target's own symmetries (the canonical form of an assembly under them is `canonical`'s).
 
 use interlock_model::rotate;
-use rustc_hash::{FxHashMap, FxHashSet};
+use rustc_hash::FxHashMap;
 
 use crate::counted::CountedClass;
 use crate::{AssembleError, AssemblyProblem, Cell};
@@ -23,13 +23,17 @@ pub(crate) fn normalised(mut voxels: Vec<Voxel>) -> Vec<Voxel> {
     voxels
 }
 
-/// The distinct orientations of a piece, normalised.
+/// The distinct orientations of a piece, normalised, in the order of the rotations that first
+/// give them.
 pub(crate) fn orientations(voxels: &[Voxel]) -> Vec<Vec<Voxel>> {
-    let mut seen = FxHashSet::default();
-    (0..24)
-        .map(|t| normalised(voxels.iter().map(|&(c, k)| (rotate(t, c), k)).collect()))
-        .filter(|o| seen.insert(o.clone()))
-        .collect()
+    let mut out: Vec<Vec<Voxel>> = Vec::with_capacity(24);
+    for t in 0..24 {
+        let o = normalised(voxels.iter().map(|&(c, k)| (rotate(t, c), k)).collect());
+        if !out.contains(&o) {
+            out.push(o);
+        }
+    }
+    out
 }
 
 /// Piece `p` of `problem` with the colours of its cells.
@@ -42,29 +46,65 @@ pub(crate) fn voxels(problem: &AssemblyProblem, p: usize) -> Vec<Voxel> {
         .collect()
 }
 
-/// One shape class per piece: pieces equal up to rotation and translation (colours included)
-/// share a class.
-#[cfg(test)]
-pub(crate) fn shape_classes(problem: &AssemblyProblem) -> Vec<u8> {
-    shape_classes_until(problem, &|| false).unwrap_or_default()
+/// The pieces' shape classes, and each class's orientations: computed once, since a piece of
+/// many cells takes its 24 orientations sorted (a lock's frame: most of a small problem's time
+/// when the classes, the mirror classes and the placements each turned it again).
+pub(crate) struct Shapes {
+    /// One shape class per piece (from 1): pieces equal up to rotation and translation
+    /// (colours included) share a class; the same solid from two entries of a BurrTools shape
+    /// list is two classes (its rule).
+    pub(crate) classes: Vec<u8>,
+    /// Per class (index class − 1), the distinct orientations of its first piece.
+    pub(crate) turned: Vec<Vec<Vec<Voxel>>>,
+    /// Per class, which of them is the smallest (the class's key).
+    key: Vec<usize>,
 }
 
-/// [`shape_classes`], or `None` when `stop` says so between two pieces (a piece of many cells
-/// takes its 24 orientations sorted).
-pub(crate) fn shape_classes_until(problem: &AssemblyProblem, stop: &dyn Fn() -> bool) -> Option<Vec<u8>> {
-    // The same solid from two entries of a BurrTools shape list is two classes (its rule).
+impl Shapes {
+    /// The orientations of class `c` (from 1).
+    pub(crate) fn of_class(&self, c: u8) -> &[Vec<Voxel>] {
+        &self.turned[usize::from(c) - 1]
+    }
+
+    fn key(&self, c: u8) -> &[Voxel] {
+        &self.of_class(c)[self.key[usize::from(c) - 1]]
+    }
+}
+
+/// The pieces' shape classes ([`Shapes::classes`]).
+#[cfg(test)]
+pub(crate) fn shape_classes(problem: &AssemblyProblem) -> Vec<u8> {
+    shapes_until(problem, &|| false).map(|s| s.classes).unwrap_or_default()
+}
+
+/// [`Shapes`], or `None` when `stop` says so between two pieces.
+pub(crate) fn shapes_until(problem: &AssemblyProblem, stop: &dyn Fn() -> bool) -> Option<Shapes> {
     let mut ids: FxHashMap<(u32, Vec<Voxel>), u8> = FxHashMap::default();
-    (0..problem.pieces.len())
-        .map(|p| {
-            if stop() {
-                return None;
-            }
-            let key = orientations(&voxels(problem, p)).into_iter().min().unwrap_or_default();
-            let entry = problem.shape_entries.get(p).copied().unwrap_or(0);
-            let next = ids.len() as u8 + 1;
-            Some(*ids.entry((entry, key)).or_insert(next))
-        })
-        .collect()
+    // Copies given as the same cells (BurrTools' counts) are not turned again.
+    let mut given: FxHashMap<(u32, Vec<Voxel>), u8> = FxHashMap::default();
+    let mut shapes = Shapes { classes: Vec::with_capacity(problem.pieces.len()), turned: Vec::new(), key: Vec::new() };
+    for p in 0..problem.pieces.len() {
+        if stop() {
+            return None;
+        }
+        let entry = problem.shape_entries.get(p).copied().unwrap_or(0);
+        let cells = voxels(problem, p);
+        if let Some(&c) = given.get(&(entry, cells.clone())) {
+            shapes.classes.push(c);
+            continue;
+        }
+        let turned = orientations(&cells);
+        let key = (0..turned.len()).min_by(|&a, &b| turned[a].cmp(&turned[b])).unwrap_or(0);
+        let next = ids.len() as u8 + 1;
+        let c = *ids.entry((entry, turned.get(key).cloned().unwrap_or_default())).or_insert(next);
+        if c == next {
+            shapes.turned.push(turned);
+            shapes.key.push(key);
+        }
+        given.insert((entry, cells), c);
+        shapes.classes.push(c);
+    }
+    Some(shapes)
 }
 
 /// Whether pieces of different shape entries have the same solid ([`AssemblyProblem::shape_entries`]):
@@ -73,9 +113,7 @@ pub(crate) fn shapes_share_solids(problem: &AssemblyProblem) -> bool {
     if problem.shape_entries.is_empty() {
         return false;
     }
-    let distinct = |p: &AssemblyProblem| {
-        shape_classes_until(p, &|| false).map(|c| c.into_iter().collect::<rustc_hash::FxHashSet<u8>>().len())
-    };
+    let distinct = |p: &AssemblyProblem| shapes_until(p, &|| false).map(|s| s.turned.len());
     distinct(problem) != distinct(&AssemblyProblem { shape_entries: Vec::new(), ..problem.clone() })
 }
 
@@ -128,11 +166,11 @@ pub(crate) enum Breaking<'a> {
 
 impl Table {
     /// The options of `problem`, less those `breaking` takes out.
-    /// The pieces' shape `classes` are [`shape_classes`]'. `Ok(None)` when `stop` says so
+    /// `shapes` are the pieces' ([`shapes_until`]). `Ok(None)` when `stop` says so
     /// (between two orientations of a piece).
     pub(crate) fn new(
         problem: &AssemblyProblem,
-        classes: &[u8],
+        shapes: &Shapes,
         budget: usize,
         cell_budget: usize,
         breaking: Breaking<'_>,
@@ -142,6 +180,7 @@ impl Table {
             Breaking::Placements(s, m) => (Some(s), m),
             _ => (None, None),
         };
+        let classes = &shapes.classes;
         let self_mirror = |p: usize| mirrored.is_some_and(|m| m.get(usize::from(classes[p])) == Some(&classes[p]));
         let k = problem.pieces.len();
         let skippable = |p: usize| problem.skippable.get(p).copied().unwrap_or(false);
@@ -208,7 +247,7 @@ impl Table {
             single_piece
                 .iter()
                 .copied()
-                .max_by_key(|&p| (self_mirror(p), orientations(&voxels(problem, p)).len(), problem.pieces[p].len()))
+                .max_by_key(|&p| (self_mirror(p), shapes.of_class(classes[p]).len(), problem.pieces[p].len()))
         });
         let reflecting = anchor.is_some_and(self_mirror);
         // Without such a piece (every piece repeated), the required cell with the most
@@ -219,7 +258,7 @@ impl Table {
             _ => None,
         };
         for (p, class, single_item) in sources {
-            let mut turned = orientations(&voxels(problem, p));
+            let mut turned = shapes.of_class(classes[p]).to_vec();
             if let Breaking::Orientations(breaker, target) = breaking
                 && breaker == p
             {
@@ -354,16 +393,16 @@ pub(crate) fn image(voxels: &[Voxel], t: usize, flip: bool, shift: Cell) -> Vec<
     v
 }
 
-/// For every shape class (1-based ids of [`shape_classes`]), the class of its mirror image, or
+/// For every shape class (1-based ids of [`Shapes::classes`]), the class of its mirror image, or
 /// 0 when that image is not among the pieces with the same range of copies (the same number,
 /// as many of them skippable; so the mirror image of an assembly using it is no assembly of
 /// the problem).
 /// `None` when `stop` says so between two pieces.
-pub(crate) fn mirror_classes(problem: &AssemblyProblem, classes: &[u8], stop: &dyn Fn() -> bool) -> Option<Vec<u8>> {
-    let key = |v: &[Voxel]| orientations(v).into_iter().min().unwrap_or_default();
+pub(crate) fn mirror_classes(problem: &AssemblyProblem, shapes: &Shapes, stop: &dyn Fn() -> bool) -> Option<Vec<u8>> {
+    let classes = &shapes.classes;
     // Per class: copies, and how many of them an assembly may leave out.
     let mut count: FxHashMap<u8, (usize, usize)> = FxHashMap::default();
-    // One piece of each class stands for it (the others have the same key).
+    // One piece of each class stands for it (the others have the same orientations).
     let mut first_of: FxHashMap<u8, usize> = FxHashMap::default();
     for (p, &c) in classes.iter().enumerate() {
         let n = count.entry(c).or_default();
@@ -373,28 +412,24 @@ pub(crate) fn mirror_classes(problem: &AssemblyProblem, classes: &[u8], stop: &d
     }
     let mut standing: Vec<(u8, usize)> = first_of.into_iter().collect();
     standing.sort_unstable();
-    // Several classes may share a solid (separate shapes of a BurrTools file): each key lists
-    // its classes in order, and the k-th class of a solid pairs with the k-th of its image, so
-    // an achiral class is its own image and the pairing is one to one.
-    let mut of_key: FxHashMap<Vec<Voxel>, Vec<u8>> = FxHashMap::default();
-    let mut keys = Vec::with_capacity(standing.len());
+    // Several classes may share a solid (separate shapes of a BurrTools file): the k-th class
+    // of a solid pairs with the k-th class of its image, so an achiral class is its own image
+    // and the pairing is one to one. A class's image is the solid among whose orientations
+    // the mirrored piece is.
+    let top = classes.iter().copied().max().unwrap_or(0) as usize;
+    let mut out = vec![0u8; top + 1];
     for &(c, p) in &standing {
         if stop() {
             return None;
         }
-        let k = key(&voxels(problem, p));
-        of_key.entry(k.clone()).or_default().push(c);
-        keys.push(k);
-    }
-    let top = classes.iter().copied().max().unwrap_or(0) as usize;
-    let mut out = vec![0u8; top + 1];
-    for (&(c, p), own) in standing.iter().zip(&keys) {
-        if stop() {
-            return None;
-        }
-        let image = key(&voxels(problem, p).into_iter().map(|(v, k)| (mirror(v), k)).collect::<Vec<_>>());
-        let rank = of_key[own].iter().position(|&x| x == c);
-        let partner = of_key.get(&image).zip(rank).and_then(|(list, r)| list.get(r)).copied();
+        let image = normalised(voxels(problem, p).into_iter().map(|(v, k)| (mirror(v), k)).collect());
+        let images: Vec<u8> = standing
+            .iter()
+            .map(|&(d, _)| d)
+            .filter(|&d| shapes.key(d).len() == image.len() && shapes.of_class(d).contains(&image))
+            .collect();
+        let rank = standing.iter().filter(|&&(d, _)| shapes.key(d) == shapes.key(c)).position(|&(d, _)| d == c);
+        let partner = rank.and_then(|r| images.get(r)).copied();
         out[c as usize] = partner.filter(|m| count.get(m) == count.get(&c)).unwrap_or(0);
     }
     Some(out)

@@ -81,7 +81,7 @@ impl KernelGrowth {
     pub const DEFAULT: KernelGrowth = KernelGrowth { factor: 4, floor: 10_000 };
 
     /// The most configurations a graph whose first removal came with `at_level` may have.
-    pub(crate) fn limit(self, at_level: usize) -> usize {
+    pub fn limit(self, at_level: usize) -> usize {
         at_level.saturating_mul(self.factor).max(self.floor)
     }
 }
