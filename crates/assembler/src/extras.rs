@@ -43,6 +43,11 @@ impl<'a> Extras<'a> {
     /// Calls `each` with every extension of `cover` into an assembly (the cover's placements and
     /// the added ones), until it returns false; false when it was stopped.
     pub(crate) fn each<'c>(&'c self, cover: &[&'c [usize]], each: &mut dyn FnMut(&[&'c [usize]]) -> bool) -> bool {
+        // Nothing to add: the search kept only full covers, each its one assembly (no set of
+        // its items to build per cover: that was a sixth of counting 12 dominoes).
+        if self.options.is_empty() {
+            return each(cover);
+        }
         let classes = &self.table.counted;
         let mut used = vec![0usize; classes.len()];
         let mut taken: FxHashSet<usize> = FxHashSet::default();

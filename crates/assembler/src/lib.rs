@@ -508,14 +508,14 @@ pub fn check_disassembly(problem: &AssemblyProblem, assembly: &Assembly, options
     // Whether it comes apart and its level need only the search to the first removal. Groups
     // follow the pieces to their new labels.
     let groups = used.iter().map(|&l| problem.groups.get(usize::from(l) - 1).copied().unwrap_or(0)).collect();
-    let options = SolverOptions { kernel_budget: Some(0), groups, ..options.clone() };
+    let options = SolverOptions { groups, ..options.clone() };
     let Ok(mut solver) = Solver::new(&puzzle, options) else {
         return Disassembly::TooLarge;
     };
-    match solver.analyze() {
+    match solver.level_and_disassembly() {
         Err(_) => Disassembly::TooLarge,
-        Ok(a) => match a.disassembly.map(|d| d.completion) {
-            Some(Completion::Complete) => Disassembly::Yes { level: a.level },
+        Ok((level, disassembly)) => match disassembly.map(|d| d.completion) {
+            Some(Completion::Complete) => Disassembly::Yes { level },
             Some(Completion::TooLarge(_)) => Disassembly::TooLarge,
             Some(Completion::Stuck { .. }) | None => Disassembly::No,
         },

@@ -411,6 +411,19 @@ impl Solver {
         self.path_analysis(lock_state)
     }
 
+    /// The level and the complete disassembly of [`Solver::analyze_path`], without the lock
+    /// state (a test of every group of the assembled state, a fifth of the time on twelve
+    /// dominoes): for checking every assembly of a piece set, which needs only whether and how
+    /// it comes apart.
+    ///
+    /// # Errors
+    /// As [`Solver::analyze_path`].
+    pub fn level_and_disassembly(&mut self) -> Result<(Option<usize>, Option<Disassembly>), SolveError> {
+        // The lock state is not computed; the analysis's is a stand-in, dropped here.
+        let a = self.path_analysis(LockState::DeadLock)?;
+        Ok((a.level, a.disassembly))
+    }
+
     /// [`Solver::analyze_path`] with the lock state already known.
     fn path_analysis(&mut self, lock_state: LockState) -> Result<Analysis, SolveError> {
         let mut budget = Budget::new(&self.options);
