@@ -92,6 +92,9 @@ fn on_cow_with_threads<T: Send>(
     pool.install(|| {
         let mut o = VoxelizeOptions::new(GridSize::Dims([4, 7, 8]));
         o.search = Some(interlock_deform::SearchLattice { sizes: 2, origins: 2 });
+        // A coarser lattice than the default (5 points per voxel, not 10): the threads must
+        // agree on any, and this keeps the two runs of each test at seconds.
+        o.lattice_per_voxel = 5;
         let v = voxelize(&cow, &o).expect("voxelises");
         deform(&cow, &v)
     })
