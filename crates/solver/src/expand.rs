@@ -109,9 +109,12 @@ impl Workspace {
             self.adjacent.push(c.iter().fold(0, |a, &m| a | m));
             self.contact.push(c);
         }
-        // Subsets exclude the last piece: n − 1 selectable bits, split into two halves.
+        // Subsets exclude the last piece: n − 1 selectable bits, split into two halves of
+        // equal size, so the two tables hold 2·2^(bits/2) entries, not 2^bits: a group's
+        // contacts are two look-ups either way, and the tables are filled for every
+        // configuration (with twelve pieces 96 entries instead of 1,026).
         let bits = n.saturating_sub(1) as u32;
-        self.low_bits = bits.min(10);
+        self.low_bits = bits.div_ceil(2);
         let high_bits = bits - self.low_bits;
         fill_subset_contacts(&mut self.low_contacts, &self.contact, 0, self.low_bits);
         fill_subset_contacts(&mut self.high_contacts, &self.contact, self.low_bits, high_bits);
