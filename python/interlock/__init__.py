@@ -230,8 +230,15 @@ def analyze(
     rotations: bool = False,
     tolerance: float = 0.02,
     bevel: float = 0.0,
+    kernel_budget: Union[int, str] = "max",
 ) -> Analysis:
     """The level, the kernel and complete graph sizes and the disassembly plan of ``puzzle``.
+
+    ``kernel_budget`` says how much of the kernel graph to build, as ``analyze --kernel-budget``:
+    ``"max"`` (the default here: the whole graph, within ``max_configs``), a number of
+    configurations, or ``"auto"`` (the CLI's default: 200,000, and a graph growing past 4 times
+    what its level needed is dropped). A graph not built has ``kernel_nodes`` None and
+    ``record["kernel_graph_status"]`` says why; the level and the plan are the same.
 
     With ``rotations``, also the level when its printed pieces (gap ``tolerance``, bevel
     ``bevel``, fractions of the voxel as in ``export``) may turn a quarter turn, decided exactly
@@ -241,7 +248,7 @@ def analyze(
     ``time_limit`` seconds, ValueError for a gap or bevel the pieces cannot have; the GIL is
     released meanwhile and Ctrl-C interrupts.
     """
-    text = _native.analyze(puzzle._p, max_configs, time_limit, name, rotations, tolerance, bevel)
+    text = _native.analyze(puzzle._p, max_configs, time_limit, name, rotations, tolerance, bevel, str(kernel_budget))
     return _analysis(json.loads(text))
 
 

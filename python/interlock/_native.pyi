@@ -57,6 +57,7 @@ def analyze(
     rotations: bool = ...,
     tolerance: float = ...,
     bevel: float = ...,
+    kernel_budget: str = ...,
 ) -> str: ...
 def design(
     shape: Puzzle,

@@ -81,10 +81,12 @@ fn supervised<T: Send>(
 }
 
 /// The analysis of `puzzle` (JSON: the record `interlock analyze --json` prints, plan included),
-/// within `max_configs` configurations and `time_limit` seconds; with `rotations`, also the
-/// level when its printed pieces (gap `tolerance`, bevel `bevel`) may turn, as `--rotations`.
+/// within `max_configs` configurations and `time_limit` seconds, building the kernel graph as
+/// `kernel_budget` says (`--kernel-budget`'s words: `max`, `auto` or a number); with
+/// `rotations`, also the level when its printed pieces (gap `tolerance`, bevel `bevel`) may
+/// turn, as `--rotations`.
 #[pyfunction]
-#[pyo3(signature = (puzzle, max_configs = interlock_solver::DEFAULT_MAX_CONFIGS, time_limit = None, name = "puzzle", rotations = false, tolerance = 0.02, bevel = 0.0))]
+#[pyo3(signature = (puzzle, max_configs = interlock_solver::DEFAULT_MAX_CONFIGS, time_limit = None, name = "puzzle", rotations = false, tolerance = 0.02, bevel = 0.0, kernel_budget = "max"))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn analyze(
     py: Python<'_>,
@@ -95,17 +97,27 @@ pub(crate) fn analyze(
     rotations: bool,
     tolerance: f64,
     bevel: f64,
+    kernel_budget: &str,
 ) -> PyResult<String> {
     if max_configs == 0 {
         return Err(input_error("max_configs 0: give a configuration budget of at least 1"));
     }
+    let budget: interlock_solver::KernelBudget =
+        kernel_budget.parse().map_err(|e: String| input_error(format!("kernel_budget {e}")))?;
+    let (kernel_budget, kernel_growth) = budget.solver(false);
     let deadline = crate::deadline_in(time_limit)?;
     let turns = interlock_rotation::RotationOptions { gap: tolerance, bevel, turns: true, max_configs, deadline };
     if rotations {
         turns.check().map_err(input_error)?;
     }
     let cancel = Arc::new(AtomicBool::new(false));
-    let options = SolverOptions { deadline, cancel: Some(cancel.clone()), ..SolverOptions::with_budget(max_configs) };
+    let options = SolverOptions {
+        deadline,
+        cancel: Some(cancel.clone()),
+        kernel_budget,
+        kernel_growth,
+        ..SolverOptions::with_budget(max_configs)
+    };
     let p = &puzzle.inner;
     let analysis = supervised(py, None, &cancel, |_| Solver::new(p, options).and_then(|mut s| s.analyze()))?;
     let mut report = match analysis {

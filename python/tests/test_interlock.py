@@ -105,6 +105,27 @@ def test_a_graph_over_its_budget_is_a_task_error():
         interlock.analyze(p, max_configs=5)
 
 
+def test_the_kernel_budget_is_the_clis():
+    """``kernel_budget`` takes ``analyze --kernel-budget``'s words. Three loose cubes in an open
+    box come out in three moves, but the kernel graph holds nearly every placement of the cubes:
+    ``"auto"`` drops it once it grows far beyond what the level needed, a number drops it past
+    that many configurations; the level and the plan stay those of the whole graph."""
+    labels = _loose_cubes_in_a_closed_box(8, 3).labels.copy()
+    labels[8, 8, 9] = 0  # a hole in the top, above the hollow's far corner
+    p = interlock.Puzzle(labels)
+    auto = interlock.analyze(p, kernel_budget="auto")
+    budget = interlock.analyze(p, kernel_budget=1000)
+    assert (auto.level, auto.kernel_nodes, auto.record["kernel_graph_status"]) == (3, None, "beyond_level")
+    assert (budget.level, budget.kernel_nodes, budget.record["kernel_graph_status"]) == (3, None, "over_kernel_budget")
+    assert auto.plan == budget.plan and len(auto.plan) == 9
+    with pytest.raises(interlock.InputError, match="kernel_budget"):
+        interlock.analyze(p, kernel_budget="lots")
+    # A published puzzle keeps its whole kernel graph under "auto", as under the default "max".
+    row = expected_rows()[0]
+    published = interlock.read(REFERENCE / "puzzles" / row["puzzle"])
+    assert interlock.analyze(published, kernel_budget="auto").kernel_nodes == interlock.analyze(published).kernel_nodes
+
+
 def test_rotations_find_the_shelfs_shortcut_and_a_rotation_safe_design_keeps_its_level():
     row = next(r for r in expected_rows() if "Shelf" in r["puzzle"])
     shelf = interlock.read(REFERENCE / "puzzles" / row["puzzle"])

@@ -338,7 +338,7 @@ pub struct AnalyzeArgs {
     /// takes about the time its level takes. With --dot, or a number, the graph is asked for:
     /// only the budget counts.
     #[arg(long, value_name = "N|max|auto", default_value = "auto", value_parser = parse_kernel_budget)]
-    pub kernel_budget: KernelBudget,
+    pub kernel_budget: interlock_solver::KernelBudget,
     /// --rotations, --tolerance, --bevel: the level with quarter turns of the printed pieces.
     #[command(flatten)]
     pub turns: TurnFlags,
@@ -368,41 +368,8 @@ pub struct ClusterFlags {
     pub connect_timeout: f64,
 }
 
-/// `--kernel-budget`: a number of configurations, none (`max`), or `auto`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KernelBudget {
-    /// At most this many configurations (`None`: the whole graph).
-    Limit(Option<usize>),
-    /// [`AUTO_KERNEL_BUDGET`], and the graph dropped when it grows far beyond its level.
-    Auto,
-}
-
-/// The kernel budget of `--kernel-budget auto`.
-pub const AUTO_KERNEL_BUDGET: usize = 200_000;
-
-impl KernelBudget {
-    /// The solver's kernel budget and growth factor; `asked` when the graph itself is wanted
-    /// (graph files), so that only the budget counts.
-    pub fn solver(self, asked: bool) -> (Option<usize>, Option<interlock_solver::KernelGrowth>) {
-        match self {
-            KernelBudget::Limit(limit) => (limit, None),
-            KernelBudget::Auto if asked => (Some(AUTO_KERNEL_BUDGET), None),
-            KernelBudget::Auto => (Some(AUTO_KERNEL_BUDGET), Some(interlock_solver::KernelGrowth::DEFAULT)),
-        }
-    }
-}
-
-fn parse_kernel_budget(s: &str) -> Result<KernelBudget, String> {
-    if s.eq_ignore_ascii_case("max") {
-        return Ok(KernelBudget::Limit(None));
-    }
-    if s.eq_ignore_ascii_case("auto") {
-        return Ok(KernelBudget::Auto);
-    }
-    s.trim()
-        .parse::<usize>()
-        .map(|n| KernelBudget::Limit(Some(n)))
-        .map_err(|_| format!("{s:?}: give a number of configurations, max to build the kernel graph whole, or auto"))
+fn parse_kernel_budget(s: &str) -> Result<interlock_solver::KernelBudget, String> {
+    s.parse()
 }
 
 /// Flags shared by `design` and `modify`.
