@@ -176,6 +176,10 @@ pub struct Assemblies {
     /// it uses has one (BurrTools decides per assembly; without ranges every assembly uses
     /// every piece, so the whole problem's rule is the same thing).
     pub mirrors_per_assembly: bool,
+    /// Whether pieces of different shape entries have the same solid
+    /// ([`AssemblyProblem::shape_entries`]): they were counted as different pieces, as
+    /// BurrTools counts them.
+    pub shapes_share_solids: bool,
     /// Placements of the pieces in the target (after the symmetry breaking).
     pub placements: usize,
     /// Of those, the ones dropped before the exact cover because no assembly can use them
@@ -306,13 +310,14 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
         symmetries,
         mirrors_merged: false,
         mirrors_per_assembly: false,
+        shapes_share_solids: false,
         placements: 0,
         pruned: 0,
     };
     let Some(shapes) = placements::shapes_until(problem, &past_deadline) else {
         return Ok(stopped_in_setup(symmetry.len()));
     };
-    let classes = shapes.classes.clone();
+    let classes = &shapes.classes;
     let rule = options.rotations;
     let mirror_check = !options.keep_mirrors && rule != RotationRule::Kept && symmetry.is_mirror_symmetric();
     // Mirror classes only matter where mirror images may merge.
@@ -336,7 +341,7 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
     // target's reflections too.
     let whole_mirrors = (merge_mirrors && every_partner).then_some(mirrored.as_slice());
     let breaking = match rule {
-        RotationRule::Kept => rotations::burrtools_breaker(problem, &classes, &symmetry)
+        RotationRule::Kept => rotations::burrtools_breaker(problem, classes, &symmetry)
             .map_or(placements::Breaking::Off, |p| placements::Breaking::Orientations(p, &symmetry)),
         _ if options.break_symmetry => placements::Breaking::Placements(&symmetry, whole_mirrors),
         _ => placements::Breaking::Off,
@@ -389,6 +394,7 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
         symmetries: symmetry.len(),
         mirrors_merged: merge_mirrors,
         mirrors_per_assembly: merge_mirrors && !every_partner,
+        shapes_share_solids: shapes.share_solids(),
         placements: table.options.len(),
         pruned: alive.iter().filter(|&&a| !a).count(),
     };
@@ -406,15 +412,15 @@ pub fn assemble(problem: &AssemblyProblem, options: &AssembleOptions) -> Result<
         }
         let key = match rule {
             RotationRule::Kept => {
-                Some(canonical::fingerprint(&placements::pieces_of(&labels, &colours, &classes, problem.dims)))
+                Some(canonical::fingerprint(&placements::pieces_of(&labels, &colours, classes, problem.dims)))
             }
             _ if complete => rotations::free_canonical(
-                &placements::pieces_of(&labels, &colours, &classes, problem.dims),
+                &placements::pieces_of(&labels, &colours, classes, problem.dims),
                 mirrors,
                 &past_deadline,
             )
             .map(|k| canonical::fingerprint(&k)),
-            _ => canonical.key(&labels, &colours, &classes, mirrors, &past_deadline),
+            _ => canonical.key(&labels, &colours, classes, mirrors, &past_deadline),
         };
         let Some(key) = key else { return Flow::Stopped };
         if seen.insert(key) {

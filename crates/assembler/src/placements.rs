@@ -55,9 +55,10 @@ pub(crate) struct Shapes {
     /// list is two classes (its rule).
     pub(crate) classes: Vec<u8>,
     /// Per class (index class − 1), the distinct orientations of its first piece.
-    pub(crate) turned: Vec<Vec<Vec<Voxel>>>,
-    /// Per class, which of them is the smallest (the class's key).
-    key: Vec<usize>,
+    turned: Vec<Vec<Vec<Voxel>>>,
+    /// Per class, its solid (from 0), whatever shape entry it came from: classes of one solid
+    /// are separate shapes of a BurrTools file.
+    solid: Vec<usize>,
 }
 
 impl Shapes {
@@ -66,8 +67,21 @@ impl Shapes {
         &self.turned[usize::from(c) - 1]
     }
 
-    fn key(&self, c: u8) -> &[Voxel] {
-        &self.of_class(c)[self.key[usize::from(c) - 1]]
+    /// The solid of class `c` (from 1).
+    fn solid(&self, c: u8) -> usize {
+        self.solid[usize::from(c) - 1]
+    }
+
+    /// The classes, from 1, in order.
+    fn each_class(&self) -> impl Iterator<Item = u8> {
+        (1..=self.turned.len()).map(|c| c as u8)
+    }
+
+    /// Whether pieces of different shape entries have the same solid
+    /// ([`AssemblyProblem::shape_entries`]): then BurrTools' count and the count with them
+    /// interchangeable differ.
+    pub(crate) fn share_solids(&self) -> bool {
+        self.solid.iter().max().is_some_and(|&m| m + 1 < self.solid.len())
     }
 }
 
@@ -79,10 +93,13 @@ pub(crate) fn shape_classes(problem: &AssemblyProblem) -> Vec<u8> {
 
 /// [`Shapes`], or `None` when `stop` says so between two pieces.
 pub(crate) fn shapes_until(problem: &AssemblyProblem, stop: &dyn Fn() -> bool) -> Option<Shapes> {
-    let mut ids: FxHashMap<(u32, Vec<Voxel>), u8> = FxHashMap::default();
+    // A solid is known by its smallest orientation; a class by its shape entry and solid.
+    let mut solids: FxHashMap<Vec<Voxel>, usize> = FxHashMap::default();
+    let mut ids: FxHashMap<(u32, usize), u8> = FxHashMap::default();
     // Copies given as the same cells (BurrTools' counts) are not turned again.
     let mut given: FxHashMap<(u32, Vec<Voxel>), u8> = FxHashMap::default();
-    let mut shapes = Shapes { classes: Vec::with_capacity(problem.pieces.len()), turned: Vec::new(), key: Vec::new() };
+    let mut shapes =
+        Shapes { classes: Vec::with_capacity(problem.pieces.len()), turned: Vec::new(), solid: Vec::new() };
     for p in 0..problem.pieces.len() {
         if stop() {
             return None;
@@ -94,27 +111,18 @@ pub(crate) fn shapes_until(problem: &AssemblyProblem, stop: &dyn Fn() -> bool) -
             continue;
         }
         let turned = orientations(&cells);
-        let key = (0..turned.len()).min_by(|&a, &b| turned[a].cmp(&turned[b])).unwrap_or(0);
+        let next_solid = solids.len();
+        let solid = *solids.entry(turned.iter().min().cloned().unwrap_or_default()).or_insert(next_solid);
         let next = ids.len() as u8 + 1;
-        let c = *ids.entry((entry, turned.get(key).cloned().unwrap_or_default())).or_insert(next);
+        let c = *ids.entry((entry, solid)).or_insert(next);
         if c == next {
             shapes.turned.push(turned);
-            shapes.key.push(key);
+            shapes.solid.push(solid);
         }
         given.insert((entry, cells), c);
         shapes.classes.push(c);
     }
     Some(shapes)
-}
-
-/// Whether pieces of different shape entries have the same solid ([`AssemblyProblem::shape_entries`]):
-/// then BurrTools' count and the count with them interchangeable differ.
-pub(crate) fn shapes_share_solids(problem: &AssemblyProblem) -> bool {
-    if problem.shape_entries.is_empty() {
-        return false;
-    }
-    let distinct = |p: &AssemblyProblem| shapes_until(p, &|| false).map(|s| s.turned.len());
-    distinct(problem) != distinct(&AssemblyProblem { shape_entries: Vec::new(), ..problem.clone() })
 }
 
 /// The exact-cover options (see [`crate::counted`]): items `1..=S` the pieces that occur once
@@ -399,38 +407,32 @@ pub(crate) fn image(voxels: &[Voxel], t: usize, flip: bool, shift: Cell) -> Vec<
 /// the problem).
 /// `None` when `stop` says so between two pieces.
 pub(crate) fn mirror_classes(problem: &AssemblyProblem, shapes: &Shapes, stop: &dyn Fn() -> bool) -> Option<Vec<u8>> {
-    let classes = &shapes.classes;
     // Per class: copies, and how many of them an assembly may leave out.
     let mut count: FxHashMap<u8, (usize, usize)> = FxHashMap::default();
-    // One piece of each class stands for it (the others have the same orientations).
-    let mut first_of: FxHashMap<u8, usize> = FxHashMap::default();
-    for (p, &c) in classes.iter().enumerate() {
+    for (p, &c) in shapes.classes.iter().enumerate() {
         let n = count.entry(c).or_default();
         n.0 += 1;
         n.1 += usize::from(problem.skippable.get(p).copied().unwrap_or(false));
-        first_of.entry(c).or_insert(p);
     }
-    let mut standing: Vec<(u8, usize)> = first_of.into_iter().collect();
-    standing.sort_unstable();
     // Several classes may share a solid (separate shapes of a BurrTools file): the k-th class
-    // of a solid pairs with the k-th class of its image, so an achiral class is its own image
-    // and the pairing is one to one. A class's image is the solid among whose orientations
-    // the mirrored piece is.
-    let top = classes.iter().copied().max().unwrap_or(0) as usize;
-    let mut out = vec![0u8; top + 1];
-    for &(c, p) in &standing {
+    // of a solid pairs with the k-th class of its image's solid, so an achiral class is its own
+    // image and the pairing is one to one. The image's solid is the one among whose
+    // orientations the mirrored class is.
+    let of_solid = |solid: usize| shapes.each_class().filter(move |&d| shapes.solid(d) == solid);
+    let mut out = vec![0u8; shapes.turned.len() + 1];
+    for c in shapes.each_class() {
         if stop() {
             return None;
         }
-        let image = normalised(voxels(problem, p).into_iter().map(|(v, k)| (mirror(v), k)).collect());
-        let images: Vec<u8> = standing
-            .iter()
-            .map(|&(d, _)| d)
-            .filter(|&d| shapes.key(d).len() == image.len() && shapes.of_class(d).contains(&image))
-            .collect();
-        let rank = standing.iter().filter(|&&(d, _)| shapes.key(d) == shapes.key(c)).position(|&(d, _)| d == c);
-        let partner = rank.and_then(|r| images.get(r)).copied();
-        out[c as usize] = partner.filter(|m| count.get(m) == count.get(&c)).unwrap_or(0);
+        let first = &shapes.of_class(c)[0];
+        let image = normalised(first.iter().map(|&(v, k)| (mirror(v), k)).collect());
+        let image_solid = shapes
+            .each_class()
+            .find(|&d| shapes.of_class(d)[0].len() == image.len() && shapes.of_class(d).contains(&image))
+            .map(|d| shapes.solid(d));
+        let rank = of_solid(shapes.solid(c)).position(|d| d == c);
+        let partner = image_solid.zip(rank).and_then(|(solid, r)| of_solid(solid).nth(r));
+        out[usize::from(c)] = partner.filter(|m| count.get(m) == count.get(&c)).unwrap_or(0);
     }
     Some(out)
 }

@@ -132,7 +132,7 @@ pub fn count_assemblies(
         MirrorRule::None
     };
     // Several shapes with the same solid: also the count with them interchangeable.
-    let shares = crate::placements::shapes_share_solids(problem);
+    let shares = found.shapes_share_solids;
     let merged = if shares {
         let plain = AssemblyProblem { shape_entries: Vec::new(), ..problem.clone() };
         crate::assemble(&plain, options).ok().filter(|f| f.is_complete()).map(|f| f.assemblies.len())
