@@ -41,6 +41,7 @@ mod error;
 mod expand;
 mod expander;
 mod interlocking;
+mod kernel_budget;
 mod kernel_graph;
 mod level;
 mod movement_cache;
@@ -57,76 +58,13 @@ pub use error::SolveError;
 pub use expand::Removal;
 pub use expander::Expander;
 pub use interlocking::LockState;
+pub use kernel_budget::{AUTO_KERNEL_BUDGET, KernelBudget, KernelGrowth};
 pub use kernel_graph::{KernelGraph, KernelStats, MazeStats};
 pub use level::LevelSearch;
 pub use plan::{Plan, PlanStep};
 pub use play::{IllegalMove, MAX_DISTANCE, MoveOutcome};
 pub use search::{NodeId, SearchGraph};
 
-/// When a kernel graph is not worth building ([`SolverOptions::kernel_growth`]): once the first
-/// removal is met with n configurations created, the graph may grow to max(`factor`·n,
-/// `floor`) configurations, no further.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct KernelGrowth {
-    /// How many times the configurations the level needed.
-    pub factor: usize,
-    /// The fewest configurations allowed whatever the level needed: below this a kernel graph
-    /// costs milliseconds.
-    pub floor: usize,
-}
-
-/// How much of the kernel graph an analysis builds, as `analyze --kernel-budget` and Python's
-/// `analyze(kernel_budget=)` say it: a number of configurations, the whole graph (`max`), or
-/// `auto`: [`AUTO_KERNEL_BUDGET`] with [`KernelGrowth::DEFAULT`] unless the graph itself is asked
-/// for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KernelBudget {
-    /// At most this many configurations (`None`: the whole graph).
-    Limit(Option<usize>),
-    /// [`AUTO_KERNEL_BUDGET`], and the graph dropped when it grows far beyond its level.
-    Auto,
-}
-
-/// The kernel budget of [`KernelBudget::Auto`].
-pub const AUTO_KERNEL_BUDGET: usize = 200_000;
-
-impl KernelBudget {
-    /// [`SolverOptions::kernel_budget`] and [`SolverOptions::kernel_growth`]; `asked` when the
-    /// graph itself is wanted (graph files), so that only the budget counts.
-    pub fn solver(self, asked: bool) -> (Option<usize>, Option<KernelGrowth>) {
-        match self {
-            KernelBudget::Limit(limit) => (limit, None),
-            KernelBudget::Auto if asked => (Some(AUTO_KERNEL_BUDGET), None),
-            KernelBudget::Auto => (Some(AUTO_KERNEL_BUDGET), Some(KernelGrowth::DEFAULT)),
-        }
-    }
-}
-
-impl std::str::FromStr for KernelBudget {
-    type Err = String;
-
-    /// `max`, `auto` or a number of configurations.
-    fn from_str(s: &str) -> Result<KernelBudget, String> {
-        match s.trim() {
-            m if m.eq_ignore_ascii_case("max") => Ok(KernelBudget::Limit(None)),
-            a if a.eq_ignore_ascii_case("auto") => Ok(KernelBudget::Auto),
-            n => n.parse::<usize>().map(|n| KernelBudget::Limit(Some(n))).map_err(|_| {
-                format!("{s:?}: give a number of configurations, max to build the kernel graph whole, or auto")
-            }),
-        }
-    }
-}
-
-impl KernelGrowth {
-    /// What `analyze` uses unless the graph is asked for: 4 times what the level needed, at
-    /// least 10000 configurations.
-    pub const DEFAULT: KernelGrowth = KernelGrowth { factor: 4, floor: 10_000 };
-
-    /// The most configurations a graph whose first removal came with `at_level` may have.
-    pub fn limit(self, at_level: usize) -> usize {
-        at_level.saturating_mul(self.factor).max(self.floor)
-    }
-}
 pub use shapes::MAX_SOLVER_DIM;
 
 use std::sync::Arc;
@@ -411,10 +349,7 @@ impl Solver {
         level: Option<usize>,
         budget: &mut Budget,
     ) -> Analysis {
-        let groups = &self.options.groups;
-        let disassembly = kernel
-            .nearest_target()
-            .map(|t| disassembly::disassemble(&mut self.cache, &mut self.ws, budget, kernel.graph(), t, groups));
+        let disassembly = self.disassemble_within(&kernel, budget);
         Analysis { lock_state, kernel, level, disassembly }
     }
 
@@ -422,9 +357,14 @@ impl Solver {
     /// a fresh budget; `None` when nothing can be removed.
     pub fn disassemble(&mut self, kernel: &KernelGraph) -> Option<Disassembly> {
         let mut budget = Budget::new(&self.options);
+        self.disassemble_within(kernel, &mut budget)
+    }
+
+    /// [`Solver::disassemble`] within what is left of `budget`.
+    fn disassemble_within(&mut self, kernel: &KernelGraph, budget: &mut Budget) -> Option<Disassembly> {
         let t = kernel.nearest_target()?;
         let groups = &self.options.groups;
-        Some(disassembly::disassemble(&mut self.cache, &mut self.ws, &mut budget, kernel.graph(), t, groups))
+        Some(disassembly::disassemble(&mut self.cache, &mut self.ws, budget, kernel.graph(), t, groups))
     }
 
     /// The level alone, from a breadth-first search that stops at the first removal and holds
@@ -461,19 +401,24 @@ impl Solver {
     /// # Errors
     /// As [`Solver::analyze_path`].
     pub fn level_and_disassembly(&mut self) -> Result<(Option<usize>, Option<Disassembly>), SolveError> {
-        // The lock state is not computed; the analysis's is a stand-in, dropped here.
-        let a = self.path_analysis(LockState::DeadLock)?;
-        Ok((a.level, a.disassembly))
+        let mut budget = Budget::new(&self.options);
+        let (kernel, level) = self.path_kernel(&mut budget)?;
+        Ok((level, self.disassemble_within(&kernel, &mut budget)))
     }
 
     /// [`Solver::analyze_path`] with the lock state already known.
     fn path_analysis(&mut self, lock_state: LockState) -> Result<Analysis, SolveError> {
         let mut budget = Budget::new(&self.options);
+        let (kernel, level) = self.path_kernel(&mut budget)?;
+        Ok(self.complete(lock_state, kernel, level, &mut budget))
+    }
+
+    /// The path of the search to the first removal as a (truncated) kernel graph, and the level.
+    fn path_kernel(&mut self, budget: &mut Budget) -> Result<(KernelGraph, Option<usize>), SolveError> {
         let (pieces, offsets) = self.assembled();
-        let (found, path) = level::first_removal_path(&mut self.cache, &mut self.ws, &pieces, &offsets, &mut budget)?;
+        let (found, path) = level::first_removal_path(&mut self.cache, &mut self.ws, &pieces, &offsets, budget)?;
         let (path, removal) = path.map_or_else(|| (vec![offsets.clone()], None), |(p, r)| (p, Some(r)));
-        let kernel = KernelGraph::new(search::SearchGraph::from_path(pieces, &path, removal));
-        Ok(self.complete(lock_state, kernel, found.level, &mut budget))
+        Ok((KernelGraph::new(search::SearchGraph::from_path(pieces, &path, removal)), found.level))
     }
 
     /// Lock state, kernel graph, level, complete disassembly and plan.
