@@ -120,7 +120,7 @@ impl XmPuzzle {
     /// The `.puz` labels the comment gives the placements of problem 1 (see
     /// [`XmPuzzle::from_puzzle`]), when it gives each of 1..=`placed` once.
     fn labels_in_comment(&self, placed: usize) -> Option<Vec<u8>> {
-        let line = self.comment.as_deref()?.lines().find_map(|l| l.trim().strip_prefix(LABELS_TAG))?;
+        let line = self.tagged_line(LABELS_TAG)?;
         let labels: Vec<u8> = line.split_whitespace().map(str::parse).collect::<Result<_, _>>().ok()?;
         let mut seen = vec![false; placed + 1];
         let permutation = labels.len() == placed
@@ -130,9 +130,14 @@ impl XmPuzzle {
         permutation.then_some(labels)
     }
 
+    /// The rest of the comment's line that starts with `tag` (what Interlock writes there).
+    fn tagged_line(&self, tag: &str) -> Option<&str> {
+        self.comment.as_deref()?.lines().find_map(|l| l.trim().strip_prefix(tag))
+    }
+
     /// The voxel size the comment carries, if it does.
     pub fn voxel_size(&self) -> Option<[f64; 3]> {
-        let line = self.comment.as_deref()?.lines().find_map(|l| l.trim().strip_prefix(VOXEL_SIZE_TAG))?;
+        let line = self.tagged_line(VOXEL_SIZE_TAG)?;
         let v: Vec<f64> = line.split_whitespace().filter_map(|w| w.parse().ok()).collect();
         (v.len() == 3 && v.iter().all(|x| x.is_finite() && *x > 0.0)).then(|| [v[0], v[1], v[2]])
     }
