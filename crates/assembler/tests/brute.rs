@@ -36,6 +36,12 @@ fn normalised(mut cells: Vec<Cell>) -> Vec<Cell> {
     cells
 }
 
+/// Whether `a` turns into `b` (both moved to the origin).
+pub fn same_solid(a: &[Cell], b: &[Cell]) -> bool {
+    let b = normalised(b.to_vec());
+    (0..24).any(|t| normalised(a.iter().map(|&c| rotate(t, c)).collect()) == b)
+}
+
 impl Brute {
     /// The assembler's problem: each kind's copies in a row, those beyond its fewest skippable.
     pub fn problem(&self) -> AssemblyProblem {
@@ -66,10 +72,6 @@ impl Brute {
     /// (every assembly uses every kind), with ranges per assembly (`None` in the list: no
     /// partner, so an assembly using it keeps its mirror image apart).
     fn mirror_of(&self) -> Option<Vec<Option<usize>>> {
-        let same = |a: &[Cell], b: &[Cell]| {
-            let b = normalised(b.to_vec());
-            (0..24).any(|t| normalised(a.iter().map(|&c| rotate(t, c)).collect()) == b)
-        };
         // The k-th kind of a solid pairs with the k-th kind of its image (an achiral kind with
         // itself), among kinds of the same range.
         let partners: Vec<Option<usize>> = (0..self.kinds.len())
@@ -78,7 +80,7 @@ impl Brute {
                 let alike = |shape: &[Cell]| -> Vec<usize> {
                     (0..self.kinds.len())
                         .filter(|&j| {
-                            (self.kinds[j].1, self.kinds[j].2) == (*min, *max) && same(shape, &self.kinds[j].0)
+                            (self.kinds[j].1, self.kinds[j].2) == (*min, *max) && same_solid(shape, &self.kinds[j].0)
                         })
                         .collect()
                 };

@@ -8,6 +8,8 @@ use std::collections::BTreeSet;
 use interlock_assembler::{AssembleOptions, Assembly, AssemblyProblem, assemble};
 use interlock_model::rotate;
 
+use crate::brute::same_solid;
+
 type Cell = [i32; 3];
 
 /// The two chiral tetracubes (the screws) and a chiral pentacube with no partner among the
@@ -24,16 +26,6 @@ fn long_screw() -> Vec<Cell> {
     let mut cells = right();
     cells.push([1, 1, 2]);
     cells
-}
-
-/// Whether `a` turns into `b` (both moved to the origin).
-fn same_solid(a: &[Cell], b: &[Cell]) -> bool {
-    let normal = |cells: Vec<Cell>| {
-        let lo = [0, 1, 2].map(|k| cells.iter().map(|c| c[k]).min().unwrap_or(0));
-        cells.into_iter().map(|c| [0, 1, 2].map(|k| c[k] - lo[k])).collect::<BTreeSet<Cell>>()
-    };
-    let target = normal(b.to_vec());
-    (0..24).any(|t| normal(a.iter().map(|&c| rotate(t, c)).collect()) == target)
 }
 
 /// The number of orbits of `kept` (every assembly once per orbit under the box's rotations)

@@ -6,6 +6,13 @@ use serde_json::Value;
 
 use crate::util::{arg, file, interlock};
 
+/// `interlock assemble --json FILE` in `dir`, which must succeed: its record.
+fn assembled(dir: &std::path::Path, file: &str) -> Value {
+    let run = interlock(dir, &["assemble", "--json", file]);
+    assert_eq!(run.code, 0, "{file}: {}", run.stderr);
+    serde_json::from_str(run.stdout.trim()).expect("JSON")
+}
+
 #[test]
 fn puz_to_xmpuzzle_and_back_keeps_the_puzzle_and_its_level() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -80,9 +87,7 @@ fn burrtools_ranges_mirror_rule_and_latin1_are_read_as_burrtools_means_them() {
 <comment>caf\u{e9}</comment></puzzle>";
     let latin1: Vec<u8> = xml.chars().map(|c| c as u8).collect();
     file(d, "r.xmpuzzle", &latin1);
-    let run = interlock(d, &["assemble", "--json", "r.xmpuzzle"]);
-    assert_eq!(run.code, 0, "{}", run.stderr);
-    let r: Value = serde_json::from_str(run.stdout.trim()).expect("JSON");
+    let r = assembled(d, "r.xmpuzzle");
     assert_eq!(r["assemblies"], 2, "{r}");
     assert_eq!(r["solutions"], 2, "both come apart: {r}");
     assert_eq!(r["mirror_rule"], "merged");
@@ -118,19 +123,15 @@ fn pair_colours_count_from_zero_as_burrtools_writes_them() {
         )
     };
     file(d, "swap.xmpuzzle", xml("<pair piece=\"0\" result=\"1\"/><pair piece=\"1\" result=\"0\"/>").as_bytes());
-    let run = interlock(d, &["assemble", "--json", "swap.xmpuzzle"]);
-    assert_eq!(run.code, 0, "{}", run.stderr);
-    let r: Value = serde_json::from_str(run.stdout.trim()).expect("JSON");
+    let r = assembled(d, "swap.xmpuzzle");
     assert_eq!(r["assemblies"], 1, "{r}");
     // The same colours into the same colours (`0 0`, `1 1`): one assembly too, cube 1 first; and
     // with no pair at all no custom colour may go anywhere custom: none.
     file(d, "same.xmpuzzle", xml("<pair piece=\"0\" result=\"0\"/><pair piece=\"1\" result=\"1\"/>").as_bytes());
-    let r: Value =
-        serde_json::from_str(interlock(d, &["assemble", "--json", "same.xmpuzzle"]).stdout.trim()).expect("JSON");
+    let r = assembled(d, "same.xmpuzzle");
     assert_eq!(r["assemblies"], 1, "{r}");
     file(d, "none.xmpuzzle", xml("").as_bytes());
-    let r: Value =
-        serde_json::from_str(interlock(d, &["assemble", "--json", "none.xmpuzzle"]).stdout.trim()).expect("JSON");
+    let r = assembled(d, "none.xmpuzzle");
     assert_eq!(r["assemblies"], 0, "{r}");
     // Which cube lands where: converted, the first cell holds the cube coloured 2 in the swap.
     let run = interlock(d, &["convert", "swap.xmpuzzle", "swap.puz"]);
@@ -165,15 +166,12 @@ fn the_same_solid_as_two_shapes_is_two_pieces_as_burrtools_counts() {
         "two.xmpuzzle",
         xml("<shape id=\"1\" count=\"1\"/><shape id=\"2\" count=\"1\"/><shape id=\"3\" count=\"1\"/>").as_bytes(),
     );
-    let run = interlock(d, &["assemble", "--json", "two.xmpuzzle"]);
-    assert_eq!(run.code, 0, "{}", run.stderr);
-    let r: Value = serde_json::from_str(run.stdout.trim()).expect("JSON");
+    let r = assembled(d, "two.xmpuzzle");
     assert_eq!((r["assemblies"].as_u64(), r["identical_rule"].as_str()), (Some(3), Some("separate")), "{r}");
     assert_eq!(r["assemblies_identical_merged"], 2, "{r}");
     // One shape with two copies: interchangeable, as BurrTools has them too.
     file(d, "one.xmpuzzle", xml("<shape id=\"1\" count=\"1\"/><shape id=\"2\" count=\"2\"/>").as_bytes());
-    let r: Value =
-        serde_json::from_str(interlock(d, &["assemble", "--json", "one.xmpuzzle"]).stdout.trim()).expect("JSON");
+    let r = assembled(d, "one.xmpuzzle");
     assert_eq!((r["assemblies"].as_u64(), r["identical_rule"].as_str()), (Some(2), Some("merged")), "{r}");
     assert_eq!(r["assemblies_identical_merged"], Value::Null);
     // `convert` writes identical pieces as one shape with a count, so BurrTools (and the count
@@ -185,11 +183,7 @@ fn the_same_solid_as_two_shapes_is_two_pieces_as_burrtools_counts() {
         .expect("a puzzle");
     file(d, "dominoes.puz", interlock_model::puzzle_to_string(&puz).as_bytes());
     assert_eq!(interlock(d, &["convert", "dominoes.puz", "dominoes.xmpuzzle"]).code, 0);
-    let counts: Vec<Value> = ["dominoes.puz", "dominoes.xmpuzzle"]
-        .iter()
-        .map(|f| serde_json::from_str(interlock(d, &["assemble", "--json", f]).stdout.trim()).expect("JSON"))
-        .collect();
-    for r in &counts {
+    for r in ["dominoes.puz", "dominoes.xmpuzzle"].map(|f| assembled(d, f)) {
         assert_eq!((r["assemblies"].as_u64(), r["identical_rule"].as_str()), (Some(2), Some("merged")), "{r}");
     }
     let xm = interlock_xmpuzzle::read_xmpuzzle(&std::fs::read(d.join("dominoes.xmpuzzle")).expect("written"))
