@@ -193,7 +193,7 @@ fn a_design_on_three_processes_writes_the_puzzle_one_process_with_two_workers_wr
     let v = cube5();
     let design = |processes: &str, workers: &str, out: &str| {
         let mut args = vec!["cluster", "--processes", processes, "--workers", workers, "--", "design", &v];
-        args.extend(["--pieces", "4", "--level", "12", "--seed", "3", "--time-limit", "300", "--quiet", "--out", out]);
+        args.extend(["--pieces", "4", "--level", "12", "--seed", "2", "--time-limit", "300", "--quiet", "--out", out]);
         interlock(dir.path(), &args)
     };
     let (a, b) = (design("1", "2", "a"), design("3", "1", "b"));

@@ -333,7 +333,8 @@ fn a_design_for_a_big_or_a_small_kernel_graph() {
     let dir = tempfile::tempdir().expect("tempdir");
     let d = dir.path();
     let cube5 = cube(5);
-    for (goal, bound, seed) in [("big", "300", "1"), ("big", "300", "2"), ("small", "15", "1"), ("small", "15", "3")] {
+    // One seed of the slow goal (the design bench measures more); two of the quick one.
+    for (goal, bound, seed) in [("big", "300", "1"), ("small", "15", "1"), ("small", "15", "3")] {
         let mut args = vec!["design", &cube5, "--pieces", "4", "--level", "8", "--graph", goal];
         args.extend(["--graph-nodes", bound, "--seed", seed, "--time-limit", "120", "--quiet"]);
         let mut puzzles = Vec::new();

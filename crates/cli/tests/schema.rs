@@ -1,6 +1,7 @@
 //! The JSON Schemas in docs/schema: up to date with the types that write the documents (as
 //! `interlock schema` generates them), and every kind of document, made for real by the
-//! binary, the viewer and the studio, validates against its schema.
+//! binary, the viewer and the studio, validates against its schema (checked by python-jsonschema
+//! through `scripts/check_schemas.py`).
 
 use std::collections::BTreeSet;
 use std::io::{Read, Write};
@@ -34,27 +35,58 @@ fn the_committed_schemas_are_the_generated_ones() {
     }
 }
 
-/// Validates documents against the committed schemas, remembering which schemas were used.
+/// Collects the documents to validate against the committed schemas, remembering which schemas
+/// were used; `validate` checks them all at once with python-jsonschema
+/// (`scripts/check_schemas.py`), a validator written apart from the code that makes the schemas.
+/// (A Rust validator, the `jsonschema` crate, brought 53 crates and about a minute of CI's cold
+/// build for this one test.)
 struct Checker {
     used: BTreeSet<String>,
+    documents: tempfile::TempDir,
 }
 
 impl Checker {
+    fn new() -> Checker {
+        Checker { used: BTreeSet::new(), documents: tempfile::tempdir().expect("tempdir") }
+    }
+
     fn check(&mut self, schema: &str, document: &Value) {
-        let text = std::fs::read_to_string(committed().join(schema)).unwrap_or_else(|e| panic!("{schema}: {e}"));
-        let schema_value: Value = serde_json::from_str(&text).expect("a schema is JSON");
-        let validator = jsonschema::validator_for(&schema_value).unwrap_or_else(|e| panic!("{schema}: {e}"));
-        let errors: Vec<String> =
-            validator.iter_errors(document).map(|e| format!("{} at {}", e, e.instance_path)).collect();
-        assert!(errors.is_empty(), "{schema}: {errors:?}\n{document}");
-        // A schema that takes anything would pass every document: each must refuse a number.
-        assert!(!validator.is_valid(&json!(12345)), "{schema} takes anything");
+        assert!(committed().join(schema).is_file(), "no schema {schema} for {document}");
+        let name = format!("{:03}--{schema}", self.documents.path().read_dir().expect("lists").count());
+        std::fs::write(self.documents.path().join(name), document.to_string()).expect("written");
         self.used.insert(schema.to_string());
     }
 
     fn check_text(&mut self, schema: &str, text: &str) {
         let value: Value = serde_json::from_str(text).unwrap_or_else(|e| panic!("{schema}: not JSON ({e}): {text}"));
         self.check(schema, &value);
+    }
+
+    /// Runs the validator on every document collected. Without python3 and its jsonschema the
+    /// validation is skipped and said so, unless `INTERLOCK_REQUIRE_SCHEMA_CHECK` is set (CI
+    /// sets it, so that there it cannot be skipped).
+    fn validate(self) {
+        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/check_schemas.py");
+        let has_validator = std::process::Command::new("python3")
+            .args(["-c", "import jsonschema"])
+            .output()
+            .is_ok_and(|o| o.status.success());
+        if !has_validator {
+            let required = std::env::var_os("INTERLOCK_REQUIRE_SCHEMA_CHECK").is_some();
+            assert!(!required, "INTERLOCK_REQUIRE_SCHEMA_CHECK is set, but python3 cannot import jsonschema");
+            eprintln!("skipped: the documents are not validated (python3 -m pip install jsonschema)");
+            return;
+        }
+        let run = std::process::Command::new("python3")
+            .arg(&script)
+            .arg(committed())
+            .arg(self.documents.path())
+            .output()
+            .expect("python3 runs");
+        let (stdout, stderr) = (String::from_utf8_lossy(&run.stdout), String::from_utf8_lossy(&run.stderr));
+        assert!(run.status.success(), "the documents do not follow their schemas:\n{stdout}{stderr}");
+        let count = self.documents.path().read_dir().expect("lists").count();
+        assert!(stderr.contains(&format!("{count} documents against {} schemas", self.used.len())), "{stderr}");
     }
 }
 
@@ -113,7 +145,7 @@ const CUBE_OBJ: &str = "v 0 0 0\nv 2 0 0\nv 2 2 0\nv 0 2 0\nv 0 0 2\nv 2 0 2\nv 
 fn every_document_validates_against_its_schema() {
     let dir = tempfile::tempdir().expect("tempdir");
     let d = dir.path();
-    let mut checker = Checker { used: BTreeSet::new() };
+    let mut checker = Checker::new();
     let reference = interlock_testkit::reference_dir();
     let row = &interlock_testkit::expected_rows()[0];
     let puz = arg(&row.path());
@@ -247,4 +279,5 @@ fn every_document_validates_against_its_schema() {
 
     let unused: Vec<String> = names(&committed()).difference(&checker.used).cloned().collect();
     assert!(unused.is_empty(), "no document of these was checked: {unused:?}");
+    checker.validate();
 }

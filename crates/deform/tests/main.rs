@@ -50,7 +50,11 @@ fn bad_sizes_are_refused() {
 fn deforming_the_cow_empties_empty_voxels_and_keeps_filled_ones() {
     use interlock_deform::{DeformOptions, deform_best};
     let cow = read_mesh(&reference_mesh("Cow_after_optimization")).expect("cow");
-    let v = voxelize(&cow, &VoxelizeOptions::new(GridSize::Dims([4, 7, 8]))).expect("voxelises");
+    // The search at 5 lattice points per voxel (the default is 10, and takes twice as long):
+    // what is tested here is the deformation of the voxelisation found.
+    let mut options = VoxelizeOptions::new(GridSize::Dims([4, 7, 8]));
+    options.lattice_per_voxel = 5;
+    let v = voxelize(&cow, &options).expect("voxelises");
     let d = deform_best(&cow, &v, &DeformOptions::default(), &[0.05, 0.15], 6).expect("deforms");
     assert!(d.stats.max_empty <= 0.02, "{:?}", d.stats);
     assert!(d.stats.min_filled >= 0.25, "{:?}", d.stats);
