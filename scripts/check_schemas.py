@@ -7,7 +7,8 @@
 Every file in DOCUMENT_DIR is named `<anything>--<schema file name>` (for example
 `007--analyze.schema.json`) and holds one document, validated against SCHEMA_DIR/<schema file name>.
 Each schema used must also refuse a bare number, so that a schema that takes anything cannot pass.
-Prints one line per problem and exits 1 if there is any, 0 otherwise (2 for bad arguments).
+Prints one line per problem and exits 1 if there is any, 0 otherwise (2 for bad arguments, 3
+when jsonschema is not installed).
 
 The `schema` test of the CLI writes the documents the binary, the viewer and the studio really
 produce and runs this script: the validator is python-jsonschema, written apart from the Rust code
@@ -17,10 +18,13 @@ import json
 import sys
 from pathlib import Path
 
-import jsonschema
-
 
 def main(argv):
+    try:
+        import jsonschema
+    except ImportError:
+        print("check_schemas.py needs jsonschema: python3 -m pip install jsonschema", file=sys.stderr)
+        return 3
     if len(argv) != 3:
         print("usage: python3 scripts/check_schemas.py SCHEMA_DIR DOCUMENT_DIR", file=sys.stderr)
         return 2

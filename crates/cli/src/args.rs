@@ -337,7 +337,7 @@ pub struct AnalyzeArgs {
     /// 10000) is not built (`"beyond_level"`), so a high-level puzzle whose kernel graph is huge
     /// takes about the time its level takes. With --dot, or a number, the graph is asked for:
     /// only the budget counts.
-    #[arg(long, value_name = "N|max|auto", default_value = "auto", value_parser = parse_kernel_budget)]
+    #[arg(long, value_name = "N|max|auto", default_value = "auto")]
     pub kernel_budget: interlock_solver::KernelBudget,
     /// --rotations, --tolerance, --bevel: the level with quarter turns of the printed pieces.
     #[command(flatten)]
@@ -366,10 +366,6 @@ pub struct ClusterFlags {
     /// How long a --cluster process waits for the others to connect.
     #[arg(long, value_name = "SECONDS", default_value_t = 60.0, requires = "hostfile", value_parser = parse_seconds)]
     pub connect_timeout: f64,
-}
-
-fn parse_kernel_budget(s: &str) -> Result<interlock_solver::KernelBudget, String> {
-    s.parse()
 }
 
 /// Flags shared by `design` and `modify`.

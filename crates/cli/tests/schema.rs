@@ -43,17 +43,19 @@ fn the_committed_schemas_are_the_generated_ones() {
 struct Checker {
     used: BTreeSet<String>,
     documents: tempfile::TempDir,
+    written: usize,
 }
 
 impl Checker {
     fn new() -> Checker {
-        Checker { used: BTreeSet::new(), documents: tempfile::tempdir().expect("tempdir") }
+        Checker { used: BTreeSet::new(), documents: tempfile::tempdir().expect("tempdir"), written: 0 }
     }
 
     fn check(&mut self, schema: &str, document: &Value) {
         assert!(committed().join(schema).is_file(), "no schema {schema} for {document}");
-        let name = format!("{:03}--{schema}", self.documents.path().read_dir().expect("lists").count());
+        let name = format!("{:03}--{schema}", self.written);
         std::fs::write(self.documents.path().join(name), document.to_string()).expect("written");
+        self.written += 1;
         self.used.insert(schema.to_string());
     }
 
@@ -62,31 +64,26 @@ impl Checker {
         self.check(schema, &value);
     }
 
-    /// Runs the validator on every document collected. Without python3 and its jsonschema the
-    /// validation is skipped and said so, unless `INTERLOCK_REQUIRE_SCHEMA_CHECK` is set (CI
-    /// sets it, so that there it cannot be skipped).
+    /// Runs the validator on every document collected. Without python3 and its jsonschema (the
+    /// script exits 3) the validation is skipped and said so, unless
+    /// `INTERLOCK_REQUIRE_SCHEMA_CHECK` is set (CI sets it, so that there it cannot be skipped).
     fn validate(self) {
         let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/check_schemas.py");
-        let has_validator = std::process::Command::new("python3")
-            .args(["-c", "import jsonschema"])
-            .output()
-            .is_ok_and(|o| o.status.success());
-        if !has_validator {
-            let required = std::env::var_os("INTERLOCK_REQUIRE_SCHEMA_CHECK").is_some();
-            assert!(!required, "INTERLOCK_REQUIRE_SCHEMA_CHECK is set, but python3 cannot import jsonschema");
-            eprintln!("skipped: the documents are not validated (python3 -m pip install jsonschema)");
-            return;
-        }
-        let run = std::process::Command::new("python3")
-            .arg(&script)
-            .arg(committed())
-            .arg(self.documents.path())
-            .output()
-            .expect("python3 runs");
+        let run =
+            std::process::Command::new("python3").arg(&script).arg(committed()).arg(self.documents.path()).output();
+        let required = std::env::var_os("INTERLOCK_REQUIRE_SCHEMA_CHECK").is_some();
+        let run = match run {
+            Ok(run) if run.status.code() != Some(3) => run,
+            _ => {
+                assert!(!required, "INTERLOCK_REQUIRE_SCHEMA_CHECK is set, but python3 cannot import jsonschema");
+                eprintln!("skipped: the documents are not validated (python3 -m pip install jsonschema)");
+                return;
+            }
+        };
         let (stdout, stderr) = (String::from_utf8_lossy(&run.stdout), String::from_utf8_lossy(&run.stderr));
         assert!(run.status.success(), "the documents do not follow their schemas:\n{stdout}{stderr}");
-        let count = self.documents.path().read_dir().expect("lists").count();
-        assert!(stderr.contains(&format!("{count} documents against {} schemas", self.used.len())), "{stderr}");
+        let summary = format!("{} documents against {} schemas", self.written, self.used.len());
+        assert!(stderr.contains(&summary), "{stderr}");
     }
 }
 
