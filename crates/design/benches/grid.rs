@@ -25,7 +25,8 @@
 //!
 //! All but `table2max`, `table2plus` and `records` run by default. `INTERLOCK_BENCH_SECONDS` caps every case
 //! (records: 600 s for Table 2, 60 s for the figures); `INTERLOCK_BENCH_FILTER` keeps the cases
-//! whose label contains it; `INTERLOCK_BENCH_PARALLEL=N` runs N cases at once, one thread each.
+//! whose label, after `K<pieces> `, contains it (`K5 tbl_2_cubes_compare/Cube_4x4x4` is one
+//! Table 2 cell); `INTERLOCK_BENCH_PARALLEL=N` runs N cases at once, one thread each.
 
 use std::time::Duration;
 
@@ -208,7 +209,7 @@ fn main() {
     }
     cases.extend(graph_cases);
     if let Ok(filter) = std::env::var("INTERLOCK_BENCH_FILTER") {
-        cases.retain(|c| c.label.contains(&filter));
+        cases.retain(|c| format!("K{} {}", c.pieces, c.label).contains(&filter));
     }
     if std::env::args().any(|a| a == "--test") {
         // `cargo test --benches`: the cases load; nothing is run.

@@ -57,7 +57,27 @@ fn propose(puzzle: &Puzzle, rng: &mut impl Rng) -> Option<Puzzle> {
     Puzzle::new(dims, puzzle.voxel_size(), next).ok()
 }
 
-/// One round: chain `i` walks `steps_per_round` proposals from `chains[i]`, keeping each one
+/// One [`propose`]d hand-over in this many tries a second one on top, and the pair is evaluated
+/// once (most draws are not moves, so on the 5×5×5 K4 puzzle about one neighbour in 19 hands
+/// over two voxels). Between two good puzzles every single hand-over may be invalid (a piece no
+/// longer interlocks, a group slides out) or lower, and a chain that takes one voxel at a time
+/// cannot cross them. On the 4×4×4 cube with K5, aiming at level 12 for 300 s on one core,
+/// seeds 1–8 reach it 2 times with single hand-overs only and 7 times with one in four double
+/// (docs/notes/design.md §4).
+const DOUBLE_MOVE_ONE_IN: u32 = 4;
+
+/// A neighbouring puzzle for Modify: one [`propose`]d hand-over or, one time in
+/// [`DOUBLE_MOVE_ONE_IN`], two in a row (the puzzle between them need not be valid, only made of
+/// connected pieces of fair sizes). `None` when a draw is not such a move.
+fn neighbour(puzzle: &Puzzle, rng: &mut impl Rng) -> Option<Puzzle> {
+    let first = propose(puzzle, rng)?;
+    if rng.random_range(0..DOUBLE_MOVE_ONE_IN) != 0 {
+        return Some(first);
+    }
+    propose(&first, rng)
+}
+
+/// One round: chain `i` walks `steps_per_round` [`neighbour`]s from `chains[i]`, keeping each one
 /// that scores no lower. Then the better half of the chains is copied over the worse half (ties
 /// to the lower chain number), which keeps several lines of search alive while feeding the best.
 pub(crate) fn round(
@@ -77,7 +97,7 @@ pub(crate) fn round(
                 if stop.now() {
                     break;
                 }
-                let Some(cand) = propose(&cur, &mut rng) else { continue };
+                let Some(cand) = neighbour(&cur, &mut rng) else { continue };
                 evaluations.fetch_add(1, Ordering::Relaxed);
                 if let Some(s) = evaluate::complete(&mut slot, &cand, settings.budget, cur_score, stop, settings.goal) {
                     cur = cand;
@@ -140,4 +160,38 @@ pub(crate) fn best(chains: &[(Puzzle, Score)]) -> &(Puzzle, Score) {
         }
     }
     &chains[b]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every neighbour hands over at most two voxels and keeps every piece whole and within the
+    /// size bounds; some hand over two, fewer than one in [`DOUBLE_MOVE_ONE_IN`].
+    #[test]
+    fn a_neighbour_hands_over_one_voxel_or_two_and_keeps_the_pieces_whole() {
+        let row = interlock_testkit::expected_rows()
+            .into_iter()
+            .find(|r| r.name() == "Cube_5x5x5_E1_K4_L16.puz")
+            .expect("the 5×5×5 K4 puzzle");
+        let puzzle = interlock_model::read_puzzle(&row.path()).expect("reads");
+        let average = puzzle.filled_voxels() as f64 / puzzle.num_pieces() as f64;
+        let mut rng = stream(7, &[1]);
+        let mut changed_counts = [0usize; 3];
+        for _ in 0..20_000 {
+            let Some(n) = neighbour(&puzzle, &mut rng) else { continue };
+            let changed = puzzle.labels().iter().zip(n.labels()).filter(|(a, b)| a != b).count();
+            assert!(changed <= 2, "{changed} voxels changed hands");
+            assert!(n.disconnected_pieces().is_empty(), "a piece fell apart");
+            assert_eq!(n.filled_voxels(), puzzle.filled_voxels(), "the shape changed");
+            for (size, before) in n.piece_sizes().into_iter().zip(puzzle.piece_sizes()) {
+                let bound = average * (1.0 + SIZE_SLACK);
+                assert!(size <= before || size as f64 <= bound, "a piece grew to {size} voxels, average {average}");
+            }
+            changed_counts[changed] += 1;
+        }
+        let [_, one, two] = changed_counts;
+        let one_in = DOUBLE_MOVE_ONE_IN as usize;
+        assert!(two > 0 && one > (one_in - 1) * two, "single {one}, double {two}");
+    }
 }
