@@ -176,6 +176,7 @@ mod tests {
             .expect("the 5×5×5 K4 puzzle");
         let puzzle = interlock_model::read_puzzle(&row.path()).expect("reads");
         let average = puzzle.filled_voxels() as f64 / puzzle.num_pieces() as f64;
+        let bound = average * (1.0 + SIZE_SLACK);
         let mut rng = stream(7, &[1]);
         let mut changed_counts = [0usize; 3];
         for _ in 0..20_000 {
@@ -185,7 +186,6 @@ mod tests {
             assert!(n.disconnected_pieces().is_empty(), "a piece fell apart");
             assert_eq!(n.filled_voxels(), puzzle.filled_voxels(), "the shape changed");
             for (size, before) in n.piece_sizes().into_iter().zip(puzzle.piece_sizes()) {
-                let bound = average * (1.0 + SIZE_SLACK);
                 assert!(size <= before || size as f64 <= bound, "a piece grew to {size} voxels, average {average}");
             }
             changed_counts[changed] += 1;
